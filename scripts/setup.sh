@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs what a fresh machine lacks to build and test beam-observer.
+# Idempotent: every step checks first. Needs crates.io, npm and Debian's
+# package archive; nothing else is downloaded.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+WASM_BINDGEN_VERSION=$(grep -A1 'name = "wasm-bindgen"$' Cargo.lock | sed -n 's/version = "\(.*\)"/\1/p' | head -n1)
+
+say() { printf '[setup] %s\n' "$*"; }
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+  say "adding the wasm32-unknown-unknown target"
+  rustup target add wasm32-unknown-unknown
+fi
+
+if ! command -v wasm-pack >/dev/null 2>&1; then
+  say "installing wasm-pack (about 3 minutes)"
+  cargo install wasm-pack
+fi
+
+if ! command -v wasm-bindgen >/dev/null 2>&1 \
+   || ! wasm-bindgen --version | grep -q " ${WASM_BINDGEN_VERSION}$"; then
+  say "installing wasm-bindgen-cli ${WASM_BINDGEN_VERSION} (about 4 minutes)"
+  cargo install wasm-bindgen-cli --version "${WASM_BINDGEN_VERSION}" --force
+fi
+
+apt_missing=()
+command -v wasm-opt >/dev/null 2>&1 || apt_missing+=(binaryen)
+[ -x /usr/bin/chromium ] || apt_missing+=(chromium)
+if [ ${#apt_missing[@]} -gt 0 ]; then
+  say "installing Debian packages: ${apt_missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y "${apt_missing[@]}"
+fi
+
+if [ -f package-lock.json ] && [ ! -d node_modules/playwright-core ]; then
+  say "installing npm packages from package-lock.json"
+  npm ci --no-audit --no-fund
+fi
+
+say "done"

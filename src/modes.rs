@@ -1,0 +1,170 @@
+//! Eigenfunctions W_j of the `spectral` problem with their derivatives W_j',
+//! W_j'' at any x in [0, l], normalised to unit H-norm (`bilinearform`) and
+//! signed so that W_j'(0) > 0 (W_j'''(0) > 0 if W_j'(0) = 0).
+//!
+//! A coupled mode is the Green's function G(x, l0; lambda_j) (model.md):
+//! with xi = x / l and x<, x> the smaller and larger of x and l0,
+//!
+//! ```text
+//! W   =  C (s - t),   W' = C (theta/l) (s1 - t1),   W'' = -C (theta/l)^2 (s + t),
+//! s   =  sin(theta xi<) sin(theta (1 - xi>)) / sin(theta),
+//! t   =  sinh(theta xi<) sinh(theta (1 - xi>)) / sinh(theta)  (decaying exponentials),
+//! ```
+//!
+//! and ||G||_H^2 = dD/dlambda gives C = sqrt(2 / (rho l theta^3 dD/dtheta)).
+//! Node, coincident and bare-beam modes are sin(n pi x / l) times a constant.
+
+use crate::beam::{Beam, cos_n_pi, sin_n_pi};
+use crate::spectrum::{Eigenvalue, ModeKind};
+
+/// W, W', W'' at one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    pub w: f64,
+    pub dw: f64,
+    pub ddw: f64,
+}
+
+/// One normalised eigenfunction W_j.
+#[derive(Clone, Debug)]
+pub struct Mode {
+    /// 1-based mode number j
+    pub index: usize,
+    pub lambda: f64,
+    pub theta: f64,
+    pub kind: ModeKind,
+    form: Form,
+}
+
+#[derive(Clone, Debug)]
+enum Form {
+    /// amplitude * sin(n pi x / l)
+    Sine { n: usize, amplitude: f64, l: f64 },
+    /// the Green's function form, constants precomputed
+    Green(Green),
+}
+
+#[derive(Clone, Debug)]
+struct Green {
+    /// C with the sign, so that W'(0) > 0
+    scale: f64,
+    l: f64,
+    l0: f64,
+    theta: f64,
+    sin_theta: f64,
+    /// sin(theta alpha), sin(theta alpha')
+    sin_a: f64,
+    sin_b: f64,
+    /// 1 - e^(-2 theta alpha), 1 - e^(-2 theta alpha'), 2 (1 - e^(-2 theta))
+    one_a: f64,
+    one_b: f64,
+    two_one_l: f64,
+}
+
+impl Green {
+    /// (s, s1, t, t1): s1 = ds/dxi / theta, t1 = dt/dxi / theta.
+    fn parts(&self, x: f64) -> (f64, f64, f64, f64) {
+        let th = self.theta;
+        if x <= self.l0 {
+            let u = th * x / self.l;
+            let decay = (-th * (self.l0 - x) / self.l).exp();
+            let e2u = (-2.0 * u).exp();
+            let s = u.sin() * self.sin_b / self.sin_theta;
+            let s1 = u.cos() * self.sin_b / self.sin_theta;
+            let t = decay * (-(-2.0 * u).exp_m1()) * self.one_b / self.two_one_l;
+            let t1 = decay * (1.0 + e2u) * self.one_b / self.two_one_l;
+            (s, s1, t, t1)
+        } else {
+            let v = th * (self.l - x) / self.l;
+            let decay = (-th * (x - self.l0) / self.l).exp();
+            let e2v = (-2.0 * v).exp();
+            let s = self.sin_a * v.sin() / self.sin_theta;
+            let s1 = -self.sin_a * v.cos() / self.sin_theta;
+            let t = decay * self.one_a * (-(-2.0 * v).exp_m1()) / self.two_one_l;
+            let t1 = -decay * self.one_a * (1.0 + e2v) / self.two_one_l;
+            (s, s1, t, t1)
+        }
+    }
+}
+
+impl Mode {
+    /// The normalised mode of one eigenvalue (1-based `index`).
+    pub fn new(beam: &Beam, index: usize, eig: &Eigenvalue) -> Mode {
+        let form = match eig.kind {
+            ModeKind::Node(n) | ModeKind::Bare(n) => {
+                Form::Sine { n, amplitude: (2.0 / (beam.rho * beam.l)).sqrt(), l: beam.l }
+            }
+            ModeKind::Coincident(n) => {
+                let s = sin_n_pi(n, beam.alpha());
+                let norm2 = 0.5 * beam.rho * beam.l + beam.m * s * s;
+                Form::Sine { n, amplitude: 1.0 / norm2.sqrt(), l: beam.l }
+            }
+            ModeKind::Coupled => {
+                let th = eig.theta;
+                let (alpha, alpha_bar) = (beam.alpha(), beam.alpha_bar());
+                let mut green = Green {
+                    scale: (2.0 / (beam.rho * beam.l * th.powi(3) * eig.d_prime)).sqrt(),
+                    l: beam.l,
+                    l0: beam.l0,
+                    theta: th,
+                    sin_theta: th.sin(),
+                    sin_a: (th * alpha).sin(),
+                    sin_b: (th * alpha_bar).sin(),
+                    one_a: -(-2.0 * th * alpha).exp_m1(),
+                    one_b: -(-2.0 * th * alpha_bar).exp_m1(),
+                    two_one_l: -2.0 * (-2.0 * th).exp_m1(),
+                };
+                let (_, s1, _, t1) = green.parts(0.0);
+                // W'(0) ~ s1 - t1; if it vanishes, W'''(0) ~ -(s1 + t1)
+                let slope = s1 - t1;
+                let sign = if slope.abs() > 1e-12 * (s1.abs() + t1.abs()) {
+                    slope.signum()
+                } else {
+                    -(s1 + t1).signum()
+                };
+                green.scale *= sign;
+                Form::Green(green)
+            }
+        };
+        Mode { index, lambda: eig.lambda, theta: eig.theta, kind: eig.kind, form }
+    }
+
+    /// W_j, W_j', W_j'' at x in [0, l].
+    pub fn shape(&self, x: f64) -> Shape {
+        match &self.form {
+            Form::Sine { n, amplitude, l } => {
+                let k = *n as f64 * std::f64::consts::PI / l;
+                let (s, c) = (sin_n_pi(*n, x / l), cos_n_pi(*n, x / l));
+                Shape { w: amplitude * s, dw: amplitude * k * c, ddw: -amplitude * k * k * s }
+            }
+            Form::Green(g) => {
+                let (s, s1, t, t1) = g.parts(x);
+                let k = g.theta / g.l;
+                Shape { w: g.scale * (s - t), dw: g.scale * k * (s1 - t1), ddw: -g.scale * k * k * (s + t) }
+            }
+        }
+    }
+
+    /// W_j(x).
+    pub fn w(&self, x: f64) -> f64 {
+        self.shape(x).w
+    }
+
+    /// The wavenumber mu_j = theta_j / l (1/m).
+    pub fn wavenumber(&self) -> f64 {
+        match &self.form {
+            Form::Sine { l, .. } => self.theta / l,
+            Form::Green(g) => self.theta / g.l,
+        }
+    }
+
+    /// True for modes whose shape is sin(n pi x / l) with a node at l0.
+    pub fn is_node_mode(&self) -> bool {
+        matches!(self.kind, ModeKind::Node(_))
+    }
+}
+
+/// The first `count` normalised modes of the beam.
+pub fn modes(beam: &Beam, eigenvalues: &[Eigenvalue]) -> Vec<Mode> {
+    eigenvalues.iter().enumerate().map(|(j, e)| Mode::new(beam, j + 1, e)).collect()
+}

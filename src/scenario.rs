@@ -1,0 +1,578 @@
+//! The scenario of `contract.md`: what to compute. Every field is optional and
+//! defaults to the paper's section 7 setup, so `{}` is the paper preset.
+//! [`Scenario::from_json`] refuses bad input with a message naming the field;
+//! a [`Scenario`] that exists is valid.
+
+use crate::beam::{Beam, non_negative, positive};
+use crate::error::InputError;
+use crate::json::{Field, Json, get, index, join};
+use serde::Serialize;
+
+/// Largest number of modes the spectrum is computed for.
+pub const MAX_MODES: usize = 2000;
+/// Largest number of plant modes a simulation propagates.
+pub const MAX_SIMULATED_MODES: usize = 400;
+/// Largest number of time samples.
+pub const MAX_SAMPLES: usize = 200_001;
+/// Largest number of (mode, sample) values a simulation may return.
+pub const MAX_SIMULATION_VALUES: usize = 20_000_000;
+/// Largest number of x points of the deflection field.
+pub const MAX_FIELD_POINTS: usize = 1001;
+
+/// A sensor of `outp`: what the output row c_s measures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Sensor {
+    /// w(at, t): c_sj = W_j(at) (the paper's y0 at at = l0)
+    Displacement { at: f64 },
+    /// strain gauge w''(at, t): c_sj = W_j''(at)
+    Strain { at: f64 },
+    /// distributed strain sensor, integral of w'' over [from, to]:
+    /// c_sj = W_j'(to) - W_j'(from)
+    StrainPatch { from: f64, to: f64 },
+}
+
+/// A piezo actuator of `Hamilton_beam` with uniform shape psi = 1 on [from, to].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Actuator {
+    PiezoPatch { from: f64, to: f64 },
+}
+
+/// An input signal u_i(t).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Signal {
+    Zero,
+    /// amplitude sin(omega t + phase)
+    Sine { amplitude: f64, omega: f64, phase: f64 },
+    /// amplitude for t >= at, 0 before
+    Step { amplitude: f64, at: f64 },
+}
+
+impl Signal {
+    /// u(t).
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Signal::Zero => 0.0,
+            Signal::Sine { amplitude, omega, phase } => amplitude * (omega * t + phase).sin(),
+            Signal::Step { amplitude, at } => {
+                if t >= at {
+                    amplitude
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// The inputs u = (F, M_1, ..., M_k) of `Galerkin3`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Input {
+    /// u0 = F, the shaker force
+    pub force: Signal,
+    /// u_i = M_i, one per piezo patch (missing ones are zero)
+    pub torques: Vec<Signal>,
+}
+
+impl Input {
+    /// All inputs in the order of B's columns.
+    pub fn signals(&self) -> impl Iterator<Item = &Signal> {
+        std::iter::once(&self.force).chain(self.torques.iter())
+    }
+}
+
+/// One value for every mode, or one per mode.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum PerMode {
+    Uniform(f64),
+    List(Vec<f64>),
+}
+
+impl PerMode {
+    /// The value for mode j (0-based); lists shorter than the plant's modes
+    /// leave the extra modes at 0.
+    pub fn value(&self, j: usize) -> f64 {
+        match self {
+            PerMode::Uniform(v) => *v,
+            PerMode::List(values) => values.get(j).copied().unwrap_or(0.0),
+        }
+    }
+}
+
+/// Initial states: the plant's (q, p) and the observer's (q_hat, p_hat).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Initial {
+    pub q: PerMode,
+    pub p: PerMode,
+    pub q_hat: PerMode,
+    pub p_hat: PerMode,
+}
+
+/// Optional deflection fields w(x, t_k) and w_hat(x, t_k).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FieldSpec {
+    /// number of equally spaced x points on [0, l]
+    pub points: usize,
+    /// keep every `every`-th time sample
+    pub every: usize,
+}
+
+/// The time grid t_k = k horizon / (samples - 1) and the plant's size.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimulationSpec {
+    pub horizon: f64,
+    pub samples: usize,
+    /// modes of the simulated beam, >= the observer's (spillover when >)
+    pub plant_modes: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field: Option<FieldSpec>,
+}
+
+/// What the analysis reports besides the required fields.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Output {
+    /// include the dense A, B, C matrices (`galerkin`); they grow as N^2
+    pub galerkin: bool,
+}
+
+/// A valid scenario, every default filled in.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Scenario {
+    pub beam: Beam,
+    pub modes: usize,
+    pub sensors: Vec<Sensor>,
+    pub actuators: Vec<Actuator>,
+    /// observer.gamma: gamma_s > 0, one per sensor
+    pub gamma: Vec<f64>,
+    pub input: Input,
+    pub initial: Initial,
+    /// None when the scenario says `"simulation": false`
+    pub simulation: Option<SimulationSpec>,
+    pub output: Output,
+}
+
+impl Default for Scenario {
+    /// The paper preset (section 7).
+    fn default() -> Scenario {
+        Scenario::from_json(&Json::Object(Vec::new())).expect("the paper preset is valid")
+    }
+}
+
+const SCENARIO_FIELDS: &[&str] = &[
+    "beam",
+    "modes",
+    "sensors",
+    "actuators",
+    "observer",
+    "input",
+    "initial",
+    "simulation",
+    "output",
+];
+
+impl Scenario {
+    /// Parses JSON text (the command line's input).
+    pub fn from_text(text: &str) -> Result<Scenario, InputError> {
+        Scenario::from_json(&Json::parse(text)?)
+    }
+
+    /// Reads and validates a scenario; the error names the first bad field.
+    pub fn from_json(value: &Json) -> Result<Scenario, InputError> {
+        let top = Field { path: "", value };
+        let entries = match value {
+            Json::Object(_) => top.object(SCENARIO_FIELDS)?,
+            _ => {
+                return Err(InputError::new(
+                    "scenario",
+                    format!("must be an object (got {})", value.type_name()),
+                ));
+            }
+        };
+        let field = |key: &'static str| get(entries, key).map(|v| (key, v));
+
+        let beam = read_beam(field("beam"))?;
+        let modes = match field("modes") {
+            Some((path, v)) => Field { path, value: v }.integer(1, MAX_MODES)?,
+            None => 6,
+        };
+        let sensors = read_sensors(field("sensors"), &beam)?;
+        let actuators = read_actuators(field("actuators"), &beam)?;
+        let gamma = read_gamma(field("observer"), sensors.len())?;
+        let input = read_input(field("input"), actuators.len())?;
+        let simulation = read_simulation(field("simulation"), modes)?;
+        let plant_modes = simulation.as_ref().map_or(modes, |s| s.plant_modes);
+        let initial = read_initial(field("initial"), modes, plant_modes)?;
+        let output = read_output(field("output"))?;
+        Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output })
+    }
+}
+
+fn read_beam(value: Option<(&str, &Json)>) -> Result<Beam, InputError> {
+    let mut beam = Beam::paper();
+    if let Some((path, v)) = value {
+        let entries = Field { path, value: v }.object(&["l", "l0", "E", "I", "rho", "m", "kappa"])?;
+        for (key, v) in entries {
+            if matches!(v, Json::Null) {
+                continue;
+            }
+            let p = join(path, key);
+            let x = Field { path: &p, value: v }.number()?;
+            match key.as_str() {
+                "l" => beam.l = x,
+                "l0" => beam.l0 = x,
+                "E" => beam.e = x,
+                "I" => beam.i = x,
+                "rho" => beam.rho = x,
+                "m" => beam.m = x,
+                _ => beam.kappa = x,
+            }
+        }
+    }
+    Beam::new(beam)
+}
+
+/// A point on the beam, 0 <= x <= l.
+fn point_on_beam(f: Field, beam: &Beam) -> Result<f64, InputError> {
+    let x = f.number()?;
+    if !(0.0..=beam.l).contains(&x) {
+        return Err(f.error(format!("must lie on the beam, 0 <= x <= l = {} (got {x})", beam.l)));
+    }
+    Ok(x)
+}
+
+/// `from` and `to` of a patch, 0 <= from < to <= l.
+fn patch(path: &str, entries: &[(String, Json)], beam: &Beam) -> Result<(f64, f64), InputError> {
+    let mut ends = [0.0; 2];
+    for (k, key) in ["from", "to"].iter().enumerate() {
+        let p = join(path, key);
+        let v = get(entries, key).ok_or_else(|| InputError::new(&p, "is required for a patch"))?;
+        ends[k] = point_on_beam(Field { path: &p, value: v }, beam)?;
+    }
+    if ends[0] >= ends[1] {
+        return Err(InputError::new(
+            join(path, "to"),
+            format!("must be greater than from = {} (got {})", ends[0], ends[1]),
+        ));
+    }
+    Ok((ends[0], ends[1]))
+}
+
+/// The `kind` of an item and its entries.
+fn kind_of<'a>(
+    f: Field<'a>,
+    known: &[&str],
+    kinds: &[&str],
+) -> Result<(&'a str, &'a [(String, Json)]), InputError> {
+    let entries = f.object(known)?;
+    let kp = join(f.path, "kind");
+    let kind = match get(entries, "kind") {
+        Some(Json::String(s)) => s.as_str(),
+        Some(other) => {
+            return Err(InputError::new(kp, format!("must be a string (got {})", other.type_name())));
+        }
+        None => return Err(InputError::new(kp, format!("is required (one of: {})", kinds.join(", ")))),
+    };
+    if !kinds.contains(&kind) {
+        return Err(InputError::new(
+            kp,
+            format!("unknown kind \"{kind}\" (expected one of: {})", kinds.join(", ")),
+        ));
+    }
+    Ok((kind, entries))
+}
+
+fn read_sensors(value: Option<(&str, &Json)>, beam: &Beam) -> Result<Vec<Sensor>, InputError> {
+    let Some((path, v)) = value else {
+        return Ok(vec![Sensor::Displacement { at: beam.l0 }]);
+    };
+    let items = Field { path, value: v }.array()?;
+    if items.is_empty() {
+        return Err(InputError::new(path, "needs at least one sensor for an observer"));
+    }
+    let mut sensors = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let p = index(path, i);
+        let f = Field { path: &p, value: item };
+        let (kind, entries) = kind_of(
+            f,
+            &["kind", "at", "from", "to"],
+            &["displacement", "strain", "strain_patch"],
+        )?;
+        let sensor = match kind {
+            "strain_patch" => {
+                only(&p, entries, &["kind", "from", "to"], kind)?;
+                let (from, to) = patch(&p, entries, beam)?;
+                Sensor::StrainPatch { from, to }
+            }
+            _ => {
+                only(&p, entries, &["kind", "at"], kind)?;
+                let ap = join(&p, "at");
+                let at = match get(entries, "at") {
+                    Some(v) => point_on_beam(Field { path: &ap, value: v }, beam)?,
+                    None if kind == "displacement" => beam.l0,
+                    None => return Err(InputError::new(ap, "is required for a strain gauge")),
+                };
+                if kind == "displacement" {
+                    Sensor::Displacement { at }
+                } else {
+                    Sensor::Strain { at }
+                }
+            }
+        };
+        sensors.push(sensor);
+    }
+    Ok(sensors)
+}
+
+/// Refuses fields that exist for other kinds but not for this one.
+fn only(path: &str, entries: &[(String, Json)], allowed: &[&str], kind: &str) -> Result<(), InputError> {
+    for (key, _) in entries {
+        if !allowed.contains(&key.as_str()) {
+            return Err(InputError::new(
+                join(path, key),
+                format!("is not a field of kind \"{kind}\" (expected: {})", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn read_actuators(value: Option<(&str, &Json)>, beam: &Beam) -> Result<Vec<Actuator>, InputError> {
+    let Some((path, v)) = value else { return Ok(Vec::new()) };
+    let items = Field { path, value: v }.array()?;
+    let mut actuators = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let p = index(path, i);
+        let (_, entries) = kind_of(Field { path: &p, value: item }, &["kind", "from", "to"], &["piezo_patch"])?;
+        let (from, to) = patch(&p, entries, beam)?;
+        actuators.push(Actuator::PiezoPatch { from, to });
+    }
+    Ok(actuators)
+}
+
+fn read_gamma(value: Option<(&str, &Json)>, sensors: usize) -> Result<Vec<f64>, InputError> {
+    let Some((path, v)) = value else { return Ok(vec![3.0; sensors]) };
+    let entries = Field { path, value: v }.object(&["gamma"])?;
+    let gp = join(path, "gamma");
+    let Some(g) = get(entries, "gamma") else { return Ok(vec![3.0; sensors]) };
+    let gf = Field { path: &gp, value: g };
+    let gamma = match g {
+        Json::Number(_) => vec![gf.number()?; sensors],
+        _ => {
+            let items = gf.array()?;
+            if items.len() != sensors {
+                return Err(gf.error(format!(
+                    "needs one gamma per sensor: {sensors} value(s) (got {})",
+                    items.len()
+                )));
+            }
+            let mut gamma = Vec::with_capacity(items.len());
+            for (s, item) in items.iter().enumerate() {
+                let p = index(&gp, s);
+                gamma.push(Field { path: &p, value: item }.number()?);
+            }
+            gamma
+        }
+    };
+    for (s, &g) in gamma.iter().enumerate() {
+        positive(&index(&gp, s), g)?;
+    }
+    Ok(gamma)
+}
+
+fn read_signal(path: &str, v: &Json) -> Result<Signal, InputError> {
+    let (kind, entries) = kind_of(
+        Field { path, value: v },
+        &["kind", "amplitude", "omega", "phase", "at"],
+        &["zero", "sine", "step"],
+    )?;
+    let number = |key: &str, default: f64| -> Result<f64, InputError> {
+        let p = join(path, key);
+        match get(entries, key) {
+            Some(v) => Field { path: &p, value: v }.number(),
+            None => Ok(default),
+        }
+    };
+    match kind {
+        "zero" => {
+            only(path, entries, &["kind"], kind)?;
+            Ok(Signal::Zero)
+        }
+        "sine" => {
+            only(path, entries, &["kind", "amplitude", "omega", "phase"], kind)?;
+            let omega = number("omega", 4.0)?;
+            non_negative(&join(path, "omega"), omega)?;
+            Ok(Signal::Sine { amplitude: number("amplitude", 1.0)?, omega, phase: number("phase", 0.0)? })
+        }
+        _ => {
+            only(path, entries, &["kind", "amplitude", "at"], kind)?;
+            let at = number("at", 0.0)?;
+            non_negative(&join(path, "at"), at)?;
+            Ok(Signal::Step { amplitude: number("amplitude", 1.0)?, at })
+        }
+    }
+}
+
+fn read_input(value: Option<(&str, &Json)>, actuators: usize) -> Result<Input, InputError> {
+    let paper_force = Signal::Sine { amplitude: 1.0, omega: 4.0, phase: 0.0 };
+    let Some((path, v)) = value else {
+        return Ok(Input { force: paper_force, torques: vec![Signal::Zero; actuators] });
+    };
+    let entries = Field { path, value: v }.object(&["force", "torques"])?;
+    let force = match get(entries, "force") {
+        Some(f) => read_signal(&join(path, "force"), f)?,
+        None => paper_force,
+    };
+    let mut torques = Vec::with_capacity(actuators);
+    if let Some(t) = get(entries, "torques") {
+        let tp = join(path, "torques");
+        let items = Field { path: &tp, value: t }.array()?;
+        if items.len() > actuators {
+            return Err(InputError::new(
+                tp.clone(),
+                format!("has {} signal(s) but there are {actuators} piezo actuator(s)", items.len()),
+            ));
+        }
+        for (i, item) in items.iter().enumerate() {
+            torques.push(read_signal(&index(&tp, i), item)?);
+        }
+    }
+    torques.resize(actuators, Signal::Zero);
+    Ok(Input { force, torques })
+}
+
+fn read_per_mode(path: &str, v: &Json, lengths: &[usize]) -> Result<PerMode, InputError> {
+    let f = Field { path, value: v };
+    match v {
+        Json::Number(_) => Ok(PerMode::Uniform(f.number()?)),
+        Json::Array(items) => {
+            if !lengths.contains(&items.len()) {
+                let expected: Vec<String> = lengths.iter().map(|n| n.to_string()).collect();
+                return Err(f.error(format!(
+                    "needs one value per mode: {} value(s) (got {})",
+                    expected.join(" or "),
+                    items.len()
+                )));
+            }
+            let mut values = Vec::with_capacity(items.len());
+            for (j, item) in items.iter().enumerate() {
+                let p = index(path, j);
+                values.push(Field { path: &p, value: item }.number()?);
+            }
+            Ok(PerMode::List(values))
+        }
+        _ => Err(f.error(format!("must be a number or an array (got {})", v.type_name()))),
+    }
+}
+
+fn read_initial(value: Option<(&str, &Json)>, modes: usize, plant_modes: usize) -> Result<Initial, InputError> {
+    let mut initial = Initial {
+        q: PerMode::Uniform(0.1),
+        p: PerMode::Uniform(0.1),
+        q_hat: PerMode::Uniform(0.0),
+        p_hat: PerMode::Uniform(0.0),
+    };
+    let Some((path, v)) = value else { return Ok(initial) };
+    let entries = Field { path, value: v }.object(&["q", "p", "q_hat", "p_hat"])?;
+    let plant_lengths = [modes, plant_modes];
+    for (key, slot, lengths) in [
+        ("q", &mut initial.q, &plant_lengths[..]),
+        ("p", &mut initial.p, &plant_lengths[..]),
+        ("q_hat", &mut initial.q_hat, &plant_lengths[..1]),
+        ("p_hat", &mut initial.p_hat, &plant_lengths[..1]),
+    ] {
+        if let Some(v) = get(entries, key) {
+            *slot = read_per_mode(&join(path, key), v, lengths)?;
+        }
+    }
+    Ok(initial)
+}
+
+fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<SimulationSpec>, InputError> {
+    let mut spec = SimulationSpec { horizon: 20.0, samples: 2001, plant_modes: modes, field: None };
+    let path = "simulation";
+    let entries = match value {
+        None => &[][..],
+        Some((_, Json::Bool(false))) => return Ok(None),
+        Some((_, Json::Bool(true))) => &[][..],
+        Some((_, v)) => Field { path, value: v }.object(&["horizon", "samples", "plant_modes", "field"])?,
+    };
+    if let Some(v) = get(entries, "horizon") {
+        let p = join(path, "horizon");
+        spec.horizon = Field { path: &p, value: v }.number()?;
+        positive(&p, spec.horizon)?;
+    }
+    if let Some(v) = get(entries, "samples") {
+        let p = join(path, "samples");
+        spec.samples = Field { path: &p, value: v }.integer(2, MAX_SAMPLES)?;
+    }
+    if let Some(v) = get(entries, "plant_modes") {
+        let p = join(path, "plant_modes");
+        spec.plant_modes = Field { path: &p, value: v }.integer(modes, MAX_MODES)?;
+    }
+    if spec.plant_modes > MAX_SIMULATED_MODES {
+        return Err(InputError::new(
+            join(path, "plant_modes"),
+            format!(
+                "a simulation propagates at most {MAX_SIMULATED_MODES} modes (got {}); \
+                 use \"simulation\": false to analyse more modes without simulating",
+                spec.plant_modes
+            ),
+        ));
+    }
+    if spec.plant_modes * spec.samples > MAX_SIMULATION_VALUES {
+        return Err(InputError::new(
+            join(path, "samples"),
+            format!(
+                "{} samples of {} modes exceed the {MAX_SIMULATION_VALUES} values a simulation returns",
+                spec.samples, spec.plant_modes
+            ),
+        ));
+    }
+    if let Some(v) = get(entries, "field") {
+        let p = join(path, "field");
+        let fe = Field { path: &p, value: v }.object(&["points", "every"])?;
+        let mut field = FieldSpec { points: 101, every: 1 };
+        if let Some(v) = get(fe, "points") {
+            let pp = join(&p, "points");
+            field.points = Field { path: &pp, value: v }.integer(2, MAX_FIELD_POINTS)?;
+        }
+        if let Some(v) = get(fe, "every") {
+            let pp = join(&p, "every");
+            field.every = Field { path: &pp, value: v }.integer(1, spec.samples)?;
+        }
+        let frames = spec.samples.div_ceil(field.every);
+        if frames * field.points > MAX_SIMULATION_VALUES / 2 {
+            return Err(InputError::new(
+                p,
+                format!(
+                    "{frames} frames of {} points are too many; raise \"every\" or lower \"points\"",
+                    field.points
+                ),
+            ));
+        }
+        spec.field = Some(field);
+    }
+    Ok(Some(spec))
+}
+
+fn read_output(value: Option<(&str, &Json)>) -> Result<Output, InputError> {
+    let mut output = Output { galerkin: true };
+    let Some((path, v)) = value else { return Ok(output) };
+    let entries = Field { path, value: v }.object(&["galerkin"])?;
+    if let Some(v) = get(entries, "galerkin") {
+        output.galerkin = match v {
+            Json::Bool(b) => *b,
+            other => {
+                return Err(InputError::new(
+                    join(path, "galerkin"),
+                    format!("must be a boolean (got {})", other.type_name()),
+                ));
+            }
+        };
+    }
+    Ok(output)
+}
