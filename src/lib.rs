@@ -1,6 +1,130 @@
+//! Observer design for a hinged Euler-Bernoulli beam carrying a shaker
+//! (Zuyev & Kalosha, "Observer Design for a Flexible Structure with
+//! Distributed and Point Sensors").
+//!
+//! The pipeline, one module per idea of the paper:
+//!
+//! scenario -> [`spectrum`] (`spectral`) -> [`modes`] -> [`galerkin`]
+//! (`Galerkin3`, `outp`) -> [`observability`] (Lemma 3) -> [`observer`]
+//! (Theorem 1) -> [`simulate`] -> [`analysis`] (the JSON of contract.md).
+//!
+//! [`analyze`] chains them; [`Model`] keeps the spectrum so that a change of
+//! gains, inputs or horizon does not solve the eigenproblem again.
+
+pub mod analysis;
 pub mod beam;
 pub mod error;
+pub mod galerkin;
 pub mod json;
 pub mod modes;
+pub mod observability;
+pub mod observer;
 pub mod scenario;
+pub mod simulate;
 pub mod spectrum;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+use analysis::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, kind_name};
+use beam::Beam;
+use error::InputError;
+use galerkin::Galerkin;
+use modes::Mode;
+use scenario::{MAX_SIMULATED_MODES, Scenario};
+
+/// The solved spectral problem of one beam: eigenvalues and normalised modes.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub beam: Beam,
+    pub modes: Vec<Mode>,
+}
+
+impl Model {
+    /// Solves the `spectral` problem for the `count` lowest modes.
+    pub fn new(beam: &Beam, count: usize) -> Model {
+        let eigenvalues = spectrum::eigenvalues(beam, count);
+        Model { beam: beam.clone(), modes: modes::modes(beam, &eigenvalues) }
+    }
+
+    /// The number of modes a scenario needs: the observer's, or the plant's
+    /// when the simulation has more (spillover).
+    pub fn modes_needed(scenario: &Scenario) -> usize {
+        scenario.simulation.as_ref().map_or(scenario.modes, |s| s.plant_modes.max(scenario.modes))
+    }
+
+    /// True when this model already holds what `scenario` needs.
+    pub fn covers(&self, scenario: &Scenario) -> bool {
+        self.beam == scenario.beam && self.modes.len() >= Model::modes_needed(scenario)
+    }
+
+    /// The full analysis of `scenario` on this model (which must cover it).
+    pub fn analyze(&self, scenario: &Scenario) -> Result<Analysis, InputError> {
+        let n = scenario.modes;
+        let beam = &self.beam;
+        let plant_modes = Model::modes_needed(scenario);
+        let all = &self.modes[..plant_modes];
+        let observed = &all[..n];
+        let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators);
+        let galerkin = Galerkin { lambda: plant.lambda[..n].to_vec(), b: plant.b[..n].to_vec(), c: plant.c[..n].to_vec() };
+        let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
+        let observability = observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
+        let observer = observer::observer(&galerkin, &scenario.gamma)?;
+
+        let mut notes = Vec::new();
+        if scenario.simulation.is_none() && n > MAX_SIMULATED_MODES {
+            notes.push(format!(
+                "no simulation: {n} modes exceed the {MAX_SIMULATED_MODES} a simulation propagates"
+            ));
+        }
+        let simulation = scenario.simulation.as_ref().map(|spec| {
+            simulate::simulate(&plant, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)
+        });
+
+        let modes = observed
+            .iter()
+            .enumerate()
+            .map(|(j, mode)| {
+                let omega = mode.lambda.sqrt();
+                ModeReport {
+                    index: mode.index,
+                    lambda: mode.lambda,
+                    omega,
+                    hz: omega / (2.0 * std::f64::consts::PI),
+                    w_l0: galerkin.b[j][0],
+                    c: galerkin.c[j].clone(),
+                    b: galerkin.b[j].clone(),
+                    kind: kind_name(mode.kind),
+                    margin: observability.margin[j],
+                    observed: !observability.unobservable_modes.contains(&(j + 1)),
+                    decay_rate: observer.decay_rate[j],
+                }
+            })
+            .collect();
+        Ok(Analysis {
+            eigenvalues: galerkin.lambda.clone(),
+            pinned_eigenvalues: (1..=n).map(|k| beam.pinned_eigenvalue(k)).collect(),
+            body_eigenvalue: (beam.m > 0.0).then(|| beam.kappa / beam.m),
+            modes,
+            galerkin: scenario.output.galerkin.then(|| GalerkinReport {
+                A: galerkin.a_dense(),
+                B: galerkin.b_dense(),
+                C: galerkin.c_dense(),
+            }),
+            observability: ObservabilityReport::from(&observability),
+            observer: ObserverReport::new(&observer, &scenario.gamma),
+            simulation,
+            notes,
+        })
+    }
+}
+
+/// The whole pipeline: scenario -> analysis.
+pub fn analyze(scenario: &Scenario) -> Result<Analysis, InputError> {
+    Model::new(&scenario.beam, Model::modes_needed(scenario)).analyze(scenario)
+}
+
+/// Parses, validates and analyses scenario JSON text; the error names the
+/// offending field.
+pub fn analyze_text(text: &str) -> Result<Analysis, InputError> {
+    analyze(&Scenario::from_text(text)?)
+}

@@ -158,6 +158,14 @@ impl Mode {
         }
     }
 
+    /// The beam length l the mode lives on.
+    pub fn length(&self) -> f64 {
+        match &self.form {
+            Form::Sine { l, .. } => *l,
+            Form::Green(g) => g.l,
+        }
+    }
+
     /// True for modes whose shape is sin(n pi x / l) with a node at l0.
     pub fn is_node_mode(&self) -> bool {
         matches!(self.kind, ModeKind::Node(_))

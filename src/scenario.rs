@@ -16,6 +16,10 @@ pub const MAX_SIMULATED_MODES: usize = 400;
 pub const MAX_SAMPLES: usize = 200_001;
 /// Largest number of (mode, sample) values a simulation may return.
 pub const MAX_SIMULATION_VALUES: usize = 20_000_000;
+/// Up to this many modes the analysis includes the dense A, B, C by default.
+pub const DENSE_GALERKIN_MODES: usize = 100;
+/// Largest (2 plant_modes)^2 samples: the flops of propagating the error.
+pub const MAX_PROPAGATION_WORK: f64 = 2e9;
 /// Largest number of x points of the deflection field.
 pub const MAX_FIELD_POINTS: usize = 1001;
 
@@ -134,7 +138,8 @@ pub struct SimulationSpec {
 /// What the analysis reports besides the required fields.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Output {
-    /// include the dense A, B, C matrices (`galerkin`); they grow as N^2
+    /// include the dense A, B, C matrices (`galerkin`); they grow as N^2, so
+    /// the default is to include them up to [`DENSE_GALERKIN_MODES`] modes
     pub galerkin: bool,
 }
 
@@ -205,7 +210,7 @@ impl Scenario {
         let simulation = read_simulation(field("simulation"), modes)?;
         let plant_modes = simulation.as_ref().map_or(modes, |s| s.plant_modes);
         let initial = read_initial(field("initial"), modes, plant_modes)?;
-        let output = read_output(field("output"))?;
+        let output = read_output(field("output"), modes)?;
         Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output })
     }
 }
@@ -495,6 +500,8 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
     let mut spec = SimulationSpec { horizon: 20.0, samples: 2001, plant_modes: modes, field: None };
     let path = "simulation";
     let entries = match value {
+        // a large model without a simulation section is analysed, not simulated
+        None if modes > MAX_SIMULATED_MODES => return Ok(None),
         None => &[][..],
         Some((_, Json::Bool(false))) => return Ok(None),
         Some((_, Json::Bool(true))) => &[][..],
@@ -532,6 +539,16 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
             ),
         ));
     }
+    let dimension = 2 * spec.plant_modes;
+    if (dimension * dimension) as f64 * spec.samples as f64 > MAX_PROPAGATION_WORK {
+        return Err(InputError::new(
+            join(path, "samples"),
+            format!(
+                "{} samples of a {}-mode plant are too much work for one simulation; lower samples or plant_modes",
+                spec.samples, spec.plant_modes
+            ),
+        ));
+    }
     if let Some(v) = get(entries, "field") {
         let p = join(path, "field");
         let fe = Field { path: &p, value: v }.object(&["points", "every"])?;
@@ -559,8 +576,8 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
     Ok(Some(spec))
 }
 
-fn read_output(value: Option<(&str, &Json)>) -> Result<Output, InputError> {
-    let mut output = Output { galerkin: true };
+fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, InputError> {
+    let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES };
     let Some((path, v)) = value else { return Ok(output) };
     let entries = Field { path, value: v }.object(&["galerkin"])?;
     if let Some(v) = get(entries, "galerkin") {

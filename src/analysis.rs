@@ -1,0 +1,145 @@
+//! The analysis of `contract.md`: everything the tool reports about one
+//! scenario, in the JSON shape shared by the command line and the wasm API.
+
+use crate::observability::Observability;
+use crate::observer::Observer;
+use crate::simulate::Simulation;
+use crate::spectrum::ModeKind;
+use serde::Serialize;
+
+/// The analysis JSON (contract.md, "Analysis").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Analysis {
+    /// lambda_1 < ... < lambda_N (1/s^2)
+    pub eigenvalues: Vec<f64>,
+    /// lambda_n^0 of the bare pinned beam, n = 1..N
+    pub pinned_eigenvalues: Vec<f64>,
+    /// kappa/m, the body's own pole of D (absent when m = 0)
+    pub body_eigenvalue: Option<f64>,
+    pub modes: Vec<ModeReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub galerkin: Option<GalerkinReport>,
+    pub observability: ObservabilityReport,
+    pub observer: ObserverReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<Simulation>,
+    /// what the tool decided on the user's behalf (e.g. a skipped simulation)
+    pub notes: Vec<String>,
+}
+
+/// One row of the mode table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModeReport {
+    /// 1-based j
+    pub index: usize,
+    pub lambda: f64,
+    /// sqrt(lambda) (rad/s)
+    pub omega: f64,
+    /// omega / (2 pi)
+    pub hz: f64,
+    /// W_j(l0)
+    pub w_l0: f64,
+    /// c_sj per sensor
+    pub c: Vec<f64>,
+    /// b_ji per input (0: shaker force, then the piezo patches)
+    pub b: Vec<f64>,
+    /// "coupled", "node" (l0 on a node), "coincident" (kappa/m = lambda_n^0)
+    /// or "bare" (no body)
+    pub kind: &'static str,
+    /// scale-free observability margin, max_s |c_sj| / scale
+    pub margin: f64,
+    pub observed: bool,
+    /// -Re of the mode's error eigenvalue (1/s)
+    pub decay_rate: f64,
+}
+
+/// Dense A, B, C, row-major.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct GalerkinReport {
+    pub A: Vec<Vec<f64>>,
+    pub B: Vec<Vec<f64>>,
+    pub C: Vec<Vec<f64>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObservabilityReport {
+    pub observable: bool,
+    pub rank: usize,
+    pub dimension: usize,
+    pub unobservable_modes: Vec<usize>,
+    pub distinct_eigenvalues: bool,
+    /// the smallest margin over the modes, and its mode (1-based)
+    pub weakest_margin: f64,
+    pub weakest_mode: usize,
+}
+
+impl From<&Observability> for ObservabilityReport {
+    fn from(o: &Observability) -> ObservabilityReport {
+        let (weakest_mode, weakest_margin) = o
+            .margin
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .map_or((0, 0.0), |(j, &m)| (j + 1, m));
+        ObservabilityReport {
+            observable: o.observable,
+            rank: o.rank,
+            dimension: o.dimension,
+            unobservable_modes: o.unobservable_modes.clone(),
+            distinct_eigenvalues: o.distinct_eigenvalues,
+            weakest_margin,
+            weakest_mode,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ObserverReport {
+    /// 2N x S, rows q_j = gamma_s c_sj / lambda_j, rows p_j = 0
+    pub F: Vec<Vec<f64>>,
+    pub gamma: Vec<f64>,
+    /// [re, im] of the 2N eigenvalues of A - FC, mode by mode
+    pub error_eigenvalues: Vec<[f64; 2]>,
+    pub slowest_decay_rate: f64,
+    /// the mode whose error decays slowest (1-based)
+    pub slowest_mode: usize,
+    /// "secular" or "dense", how the error eigenvalues were computed
+    pub method: &'static str,
+}
+
+impl ObserverReport {
+    pub fn new(o: &Observer, gamma: &[f64]) -> ObserverReport {
+        let sensors = gamma.len();
+        let mut f = Vec::with_capacity(2 * o.f.len());
+        for row in &o.f {
+            f.push(row.clone());
+            f.push(vec![0.0; sensors]);
+        }
+        let slowest_mode = o
+            .decay_rate
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |(j, _)| j + 1);
+        ObserverReport {
+            F: f,
+            gamma: gamma.to_vec(),
+            error_eigenvalues: o.error_eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+            slowest_decay_rate: o.slowest_decay_rate,
+            slowest_mode,
+            method: o.method,
+        }
+    }
+}
+
+/// The contract's name for a mode kind.
+pub fn kind_name(kind: ModeKind) -> &'static str {
+    match kind {
+        ModeKind::Coupled => "coupled",
+        ModeKind::Node(_) => "node",
+        ModeKind::Coincident(_) => "coincident",
+        ModeKind::Bare(_) => "bare",
+    }
+}
