@@ -65,7 +65,7 @@ impl Beam {
         if !(b.l0 > 0.0 && b.l0 < b.l) {
             return Err(InputError::new(
                 "beam.l0",
-                format!("must lie strictly between 0 and l = {} (got {})", b.l, b.l0),
+                format!("must lie strictly between 0 and l (got {}; l = {})", b.l0, b.l),
             ));
         }
         let beam = b;

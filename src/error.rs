@@ -1,5 +1,5 @@
 //! Errors. Bad input is an [`InputError`] that names the offending field,
-//! e.g. `beam.l0: must lie strictly between 0 and l = 1.875 (got 2.1)`.
+//! e.g. `beam.l0: must lie strictly between 0 and l (got 2.1; l = 1.875)`.
 
 use std::fmt;
 
