@@ -68,6 +68,11 @@ impl Galerkin {
         }
     }
 
+    /// The model of the first n modes (the observer's, when the plant has more).
+    pub fn truncated(&self, n: usize) -> Galerkin {
+        Galerkin { lambda: self.lambda[..n].to_vec(), b: self.b[..n].to_vec(), c: self.c[..n].to_vec() }
+    }
+
     /// Number of modes N.
     pub fn modes(&self) -> usize {
         self.lambda.len()

@@ -65,7 +65,7 @@ impl Model {
         let all = &self.modes[..plant_modes];
         let observed = &all[..n];
         let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators);
-        let galerkin = Galerkin { lambda: plant.lambda[..n].to_vec(), b: plant.b[..n].to_vec(), c: plant.c[..n].to_vec() };
+        let galerkin = plant.truncated(n);
         let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
         let observability = observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
         let observer = observer::observer(&galerkin, &scenario.gamma)?;

@@ -1,9 +1,9 @@
 //! Time response of the plant (`Galerkin3`) and of the observer (`observer`),
 //! propagated exactly (model.md, "Time propagation").
 //!
-//! - The plant: every mode is an undamped oscillator q'' + lambda q = b . u(t)
-//!   with a closed-form solution for zero, sine and step inputs, written with
-//!   sinc so that it stays exact at and near resonance.
+//! - The plant: every mode is an undamped oscillator q'' + lambda q = b . u(t);
+//!   with the inputs' exosystem, [q_j, p_j, exosystem] is a small autonomous
+//!   system, exact at resonance too.
 //! - The error e = z_N - zbar: e' = (A - FC) e - F C_rest z_rest, where
 //!   z_rest are the plant modes beyond the observer's N (spillover). Without
 //!   spillover e_{k+1} = exp((A - FC) h) e_k. With it, [e; z_rest; exosystem]
@@ -58,69 +58,29 @@ pub struct DeflectionField {
     pub w_hat: Vec<Vec<f64>>,
 }
 
-/// sin(x)/x, exact near 0.
-fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-4 { 1.0 - x * x / 6.0 } else { x.sin() / x }
-}
-
-/// (r(t), r'(t)) for r'' + omega^2 r = u(t), r(0) = r'(0) = 0.
-pub fn forced_response(signal: &Signal, omega: f64, t: f64) -> (f64, f64) {
-    match *signal {
-        Signal::Zero => (0.0, 0.0),
-        Signal::Step { amplitude, at } => {
-            let tau = t - at.max(0.0);
-            if t < at || tau < 0.0 {
-                return (0.0, 0.0);
-            }
-            let half = (0.5 * omega * tau).sin();
-            (2.0 * amplitude * half * half / (omega * omega), amplitude * (omega * tau).sin() / omega)
-        }
-        Signal::Sine { amplitude, omega: nu, phase } => {
-            // A sin(nu t + phi) with nu < 0 is -A sin(|nu| t - phi)
-            let (a, nu, phi) = if nu < 0.0 { (-amplitude, -nu, -phase) } else { (amplitude, nu, phase) };
-            let sum = omega + nu;
-            let s = t * sinc(0.5 * (omega - nu) * t) / sum;
-            let (sh, ch) = (0.5 * sum * t).sin_cos();
-            let (sp, cp) = phi.sin_cos();
-            let r = a * (sp * sh * s + cp * (-ch * s + (omega * t).sin() / (omega * sum)));
-            let dr = a * (nu * cp * sh * s + sp * (omega * ch * s + (nu * t).sin() / sum));
-            (r, dr)
-        }
-    }
-}
-
-/// The plant's (q_j(t), p_j(t)) for mode j from its initial state.
-fn plant_mode(lambda: f64, b: &[f64], input: &Input, q0: f64, p0: f64, t: f64) -> (f64, f64) {
-    let omega = lambda.sqrt();
-    let (s, c) = (omega * t).sin_cos();
-    let mut q = q0 * c + p0 * s / omega;
-    let mut p = -q0 * omega * s + p0 * c;
-    for (signal, &bi) in input.signals().zip(b) {
-        if bi != 0.0 {
-            let (r, dr) = forced_response(signal, omega, t);
-            q += bi * r;
-            p += bi * dr;
-        }
-    }
-    (q, p)
-}
-
 /// The exosystem of the inputs: two states per sine (A sin(nu t + phi),
-/// A cos(nu t + phi)), one per step; `input_rows[i]` is the exosystem state
-/// that equals u_i.
+/// A cos(nu t + phi)), one per step (0 before its onset, A after);
+/// `input_state[i]` is the state that equals u_i (None for a zero input).
 struct Exosystem {
     dimension: usize,
     input_state: Vec<Option<usize>>,
-    /// (state, onset time, amplitude) of each step
-    steps: Vec<(usize, f64, f64)>,
-    /// rotations (sin state, omega)
+    onsets: Vec<Onset>,
+    /// (sin state, omega) of each rotation
     rotations: Vec<(usize, f64)>,
     initial: Vec<f64>,
 }
 
+/// A state set to `amplitude` at time `at` (a step input switching on).
+#[derive(Clone, Copy, Debug)]
+struct Onset {
+    at: f64,
+    state: usize,
+    amplitude: f64,
+}
+
 impl Exosystem {
     fn new(input: &Input) -> Exosystem {
-        let mut exo = Exosystem { dimension: 0, input_state: Vec::new(), steps: Vec::new(), rotations: Vec::new(), initial: Vec::new() };
+        let mut exo = Exosystem { dimension: 0, input_state: Vec::new(), onsets: Vec::new(), rotations: Vec::new(), initial: Vec::new() };
         for signal in input.signals() {
             match *signal {
                 Signal::Zero => exo.input_state.push(None),
@@ -133,7 +93,7 @@ impl Exosystem {
                 }
                 Signal::Step { amplitude, at } => {
                     exo.input_state.push(Some(exo.dimension));
-                    exo.steps.push((exo.dimension, at, amplitude));
+                    exo.onsets.push(Onset { at, state: exo.dimension, amplitude });
                     exo.initial.push(if at <= 0.0 { amplitude } else { 0.0 });
                     exo.dimension += 1;
                 }
@@ -141,10 +101,139 @@ impl Exosystem {
         }
         exo
     }
+
+    /// Writes s' = S s into m at rows/columns offset..offset + dimension.
+    fn write(&self, m: &mut DMatrix<f64>, offset: usize) {
+        for &(state, omega) in &self.rotations {
+            let (s, c) = (offset + state, offset + state + 1);
+            m[(s, c)] = omega;
+            m[(c, s)] = -omega;
+        }
+    }
+
+    /// The rotation blocks (first state, omega) moved by `offset`.
+    fn rotations_at(&self, offset: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.rotations.iter().map(move |&(state, omega)| (state + offset, omega))
+    }
+
+    /// The onsets with their states moved by `offset`.
+    fn onsets_at(&self, offset: usize) -> Vec<Onset> {
+        self.onsets.iter().map(|o| Onset { state: o.state + offset, ..*o }).collect()
+    }
 }
 
-/// Simulates the plant of `plant` (its first N modes are the observer's
-/// model `observer_model`) and the observer with gain f on the time grid of
+/// Samples per block of the blocked propagation.
+const BLOCK: usize = 32;
+
+/// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
+/// x(t_k). The work is done in balanced coordinates scale_i x_i (omega_j q_j
+/// beside p_j), where an oscillator block is a rotation of norm omega_j
+/// instead of a matrix of norm lambda_j, so exp(M h) keeps full accuracy
+/// for high modes. Between onsets, x_k = exp(M h) x_{k-1} for the first BLOCK samples
+/// and then BLOCK samples at a time, x_{k..k+B} = exp(M B h) x_{k-B..k} (one
+/// matrix product, fewer roundings per sample); an interval holding onsets is
+/// split at them.
+///
+/// `rotations` lists the diagonal 2 x 2 blocks (first index, omega) of a
+/// block upper triangular M that are free oscillators, [[0, omega],
+/// [-omega, 0]] once balanced: their block of exp(M t) is set to the exact
+/// rotation, so that a free mode keeps its energy to rounding over any
+/// number of steps.
+fn propagate(
+    m: &DMatrix<f64>,
+    scale: &[f64],
+    rotations: &[(usize, f64)],
+    x0: &DVector<f64>,
+    h: f64,
+    samples: usize,
+    onsets: &[Onset],
+) -> DMatrix<f64> {
+    let d = m.nrows();
+    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
+    let m = &m;
+    let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
+    let mut out = DMatrix::zeros(d, samples);
+    out.set_column(0, &x0.component_mul(&DVector::from_column_slice(scale)));
+    if samples >= 2 {
+        propagate_balanced(m, rotations, &mut out, h, &onsets);
+    }
+    for (i, mut row) in out.row_iter_mut().enumerate() {
+        row /= scale[i];
+    }
+    out
+}
+
+/// [`propagate`] once the coordinates are balanced; column 0 of `out` holds x0.
+fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, h: f64, onsets: &[Onset]) {
+    let samples = out.ncols();
+    let exp = |t: f64| -> DMatrix<f64> {
+        let mut e = (m * t).exp();
+        for &(i, omega) in rotations {
+            let (sin, cos) = (omega * t).sin_cos();
+            e[(i, i)] = cos;
+            e[(i, i + 1)] = sin;
+            e[(i + 1, i)] = -sin;
+            e[(i + 1, i + 1)] = cos;
+        }
+        e
+    };
+    let step = exp(h);
+    let block_step = if samples > 2 * BLOCK { Some(exp(BLOCK as f64 * h)) } else { None };
+    let last = (samples - 1) as f64 * h;
+    // the sample k whose interval (t_{k-1}, t_k] holds each onset
+    let mut split: Vec<(usize, Onset)> = onsets
+        .iter()
+        .filter(|o| o.at > 0.0 && o.at <= last)
+        .map(|o| (((o.at / h).ceil() as usize).clamp(1, samples - 1), *o))
+        .collect();
+    split.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
+    let mut k = 1;
+    let mut next_split = 0;
+    while k < samples {
+        let segment_end = split.get(next_split).map_or(samples, |s| s.0);
+        // regular samples k..segment_end
+        let mut c = k;
+        while c < segment_end {
+            if c >= k + BLOCK
+                && let Some(block_step) = &block_step
+            {
+                let width = BLOCK.min(segment_end - c);
+                let next = block_step * out.columns(c - BLOCK, width);
+                out.columns_mut(c, width).copy_from(&next);
+                c += width;
+            } else {
+                let next = &step * out.column(c - 1);
+                out.set_column(c, &next);
+                c += 1;
+            }
+        }
+        if segment_end == samples {
+            break;
+        }
+        // the split sample: through each onset in its interval
+        let mut x: DVector<f64> = out.column(segment_end - 1).clone_owned();
+        let mut now = (segment_end - 1) as f64 * h;
+        while next_split < split.len() && split[next_split].0 == segment_end {
+            let onset = split[next_split].1;
+            x = exp(onset.at - now) * x;
+            x[onset.state] = onset.amplitude;
+            now = onset.at;
+            next_split += 1;
+        }
+        x = exp(segment_end as f64 * h - now) * x;
+        out.set_column(segment_end, &x);
+        k = segment_end + 1;
+    }
+}
+
+/// The balancing scale of a state made of `lambda.len()` (q, p) pairs and
+/// `extra` other states: (sqrt(lambda_j), 1) per pair, 1 for the rest.
+fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
+    lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
+}
+
+/// Simulates the plant `plant` (its first N = `observer_modes` modes are
+/// the observer's model) and the observer with gain f on the time grid of
 /// `spec`.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
@@ -165,34 +254,77 @@ pub fn simulate(
     let samples = spec.samples;
     let h = spec.horizon / (samples - 1) as f64;
     let t: Vec<f64> = (0..samples).map(|k| if k + 1 == samples { spec.horizon } else { k as f64 * h }).collect();
+    let exo = Exosystem::new(input);
 
-    // the plant, mode by mode, in closed form
-    let mut q = vec![vec![0.0; samples]; plant_modes];
-    let mut p = vec![vec![0.0; samples]; plant_modes];
+    // the plant, mode by mode: [q_j, p_j, exosystem]
+    let mut q = Vec::with_capacity(plant_modes);
+    let mut p = Vec::with_capacity(plant_modes);
+    let onsets = exo.onsets_at(2);
     for j in 0..plant_modes {
-        let (q0, p0) = (initial.q.value(j), initial.p.value(j));
-        for (k, &tk) in t.iter().enumerate() {
-            let (qj, pj) = plant_mode(plant.lambda[j], &plant.b[j], input, q0, p0, tk);
-            q[j][k] = qj;
-            p[j][k] = pj;
+        let d = 2 + exo.dimension;
+        let mut mj = DMatrix::zeros(d, d);
+        mj[(0, 1)] = 1.0;
+        mj[(1, 0)] = -plant.lambda[j];
+        for (i, state) in exo.input_state.iter().enumerate() {
+            if let Some(state) = state {
+                mj[(1, 2 + state)] += plant.b[j][i];
+            }
         }
+        exo.write(&mut mj, 2);
+        let mut x0 = DVector::zeros(d);
+        x0[0] = initial.q.value(j);
+        x0[1] = initial.p.value(j);
+        x0.rows_mut(2, exo.dimension).copy_from_slice(&exo.initial);
+        let scale = oscillator_scale(&plant.lambda[j..=j], exo.dimension);
+        let mut rotations = vec![(0, plant.lambda[j].sqrt())];
+        rotations.extend(exo.rotations_at(2));
+        let states = propagate(&mj, &scale, &rotations, &x0, h, samples, &onsets);
+        q.push(states.row(0).iter().copied().collect::<Vec<f64>>());
+        p.push(states.row(1).iter().copied().collect::<Vec<f64>>());
     }
 
-    // the error, exactly
-    let observer_model = Galerkin {
-        lambda: plant.lambda[..n].to_vec(),
-        b: plant.b[..n].to_vec(),
-        c: plant.c[..n].to_vec(),
-    };
-    let mut e0 = Vec::with_capacity(2 * n);
+    // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
+    let observer_model = plant.truncated(n);
+    let (ne, nr) = (2 * n, 2 * rest);
+    let mut e0 = DVector::zeros(ne);
     for j in 0..n {
-        e0.push(initial.q.value(j) - initial.q_hat.value(j));
-        e0.push(initial.p.value(j) - initial.p_hat.value(j));
+        e0[2 * j] = initial.q.value(j) - initial.q_hat.value(j);
+        e0[2 * j + 1] = initial.p.value(j) - initial.p_hat.value(j);
     }
     let errors = if rest == 0 {
-        propagate_autonomous(&error_matrix(&observer_model, f), &e0, h, samples)
+        let scale = oscillator_scale(&plant.lambda[..n], 0);
+        propagate(&error_matrix(&observer_model, f), &scale, &[], &e0, h, samples, &[])
     } else {
-        propagate_spillover(plant, n, f, input, initial, &e0, &t)
+        let dimension = ne + nr + exo.dimension;
+        let mut mx = DMatrix::zeros(dimension, dimension);
+        mx.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(&observer_model, f));
+        for r in 0..rest {
+            let j = n + r;
+            // -F C_rest: q_i rows of e, q_j columns of z_rest
+            for i in 0..n {
+                let fc: f64 = f[i].iter().zip(&plant.c[j]).map(|(a, b)| a * b).sum();
+                mx[(2 * i, ne + 2 * r)] = -fc;
+            }
+            mx[(ne + 2 * r, ne + 2 * r + 1)] = 1.0;
+            mx[(ne + 2 * r + 1, ne + 2 * r)] = -plant.lambda[j];
+            for (i, state) in exo.input_state.iter().enumerate() {
+                if let Some(state) = state {
+                    mx[(ne + 2 * r + 1, ne + nr + state)] += plant.b[j][i];
+                }
+            }
+        }
+        exo.write(&mut mx, ne + nr);
+        let mut x0 = DVector::zeros(dimension);
+        x0.rows_mut(0, ne).copy_from(&e0);
+        for r in 0..rest {
+            x0[ne + 2 * r] = initial.q.value(n + r);
+            x0[ne + 2 * r + 1] = initial.p.value(n + r);
+        }
+        x0.rows_mut(ne + nr, exo.dimension).copy_from_slice(&exo.initial);
+        let scale = oscillator_scale(&plant.lambda, exo.dimension);
+        let mut rotations: Vec<(usize, f64)> = (0..rest).map(|r| (ne + 2 * r, plant.lambda[n + r].sqrt())).collect();
+        rotations.extend(exo.rotations_at(ne + nr));
+        propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr))
     };
 
     let mut error_norm2 = vec![0.0; samples];
@@ -201,7 +333,8 @@ pub fn simulate(
     let mut mode_error_energy = vec![vec![0.0; samples]; n];
     let mut q_hat = vec![vec![0.0; samples]; n];
     let mut p_hat = vec![vec![0.0; samples]; n];
-    for (k, e) in errors.iter().enumerate() {
+    for k in 0..samples {
+        let e = errors.column(k);
         for j in 0..n {
             let (delta_q, delta_p) = (e[2 * j], e[2 * j + 1]);
             let energy = 0.5 * kappa * delta_q * delta_q + 0.5 * m * delta_p * delta_p;
@@ -216,106 +349,20 @@ pub fn simulate(
             deflection_error2[k] += row[k] * row[k];
         }
     }
-    let mut y = vec![vec![0.0; samples]; sensors];
-    let mut y_hat = vec![vec![0.0; samples]; sensors];
-    for s in 0..sensors {
-        for k in 0..samples {
-            y[s][k] = (0..plant_modes).map(|j| plant.c[j][s] * q[j][k]).sum();
-            y_hat[s][k] = (0..n).map(|j| plant.c[j][s] * q_hat[j][k]).sum();
+    let output = |coords: &[Vec<f64>], s: usize| -> Vec<f64> {
+        let mut y = vec![0.0; samples];
+        for (qj, cj) in coords.iter().zip(&plant.c) {
+            let c = cj[s];
+            for (yk, qk) in y.iter_mut().zip(qj) {
+                *yk += c * qk;
+            }
         }
-    }
+        y
+    };
+    let y = (0..sensors).map(|s| output(&q, s)).collect();
+    let y_hat = (0..sensors).map(|s| output(&q_hat, s)).collect();
     let field = spec.field.as_ref().map(|fs| deflection_field(modes, fs.points, fs.every, &t, &q, &q_hat));
     Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field }
-}
-
-/// e_k = exp(E h)^k e_0.
-fn propagate_autonomous(error_matrix: &DMatrix<f64>, e0: &[f64], h: f64, samples: usize) -> Vec<Vec<f64>> {
-    let step = (error_matrix * h).exp();
-    let mut e = DVector::from_column_slice(e0);
-    let mut next = e.clone();
-    let mut out = Vec::with_capacity(samples);
-    out.push(e0.to_vec());
-    for _ in 1..samples {
-        next.gemv(1.0, &step, &e, 0.0);
-        std::mem::swap(&mut e, &mut next);
-        out.push(e.as_slice().to_vec());
-    }
-    out
-}
-
-/// The error with spillover: X = [e; z_rest; exosystem] propagated by
-/// exp(M h), M = [[A - FC, -F C_rest, 0], [0, A_rest, B_rest U], [0, 0, S]].
-fn propagate_spillover(
-    plant: &Galerkin,
-    n: usize,
-    f: &[Vec<f64>],
-    input: &Input,
-    initial: &Initial,
-    e0: &[f64],
-    t: &[f64],
-) -> Vec<Vec<f64>> {
-    let plant_modes = plant.modes();
-    let rest = plant_modes - n;
-    let exo = Exosystem::new(input);
-    let (ne, nr) = (2 * n, 2 * rest);
-    let dimension = ne + nr + exo.dimension;
-    let observer_model = Galerkin { lambda: plant.lambda[..n].to_vec(), b: plant.b[..n].to_vec(), c: plant.c[..n].to_vec() };
-    let mut m = DMatrix::zeros(dimension, dimension);
-    m.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(&observer_model, f));
-    for r in 0..rest {
-        let j = n + r;
-        // -F C_rest: q_i rows of e, q_j columns of z_rest
-        for i in 0..n {
-            let fc: f64 = f[i].iter().zip(&plant.c[j]).map(|(a, b)| a * b).sum();
-            m[(2 * i, ne + 2 * r)] = -fc;
-        }
-        m[(ne + 2 * r, ne + 2 * r + 1)] = 1.0;
-        m[(ne + 2 * r + 1, ne + 2 * r)] = -plant.lambda[j];
-        for (i, state) in exo.input_state.iter().enumerate() {
-            if let Some(state) = state {
-                m[(ne + 2 * r + 1, ne + nr + state)] += plant.b[j][i];
-            }
-        }
-    }
-    for &(state, omega) in &exo.rotations {
-        let (s, c) = (ne + nr + state, ne + nr + state + 1);
-        m[(s, c)] = omega;
-        m[(c, s)] = -omega;
-    }
-    let mut x = DVector::zeros(dimension);
-    x.rows_mut(0, ne).copy_from_slice(e0);
-    for r in 0..rest {
-        x[ne + 2 * r] = initial.q.value(n + r);
-        x[ne + 2 * r + 1] = initial.p.value(n + r);
-    }
-    for (i, v) in exo.initial.iter().enumerate() {
-        x[ne + nr + i] = *v;
-    }
-    let h = if t.len() > 1 { t[1] - t[0] } else { 0.0 };
-    let step = (&m * h).exp();
-    let mut out = Vec::with_capacity(t.len());
-    out.push(x.rows(0, ne).iter().copied().collect());
-    let mut next = x.clone();
-    for k in 1..t.len() {
-        let (t0, t1) = (t[k - 1], t[k]);
-        let mut onsets: Vec<(f64, usize, f64)> =
-            exo.steps.iter().filter(|(_, at, _)| *at > t0 && *at <= t1).map(|&(s, at, a)| (at, s, a)).collect();
-        if onsets.is_empty() && (t1 - t0 - h).abs() <= 1e-12 * t1.abs().max(h) {
-            next.gemv(1.0, &step, &x, 0.0);
-            std::mem::swap(&mut x, &mut next);
-        } else {
-            onsets.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut now = t0;
-            for (at, state, amplitude) in onsets {
-                x = (&m * (at - now)).exp() * &x;
-                x[ne + nr + state] = amplitude;
-                now = at;
-            }
-            x = (&m * (t1 - now)).exp() * &x;
-        }
-        out.push(x.rows(0, ne).iter().copied().collect());
-    }
-    out
 }
 
 /// w = sum_j q_j W_j and w_hat = sum_{j<=N} q_hat_j W_j on `points` x values.

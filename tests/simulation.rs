@@ -23,7 +23,7 @@ fn closed_loop(json: &str, amplitude: f64, omega: f64) -> (Vec<Vec<f64>>, Vec<f6
     let n = s.modes;
     let model = Model::new(&s.beam, plant_modes);
     let plant = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
-    let observed = Galerkin { lambda: plant.lambda[..n].to_vec(), b: plant.b[..n].to_vec(), c: plant.c[..n].to_vec() };
+    let observed = plant.truncated(n);
     let o = observer(&observed, &s.gamma).expect("observer");
     let (np, no) = (2 * plant_modes, 2 * n);
     let dim = np + no + 2;
@@ -143,7 +143,7 @@ fn without_input_the_plant_energy_is_conserved() {
     for j in 0..10 {
         let energy = |k: usize| sim.p[j][k].powi(2) + a.eigenvalues[j] * sim.q[j][k].powi(2);
         for k in 0..sim.t.len() {
-            assert!(relative(energy(k), energy(0)) < 1e-12);
+            assert!(relative(energy(k), energy(0)) < 1e-12, "mode {j} t = {}: {}", sim.t[k], relative(energy(k), energy(0)));
         }
     }
 }

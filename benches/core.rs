@@ -1,0 +1,72 @@
+//! `cargo bench`: medians of the core's hot paths (issue targets in
+//! BENCHMARKS.md). A small harness of our own: warm up, then time batches
+//! until about a second has passed, and report the median per call.
+
+use beam_observer::beam::Beam;
+use beam_observer::scenario::Scenario;
+use beam_observer::{Model, analyze};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+fn median_time(name: &str, mut f: impl FnMut()) {
+    // calibrate a batch of about 10 ms
+    let start = Instant::now();
+    f();
+    let once = start.elapsed().max(Duration::from_nanos(50));
+    let batch = ((Duration::from_millis(10).as_secs_f64() / once.as_secs_f64()) as usize).clamp(1, 100_000);
+    let mut samples = Vec::new();
+    let total = Instant::now();
+    while total.elapsed() < Duration::from_secs(1) || samples.len() < 5 {
+        let t = Instant::now();
+        for _ in 0..batch {
+            f();
+        }
+        samples.push(t.elapsed().as_secs_f64() / batch as f64);
+    }
+    samples.sort_by(f64::total_cmp);
+    let median = samples[samples.len() / 2];
+    let (value, unit) = if median < 1e-3 { (median * 1e6, "us") } else { (median * 1e3, "ms") };
+    println!("{name:<58} median {value:>10.3} {unit}  ({} batches of {batch})", samples.len());
+}
+
+fn scenario(json: &str) -> Scenario {
+    Scenario::from_text(json).expect("benchmark scenario is valid")
+}
+
+fn main() {
+    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
+    let run = |name: &str| filter.as_ref().is_none_or(|f| name.contains(f.as_str()));
+
+    let cases: Vec<(&str, Scenario)> = vec![
+        ("analysis: paper preset, no simulation", scenario(r#"{"simulation": false}"#)),
+        ("analysis: paper preset, K = 2001", scenario("{}")),
+        ("analysis: N = 50, K = 10^4", scenario(r#"{"modes": 50, "simulation": {"samples": 10000}}"#)),
+        ("analysis: spillover N = 6, plant 30, K = 2001", scenario(r#"{"simulation": {"plant_modes": 30}}"#)),
+        ("analysis: N = 500, no simulation, no dense matrices", scenario(r#"{"modes": 500, "simulation": false, "output": {"galerkin": false}}"#)),
+    ];
+    for (name, s) in &cases {
+        if run(name) {
+            median_time(name, || {
+                black_box(analyze(black_box(s)).expect("analysis"));
+            });
+        }
+    }
+    let name = "spectrum + modes: N = 1000";
+    if run(name) {
+        let beam = Beam::paper();
+        median_time(name, || {
+            black_box(Model::new(black_box(&beam), 1000));
+        });
+    }
+    let name = "gamma change on a kept model: paper preset, K = 2001";
+    if run(name) {
+        let mut s = scenario("{}");
+        let model = Model::new(&s.beam, 6);
+        let mut gamma = 3.0;
+        median_time(name, || {
+            gamma = if gamma > 100.0 { 3.0 } else { gamma * 1.1 };
+            s.gamma = vec![gamma];
+            black_box(model.analyze(black_box(&s)).expect("analysis"));
+        });
+    }
+}
