@@ -231,6 +231,10 @@ impl Work {
     /// -g_a^T R(0)^-1 g_a / 2, the first-order shift of the root near i omega_a.
     fn first_order(&mut self, omega: &[f64], g: &[Vec<f64>], a: usize) -> C64 {
         self.fill(omega, g, a, C64::new(0.0, 0.0));
+        if self.sensors == 1 {
+            let r = self.r[(0, 0)];
+            return if r == C64::new(0.0, 0.0) { C64::new(-0.5 * g[a][0] * g[a][0], 0.0) } else { -0.5 * g[a][0] * g[a][0] / r };
+        }
         let ga = DMatrix::from_fn(self.sensors, 1, |p, _| C64::new(g[a][p], 0.0));
         match self.r.clone().lu().solve(&ga) {
             Some(x) => -0.5 * (ga.transpose() * x)[(0, 0)],
@@ -243,13 +247,25 @@ impl Work {
     /// so p'/p = (other poles) + tr(R^-1 R') + h'/h.
     fn newton_step(&mut self, omega: &[f64], g: &[Vec<f64>], a: usize, tau: C64) -> Option<C64> {
         let poles = self.fill(omega, g, a, tau);
-        let ga = DMatrix::from_fn(self.sensors, 1, |p, _| C64::new(g[a][p], 0.0));
-        let lu = self.r.clone().lu();
-        let r_inv_g = lu.solve(&ga)?;
-        let r_inv_r_prime = lu.solve(&self.r_prime)?;
-        let trace = r_inv_r_prime.trace();
-        let h = tau + 0.5 * (ga.transpose() * &r_inv_g)[(0, 0)];
-        let h_prime = C64::new(1.0, 0.0) - 0.5 * (ga.transpose() * (&r_inv_r_prime * &r_inv_g))[(0, 0)];
+        let (trace, h, h_prime) = if self.sensors == 1 {
+            // the paper's case, one sensor: R, R' are numbers
+            let (r, r_prime, ga2) = (self.r[(0, 0)], self.r_prime[(0, 0)], g[a][0] * g[a][0]);
+            if r == C64::new(0.0, 0.0) {
+                return None;
+            }
+            let r_inv = r.inv();
+            (r_prime * r_inv, tau + 0.5 * ga2 * r_inv, C64::new(1.0, 0.0) - 0.5 * ga2 * r_prime * r_inv * r_inv)
+        } else {
+            let ga = DMatrix::from_fn(self.sensors, 1, |p, _| C64::new(g[a][p], 0.0));
+            let lu = self.r.clone().lu();
+            let r_inv_g = lu.solve(&ga)?;
+            let r_inv_r_prime = lu.solve(&self.r_prime)?;
+            (
+                r_inv_r_prime.trace(),
+                tau + 0.5 * (ga.transpose() * &r_inv_g)[(0, 0)],
+                C64::new(1.0, 0.0) - 0.5 * (ga.transpose() * (&r_inv_r_prime * &r_inv_g))[(0, 0)],
+            )
+        };
         let denominator = h * (poles + trace) + h_prime;
         if denominator == C64::new(0.0, 0.0) {
             return None;

@@ -203,6 +203,14 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
             b = x;
         }
         let newton = x - f / df;
+        if df.is_finite() && (newton - x).abs() <= 2.0 * f64::EPSILON * x {
+            // converged: the Newton step is below rounding
+            if newton > a && newton < b {
+                x = newton;
+                d_prime = characteristic(beam, x).1;
+            }
+            break;
+        }
         let next = if df.is_finite() && newton > a && newton < b && (newton - x).abs() < 0.5 * last_step {
             newton
         } else {
