@@ -124,6 +124,8 @@ impl Exosystem {
 
 /// Samples per block of the blocked propagation.
 const BLOCK: usize = 32;
+/// From this state dimension on, a block of samples is one matrix product.
+const GEMM_DIMENSION: usize = 16;
 
 /// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
 /// x(t_k). The work is done in balanced coordinates scale_i x_i (omega_j q_j
@@ -166,6 +168,7 @@ fn propagate(
 /// [`propagate`] once the coordinates are balanced; column 0 of `out` holds x0.
 fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, h: f64, onsets: &[Onset]) {
     let samples = out.ncols();
+    let d = out.nrows();
     let exp = |t: f64| -> DMatrix<f64> {
         let mut e = (m * t).exp();
         for &(i, omega) in rotations {
@@ -191,20 +194,26 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
     let mut next_split = 0;
     while k < samples {
         let segment_end = split.get(next_split).map_or(samples, |s| s.0);
-        // regular samples k..segment_end
+        // regular samples k..segment_end: single steps, then whole blocks as
+        // one matrix product where the state is large enough for it to pay
         let mut c = k;
         while c < segment_end {
-            if c >= k + BLOCK
-                && let Some(block_step) = &block_step
-            {
-                let width = BLOCK.min(segment_end - c);
-                let next = block_step * out.columns(c - BLOCK, width);
-                out.columns_mut(c, width).copy_from(&next);
-                c += width;
-            } else {
-                let next = &step * out.column(c - 1);
-                out.set_column(c, &next);
-                c += 1;
+            match &block_step {
+                Some(block_step) if c >= k + BLOCK && d >= GEMM_DIMENSION => {
+                    let width = BLOCK.min(segment_end - c);
+                    let next = block_step * out.columns(c - BLOCK, width);
+                    out.columns_mut(c, width).copy_from(&next);
+                    c += width;
+                }
+                _ => {
+                    let (map, source) = match &block_step {
+                        Some(block_step) if c >= k + BLOCK => (block_step, c - BLOCK),
+                        _ => (&step, c - 1),
+                    };
+                    let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
+                    apply(map.as_slice(), &head[source * d..(source + 1) * d], &mut tail[..d]);
+                    c += 1;
+                }
             }
         }
         if segment_end == samples {
@@ -223,6 +232,17 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         x = exp(segment_end as f64 * h - now) * x;
         out.set_column(segment_end, &x);
         k = segment_end + 1;
+    }
+}
+
+/// y = Phi x for a d x d column-major Phi, as column sweeps that vectorise.
+fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
+    let d = x.len();
+    y.fill(0.0);
+    for (column, &xj) in phi.chunks_exact(d).zip(x) {
+        for (yi, &p) in y.iter_mut().zip(column) {
+            *yi += p * xj;
+        }
     }
 }
 
