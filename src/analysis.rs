@@ -23,6 +23,9 @@ pub struct Analysis {
     pub observer: ObserverReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulation: Option<Simulation>,
+    /// W_j(x) and W_j''(x) on a grid, when `output.shapes` asks for them
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shapes: Option<Shapes>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }
@@ -130,6 +133,26 @@ impl ObserverReport {
             slowest_decay_rate: o.slowest_decay_rate,
             slowest_mode,
             method: o.method,
+        }
+    }
+}
+
+/// Sampled mode shapes: w[j][i] = W_j(x_i), ddw[j][i] = W_j''(x_i).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Shapes {
+    pub x: Vec<f64>,
+    pub w: Vec<Vec<f64>>,
+    pub ddw: Vec<Vec<f64>>,
+}
+
+impl Shapes {
+    pub fn sample(modes: &[crate::modes::Mode], l: f64, points: usize) -> Shapes {
+        let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
+        let shapes: Vec<Vec<crate::modes::Shape>> = modes.iter().map(|m| x.iter().map(|&xi| m.shape(xi)).collect()).collect();
+        Shapes {
+            w: shapes.iter().map(|s| s.iter().map(|p| p.w).collect()).collect(),
+            ddw: shapes.iter().map(|s| s.iter().map(|p| p.ddw).collect()).collect(),
+            x,
         }
     }
 }

@@ -25,7 +25,7 @@ pub mod spectrum;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
-use analysis::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, kind_name};
+use analysis::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, Shapes, kind_name};
 use beam::Beam;
 use error::InputError;
 use galerkin::Galerkin;
@@ -113,6 +113,7 @@ impl Model {
             observability: ObservabilityReport::from(&observability),
             observer: ObserverReport::new(&observer, &scenario.gamma),
             simulation,
+            shapes: scenario.output.shapes.map(|points| Shapes::sample(observed, beam.l, points)),
             notes,
         })
     }

@@ -141,6 +141,8 @@ pub struct Output {
     /// include the dense A, B, C matrices (`galerkin`); they grow as N^2, so
     /// the default is to include them up to [`DENSE_GALERKIN_MODES`] modes
     pub galerkin: bool,
+    /// sample W_j, W_j'' of every mode on this many points of [0, l] (`shapes`)
+    pub shapes: Option<usize>,
 }
 
 /// A valid scenario, every default filled in.
@@ -577,9 +579,9 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
 }
 
 fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, InputError> {
-    let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES };
+    let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES, shapes: None };
     let Some((path, v)) = value else { return Ok(output) };
-    let entries = Field { path, value: v }.object(&["galerkin"])?;
+    let entries = Field { path, value: v }.object(&["galerkin", "shapes"])?;
     if let Some(v) = get(entries, "galerkin") {
         output.galerkin = match v {
             Json::Bool(b) => *b,
@@ -590,6 +592,14 @@ fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, Inp
                 ));
             }
         };
+    }
+    if let Some(v) = get(entries, "shapes") {
+        let p = join(path, "shapes");
+        let points = Field { path: &p, value: v }.integer(2, MAX_FIELD_POINTS)?;
+        if points * modes > MAX_SIMULATION_VALUES / 2 {
+            return Err(InputError::new(p, format!("{points} points of {modes} modes are too many")));
+        }
+        output.shapes = Some(points);
     }
     Ok(output)
 }

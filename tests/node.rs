@@ -1,0 +1,156 @@
+//! `wasm-pack test --node`: the wasm API on the paper preset, bad input,
+//! node modes, the spectrum kept by `Analyzer`, and parity with the native
+//! build (tests/fixtures/parity-analysis.json is the native CLI's output for
+//! parity-scenario.json; tests/parity.rs checks that it is current).
+#![cfg(target_arch = "wasm32")]
+
+use beam_observer::wasm::{Analyzer, analyze, validate};
+use js_sys::{Array, Float64Array, JSON, Reflect};
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+const PAPER_EIGENVALUES: [f64; 6] =
+    [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
+
+fn js(text: &str) -> JsValue {
+    JSON::parse(text).expect("test JSON parses")
+}
+
+fn get(value: &JsValue, path: &str) -> JsValue {
+    path.split('.').fold(value.clone(), |v, key| Reflect::get(&v, &JsValue::from_str(key)).expect("field"))
+}
+
+fn numbers(value: &JsValue) -> Vec<f64> {
+    if let Some(typed) = value.dyn_ref::<Float64Array>() {
+        return typed.to_vec();
+    }
+    Array::from(value).iter().map(|v| v.as_f64().expect("number")).collect()
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[wasm_bindgen_test]
+fn paper_preset_eigenvalues() {
+    let analysis = analyze(js("{}")).map_err(JsValue::from).expect("analysis");
+    let eigenvalues = numbers(&get(&analysis, "eigenvalues"));
+    assert_eq!(eigenvalues.len(), 6);
+    for (e, r) in eigenvalues.iter().zip(PAPER_EIGENVALUES) {
+        assert!(relative(*e, r) < 1e-12, "{e} vs {r}");
+    }
+    let error_norm2 = get(&analysis, "simulation.error_norm2");
+    assert!(error_norm2.is_instance_of::<Float64Array>(), "series are Float64Array");
+    assert_eq!(numbers(&error_norm2).len(), 2001);
+    assert_eq!(get(&analysis, "observability.rank").as_f64(), Some(12.0));
+}
+
+#[wasm_bindgen_test]
+fn bad_input_throws_an_error_naming_the_field() {
+    for (scenario, field) in [
+        (r#"{"beam": {"l0": 2.1}}"#, "beam.l0"),
+        (r#"{"observer": {"gamma": -1}}"#, "observer.gamma"),
+        (r#"{"sensors": [{"kind": "laser"}]}"#, "sensors[0].kind"),
+        (r#"{"simulation": {"samples": 1}}"#, "simulation.samples"),
+    ] {
+        let error = analyze(js(scenario)).map(|_| ()).map_err(JsValue::from).expect_err("refused");
+        let error: js_sys::Error = error.dyn_into().expect("a JS Error");
+        let message = String::from(error.message());
+        assert!(message.starts_with(field), "{message}");
+        assert_eq!(validate(js(scenario)).as_deref(), Some(message.as_str()));
+    }
+    // NaN reaches the core from JS (JSON cannot carry it) and is refused too
+    let scenario = js(r#"{"beam": {"l0": 1}}"#);
+    Reflect::set(&get(&scenario, "beam"), &"l0".into(), &JsValue::from_f64(f64::NAN)).expect("set");
+    assert!(validate(scenario).expect("refused").starts_with("beam.l0"));
+    assert_eq!(validate(js("{}")), None);
+}
+
+#[wasm_bindgen_test]
+fn node_modes_at_half_length_are_unobservable() {
+    let analysis = analyze(js(r#"{"beam": {"l0": 0.9375}, "modes": 10, "simulation": false}"#))
+        .map_err(JsValue::from)
+        .expect("analysis");
+    let unobservable = numbers(&get(&analysis, "observability.unobservable_modes"));
+    assert_eq!(unobservable.len(), 5);
+    let modes = Array::from(&get(&analysis, "modes"));
+    for index in unobservable {
+        let mode = modes.get(index as u32 - 1);
+        assert_eq!(get(&mode, "kind").as_string().as_deref(), Some("node"));
+        assert_eq!(get(&mode, "w_l0").as_f64(), Some(0.0));
+    }
+    assert_eq!(get(&analysis, "observability.observable").as_bool(), Some(false));
+}
+
+#[wasm_bindgen_test]
+fn analyzer_keeps_the_spectrum_while_only_gains_change() {
+    let mut analyzer = Analyzer::new();
+    for gamma in [3.0, 10.0, 100.0] {
+        let scenario = js(&format!(r#"{{"observer": {{"gamma": {gamma}}}}}"#));
+        let analysis = analyzer.analyze(scenario).map_err(JsValue::from).expect("analysis");
+        let f = Array::from(&Array::from(&get(&analysis, "observer.F")).get(0)).get(0).as_f64().expect("F");
+        let c = numbers(&get(&Array::from(&get(&analysis, "modes")).get(0), "c"))[0];
+        assert!(relative(f, gamma * c / PAPER_EIGENVALUES[0]) < 1e-12);
+    }
+    assert_eq!(analyzer.solves(), 1);
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#)).map_err(JsValue::from).expect("analysis");
+    assert_eq!(analyzer.solves(), 2);
+    // a bad scenario leaves the analyser usable
+    assert!(analyzer.analyze(js(r#"{"modes": 0}"#)).is_err());
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}, "modes": 4}"#)).map_err(JsValue::from).expect("analysis");
+    assert_eq!(analyzer.solves(), 2);
+}
+
+/// Every number of the wasm analysis equals the native one to 1e-12 of its
+/// scale: the number itself, or for a series its largest entry; for the
+/// simulation, the largest plant state |q|, |p| (libm's sin and cos differ in
+/// the last bit between the two targets, and q_hat = q - e cancels digits).
+fn compare(path: &str, wasm: &JsValue, native: &JsValue) {
+    compare_scaled(path, wasm, native, 0.0)
+}
+
+fn compare_scaled(path: &str, wasm: &JsValue, native: &JsValue, scale: f64) {
+    if let Some(x) = native.as_f64() {
+        let y = wasm.as_f64().unwrap_or_else(|| panic!("{path}: not a number"));
+        assert!((x - y).abs() <= 1e-12 * x.abs().max(scale).max(1e-12), "{path}: wasm {y} vs native {x}");
+    } else if Array::is_array(native) {
+        let series_scale = Array::from(native).iter().filter_map(|v| v.as_f64()).fold(scale, |m, v| m.max(v.abs()));
+        let wasm_items: Vec<JsValue> = if let Some(t) = wasm.dyn_ref::<Float64Array>() {
+            t.to_vec().into_iter().map(JsValue::from_f64).collect()
+        } else {
+            Array::from(wasm).iter().collect()
+        };
+        let native_items: Vec<JsValue> = Array::from(native).iter().collect();
+        assert_eq!(wasm_items.len(), native_items.len(), "{path}: lengths");
+        for (i, (w, n)) in wasm_items.iter().zip(&native_items).enumerate() {
+            compare_scaled(&format!("{path}[{i}]"), w, n, series_scale);
+        }
+    } else if native.is_object() {
+        let keys = js_sys::Object::keys(native.unchecked_ref::<js_sys::Object>());
+        for key in keys.iter() {
+            let key = key.as_string().expect("key");
+            let n = Reflect::get(native, &key.clone().into()).expect("native field");
+            let w = Reflect::get(wasm, &key.clone().into()).expect("wasm field");
+            compare_scaled(&format!("{path}.{key}"), &w, &n, scale);
+        }
+    } else {
+        assert_eq!(wasm.as_string(), native.as_string(), "{path}");
+        assert_eq!(wasm.as_bool(), native.as_bool(), "{path}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn parity_with_the_native_build() {
+    let scenario = js(include_str!("fixtures/parity-scenario.json"));
+    let native = js(include_str!("fixtures/parity-analysis.json"));
+    let wasm = analyze(scenario).map_err(JsValue::from).expect("analysis");
+    let native_simulation = get(&native, "simulation");
+    let plant_scale = ["q", "p"]
+        .iter()
+        .flat_map(|key| Array::from(&get(&native_simulation, key)).iter().flat_map(|row| numbers(&row)).collect::<Vec<_>>())
+        .fold(0.0, |m: f64, v| m.max(v.abs()));
+    assert!(plant_scale > 0.1);
+    compare_scaled("analysis.simulation", &get(&wasm, "simulation"), &native_simulation, plant_scale);
+    Reflect::delete_property(native.unchecked_ref::<js_sys::Object>(), &"simulation".into()).expect("delete");
+    compare("analysis", &wasm, &native);
+}

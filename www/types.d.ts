@@ -1,0 +1,68 @@
+/** A signal u(t) of the scenario's inputs (contract.md). */
+export type Signal =
+  | { kind: "zero" }
+  | { kind: "sine"; amplitude?: number; omega?: number; phase?: number }
+  | { kind: "step"; amplitude?: number; at?: number };
+
+export type Sensor =
+  | { kind: "displacement"; at?: number }
+  | { kind: "strain"; at: number }
+  | { kind: "strain_patch"; from: number; to: number };
+
+export interface Actuator { kind: "piezo_patch"; from: number; to: number }
+
+/** One value for every mode, or one per mode. */
+export type PerMode = number | number[];
+
+/** The scenario of contract.md: every field optional, defaults = the paper's section 7. */
+export interface Scenario {
+  beam?: { l?: number; l0?: number; E?: number; I?: number; rho?: number; m?: number; kappa?: number };
+  modes?: number;
+  sensors?: Sensor[];
+  actuators?: Actuator[];
+  observer?: { gamma?: number | number[] };
+  input?: { force?: Signal; torques?: Signal[] };
+  initial?: { q?: PerMode; p?: PerMode; q_hat?: PerMode; p_hat?: PerMode };
+  simulation?: false | {
+    horizon?: number; samples?: number; plant_modes?: number;
+    field?: { points?: number; every?: number };
+  };
+  output?: { galerkin?: boolean; shapes?: number };
+}
+
+export interface ModeReport {
+  index: number; lambda: number; omega: number; hz: number; w_l0: number;
+  c: number[]; b: number[];
+  kind: "coupled" | "node" | "coincident" | "bare";
+  margin: number; observed: boolean; decay_rate: number;
+}
+
+export interface SimulationResult {
+  t: Float64Array; error_norm2: Float64Array; lyapunov: Float64Array;
+  deflection_error2: Float64Array;
+  mode_error_energy: Float64Array[];
+  q: Float64Array[]; p: Float64Array[]; q_hat: Float64Array[]; p_hat: Float64Array[];
+  y: Float64Array[]; y_hat: Float64Array[];
+  field?: { x: Float64Array; t: Float64Array; w: Float64Array[]; w_hat: Float64Array[] };
+}
+
+/** The analysis of contract.md. */
+export interface Analysis {
+  eigenvalues: number[];
+  pinned_eigenvalues: number[];
+  body_eigenvalue: number | null;
+  modes: ModeReport[];
+  galerkin?: { A: number[][]; B: number[][]; C: number[][] };
+  observability: {
+    observable: boolean; rank: number; dimension: number;
+    unobservable_modes: number[]; distinct_eigenvalues: boolean;
+    weakest_margin: number; weakest_mode: number;
+  };
+  observer: {
+    F: number[][]; gamma: number[]; error_eigenvalues: [number, number][];
+    slowest_decay_rate: number; slowest_mode: number; method: "secular" | "dense";
+  };
+  simulation?: SimulationResult;
+  shapes?: { x: number[]; w: number[][]; ddw: number[][] };
+  notes: string[];
+}
