@@ -77,7 +77,13 @@ impl Model {
             ));
         }
         let simulation = scenario.simulation.as_ref().map(|spec| {
-            simulate::simulate(&plant, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)
+            let mut s = simulate::simulate(&plant, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
+            if !scenario.output.modal_series {
+                for series in [&mut s.q, &mut s.p, &mut s.q_hat, &mut s.p_hat] {
+                    series.clear();
+                }
+            }
+            s
         });
 
         let modes = observed

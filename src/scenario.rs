@@ -143,6 +143,9 @@ pub struct Output {
     pub galerkin: bool,
     /// sample W_j, W_j'' of every mode on this many points of [0, l] (`shapes`)
     pub shapes: Option<usize>,
+    /// return the modal coordinates q, p, q_hat, p_hat of the simulation
+    /// (`modal_series`, default true; a page may drop them for long runs)
+    pub modal_series: bool,
 }
 
 /// A valid scenario, every default filled in.
@@ -579,19 +582,18 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
 }
 
 fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, InputError> {
-    let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES, shapes: None };
+    let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES, shapes: None, modal_series: true };
     let Some((path, v)) = value else { return Ok(output) };
-    let entries = Field { path, value: v }.object(&["galerkin", "shapes"])?;
-    if let Some(v) = get(entries, "galerkin") {
-        output.galerkin = match v {
-            Json::Bool(b) => *b,
-            other => {
-                return Err(InputError::new(
-                    join(path, "galerkin"),
-                    format!("must be a boolean (got {})", other.type_name()),
-                ));
-            }
-        };
+    let entries = Field { path, value: v }.object(&["galerkin", "shapes", "modal_series"])?;
+    for (key, slot) in [("galerkin", &mut output.galerkin), ("modal_series", &mut output.modal_series)] {
+        if let Some(v) = get(entries, key) {
+            *slot = match v {
+                Json::Bool(b) => *b,
+                other => {
+                    return Err(InputError::new(join(path, key), format!("must be a boolean (got {})", other.type_name())));
+                }
+            };
+        }
     }
     if let Some(v) = get(entries, "shapes") {
         let p = join(path, "shapes");

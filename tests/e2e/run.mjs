@@ -1,0 +1,218 @@
+// Browser tests: serve the built page on loopback, drive Debian's chromium
+// with playwright-core, check what a user sees, save screenshots to
+// tests/e2e/artifacts/. Fails on any console error or failed request.
+
+import { chromium } from "playwright-core";
+import { spawn } from "node:child_process";
+import { mkdirSync } from "node:fs";
+import { setTimeout as sleep } from "node:timers/promises";
+import assert from "node:assert/strict";
+
+const root = new URL("../../", import.meta.url).pathname;
+const artifacts = new URL("./artifacts/", import.meta.url).pathname;
+mkdirSync(artifacts, { recursive: true });
+const port = 18000 + Math.floor(Math.random() * 1000);
+const base = `http://127.0.0.1:${port}/`;
+
+const PAPER = [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
+
+const server = spawn("python3", ["scripts/serve.py", String(port), "-q"], { cwd: root, stdio: ["ignore", "pipe", "inherit"] });
+await new Promise((resolve, reject) => {
+  server.stdout.once("data", resolve);
+  server.once("exit", (code) => reject(new Error(`server exited ${code}`)));
+});
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic"],
+});
+const problems = [];
+const results = [];
+
+async function newPage(url = base) {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1700 }, deviceScaleFactor: 2 });
+  page.on("console", (m) => { if (m.type() === "error") problems.push(`console error: ${m.text()}`); });
+  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure() && r.failure().errorText}`));
+  page.on("response", (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+  await page.goto(url);
+  await ready(page);
+  return page;
+}
+
+/** Waits until the widget has finished an analysis (or refused one). */
+async function ready(page, states = ["ready"]) {
+  await page.waitForFunction((s) => {
+    const w = document.querySelector(".bo-widget");
+    return w && s.includes(w.dataset.state);
+  }, states, { timeout: 30000 });
+}
+
+async function tableLambdas(page) {
+  return page.$$eval('[data-role="mode-table"] td[data-col="lambda"]', (cells) => cells.map((c) => Number(c.textContent)));
+}
+
+/** Per canvas: how many distinct colours it holds (a blank one has 1). */
+async function canvasColours(page) {
+  return page.$$eval(".bo-plot canvas", (canvases) => canvases.map((c) => {
+    const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    const colours = new Set();
+    for (let i = 0; i < data.length; i += 4 * 97) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+    return colours.size;
+  }));
+}
+
+async function canvasHashes(page) {
+  return page.$$eval(".bo-plot canvas", (canvases) => canvases.map((c) => c.toDataURL().length + ":" + c.toDataURL().slice(-64)));
+}
+
+async function fill(page, path, value) {
+  const input = page.locator(`[data-path="${path}"]`);
+  await input.fill(String(value));
+}
+
+async function test(name, body) {
+  try {
+    await body();
+    results.push(`ok   ${name}`);
+  } catch (e) {
+    results.push(`FAIL ${name}\n     ${e.stack}`);
+  }
+}
+
+await test("the mode table shows the paper preset's eigenvalues", async () => {
+  const page = await newPage();
+  const lambdas = await tableLambdas(page);
+  assert.equal(lambdas.length, 6);
+  lambdas.forEach((l, j) => assert.ok(Math.abs(l - PAPER[j]) / PAPER[j] < 1e-5, `lambda_${j + 1} = ${l}`));
+  await page.screenshot({ path: `${artifacts}paper-preset.png`, fullPage: true });
+  await page.close();
+});
+
+await test("every plot canvas has been drawn", async () => {
+  const page = await newPage();
+  await page.waitForTimeout(300);
+  const colours = await canvasColours(page);
+  assert.equal(colours.length, 5);
+  colours.forEach((n, i) => assert.ok(n > 3, `canvas ${i} looks blank (${n} colours)`));
+  await page.close();
+});
+
+await test("changing the number of modes and gamma updates table and plots", async () => {
+  const page = await newPage();
+  const before = await canvasHashes(page);
+  await fill(page, "modes", 9);
+  await page.waitForFunction(() => document.querySelectorAll('[data-role="mode-table"] tbody tr').length === 9);
+  await ready(page);
+  const lambdas = await tableLambdas(page);
+  assert.equal(lambdas.length, 9);
+  PAPER.forEach((l, j) => assert.ok(Math.abs(lambdas[j] - l) / l < 1e-5));
+  const decayBefore = await page.$$eval('[data-role="mode-table"] tbody tr td:nth-child(7)', (c) => c.map((x) => x.textContent));
+  await fill(page, "observer.gamma[0]", 30);
+  await page.waitForFunction((d) => {
+    const now = [...document.querySelectorAll('[data-role="mode-table"] tbody tr td:nth-child(7)')].map((x) => x.textContent);
+    return now.length && now[0] !== d[0];
+  }, decayBefore);
+  await ready(page);
+  await page.waitForTimeout(200);
+  const after = await canvasHashes(page);
+  assert.notDeepEqual(after.slice(0, 4), before.slice(0, 4));
+  assert.ok(after[0] !== before[0], "eigenvalue plot redrawn for N = 9");
+  assert.ok(after[2] !== before[2], "error plot redrawn for the new gain");
+  await page.screenshot({ path: `${artifacts}nine-modes-gamma-30.png`, fullPage: true });
+  await page.close();
+});
+
+await test("the l0 = l/2 preset marks the even modes unobservable", async () => {
+  const page = await newPage();
+  await page.selectOption('[data-role="preset"]', "half");
+  await page.waitForFunction(() => document.querySelectorAll("tr.bo-unobserved").length > 0);
+  await ready(page);
+  const rows = await page.$$eval('[data-role="mode-table"] tbody tr', (trs) => trs.map((tr) => ({
+    kind: tr.children[3].textContent, observed: tr.querySelector('[data-col="observed"]').textContent, unobservedClass: tr.classList.contains("bo-unobserved"),
+    lambda: Number(tr.querySelector('[data-col="lambda"]').textContent),
+  })));
+  const EI_rho = 7.1e10 * 1.6875e-10 / 0.5985;
+  const unobserved = rows.filter((r) => r.unobservedClass);
+  assert.equal(unobserved.length, 3, "modes 2, 4, 6 of the bare beam among the first 6");
+  for (const r of unobserved) {
+    assert.equal(r.kind, "node");
+    assert.equal(r.observed, "NO");
+    const n = Math.round(Math.sqrt(Math.sqrt(r.lambda / EI_rho)) * 1.875 / Math.PI);
+    assert.equal(n % 2, 0, `lambda ${r.lambda} is lambda_${n}^0`);
+  }
+  const summary = await page.textContent('[data-role="summary"]');
+  assert.match(summary, /Not observable/);
+  await page.screenshot({ path: `${artifacts}half-length.png`, fullPage: true });
+  await page.selectOption('[data-role="preset"]', "half_gauge");
+  await page.waitForFunction(() => document.querySelectorAll("tr.bo-unobserved").length === 0);
+  await ready(page);
+  assert.match(await page.textContent('[data-role="summary"]'), /^Observable/);
+  await page.close();
+});
+
+await test("an invalid value shows the inline message and keeps the plots", async () => {
+  const page = await newPage();
+  await page.waitForTimeout(200);
+  const before = await canvasHashes(page);
+  const lambdasBefore = await tableLambdas(page);
+  await fill(page, "beam.l0", 2.5);
+  await ready(page, ["refused"]);
+  const message = await page.textContent('[data-error-for="beam.l0"]');
+  assert.match(message, /^beam\.l0: must lie strictly between 0 and l/);
+  assert.deepEqual(await tableLambdas(page), lambdasBefore);
+  assert.deepEqual((await canvasHashes(page)).slice(0, 4), before.slice(0, 4));
+  await page.screenshot({ path: `${artifacts}invalid-l0.png`, fullPage: true });
+  await fill(page, "beam.l0", "");
+  assert.match(await page.textContent('[data-error-for="beam.l0"]'), /must be a number/);
+  await fill(page, "beam.l0", 1.4);
+  await ready(page);
+  assert.equal(await page.textContent('[data-error-for="beam.l0"]'), "");
+  await page.close();
+});
+
+await test("a URL with a scenario in its hash restores that scenario", async () => {
+  const scenario = { beam: { m: 0.09 }, modes: 4, observer: { gamma: 7 } };
+  const page = await newPage(`${base}#scenario=${encodeURIComponent(JSON.stringify(scenario))}`);
+  assert.equal(await page.inputValue('[data-path="beam.m"]'), "0.09");
+  assert.equal(await page.inputValue('[data-path="modes"]'), "4");
+  assert.equal(await page.inputValue('[data-path="observer.gamma[0]"]'), "7");
+  assert.equal((await tableLambdas(page)).length, 4);
+  // and edits go back into the hash
+  await fill(page, "modes", 5);
+  await page.waitForFunction(() => document.querySelectorAll('[data-role="mode-table"] tbody tr').length === 5);
+  const hash = await page.evaluate(() => location.hash);
+  assert.equal(JSON.parse(decodeURIComponent(hash.replace("#scenario=", ""))).modes, 5);
+  await page.close();
+});
+
+await test("a heavy request does not freeze the page", async () => {
+  const page = await newPage();
+  await fill(page, "simulation.samples", 100000);
+  await fill(page, "modes", 60);
+  await page.waitForTimeout(150);
+  // the main thread answers while the worker computes
+  const t0 = Date.now();
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+  assert.ok(Date.now() - t0 < 1000, "main thread blocked");
+  await ready(page);
+  assert.equal((await tableLambdas(page)).length, 60);
+  await page.close();
+});
+
+await test("two widgets embed on one page", async () => {
+  const page = await newPage(`${base}tests/e2e/embed.html`);
+  await page.waitForFunction(() => [...document.querySelectorAll(".bo-widget")].every((w) => w.dataset.state === "ready"));
+  const counts = await page.$$eval(".bo-widget", (ws) => ws.map((w) => w.querySelectorAll('[data-role="mode-table"] tbody tr').length));
+  assert.deepEqual(counts, [3, 6]);
+  await page.screenshot({ path: `${artifacts}embed.png`, fullPage: true });
+  await page.close();
+});
+
+await browser.close();
+server.kill();
+for (const r of results) console.log(r);
+if (problems.length) console.log("console errors or failed requests:\n  " + problems.join("\n  "));
+const failed = results.filter((r) => r.startsWith("FAIL")).length;
+console.log(`${results.length - failed} passed, ${failed} failed, ${problems.length} page problems; screenshots in tests/e2e/artifacts/`);
+process.exit(failed || problems.length || results.length === 0 ? 1 : 0);

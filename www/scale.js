@@ -1,0 +1,102 @@
+// Scales and ticks for the canvas plots: linear and log10 scales, "nice"
+// tick positions, and number formatting. Pure functions, tested in node.
+
+/** Nice linear ticks covering [lo, hi], about `count` of them. */
+export function linearTicks(lo, hi, count = 6) {
+  if (!(Number.isFinite(lo) && Number.isFinite(hi))) return [];
+  if (hi < lo) [lo, hi] = [hi, lo];
+  if (hi === lo) return [lo];
+  const raw = (hi - lo) / Math.max(1, count);
+  const magnitude = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((f) => f * magnitude).find((s) => s >= raw) || 10 * magnitude;
+  const first = Math.ceil(lo / step - 1e-9) * step;
+  const ticks = [];
+  for (let v = first; v <= hi + step * 1e-9; v += step) ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return ticks;
+}
+
+/** Powers of ten in [lo, hi] (lo > 0); thinned to at most `count`. */
+export function logTicks(lo, hi, count = 8) {
+  if (!(lo > 0 && hi > 0)) return [];
+  if (hi < lo) [lo, hi] = [hi, lo];
+  const first = Math.ceil(Math.log10(lo) - 1e-9);
+  const last = Math.floor(Math.log10(hi) + 1e-9);
+  const decades = last - first + 1;
+  const every = Math.max(1, Math.ceil(decades / count));
+  const ticks = [];
+  for (let e = first; e <= last; e += every) ticks.push(10 ** e);
+  if (ticks.length === 0) return linearTicks(lo, hi, 3).filter((v) => v > 0);
+  return ticks;
+}
+
+/** A scale mapping [lo, hi] to [from, to] pixels, linear or log10. */
+export function makeScale(lo, hi, from, to, log = false) {
+  if (log) {
+    const a = Math.log10(lo);
+    const b = Math.log10(hi);
+    const span = b - a || 1;
+    const map = (v) => from + ((Math.log10(v) - a) / span) * (to - from);
+    map.invert = (p) => 10 ** (a + ((p - from) / (to - from)) * span);
+    map.ticks = (n) => logTicks(lo, hi, n);
+    map.log = true;
+    return map;
+  }
+  const span = hi - lo || 1;
+  const map = (v) => from + ((v - lo) / span) * (to - from);
+  map.invert = (p) => lo + ((p - from) / (to - from)) * span;
+  map.ticks = (n) => linearTicks(lo, hi, n);
+  map.log = false;
+  return map;
+}
+
+/** [min, max] of finite values (positive only for a log axis), padded. */
+export function extent(arrays, { log = false, pad = 0.05 } = {}) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const values of arrays) {
+    for (const v of values) {
+      if (!Number.isFinite(v) || (log && !(v > 0))) continue;
+      if (v < lo) lo = v;
+      if (v > hi) hi = v;
+    }
+  }
+  if (lo === Infinity) return log ? [1e-3, 1] : [0, 1];
+  if (log) {
+    if (hi / lo < 10) {
+      const mid = Math.sqrt(hi * lo);
+      return [mid / 10 ** 1.2, mid * 10 ** 1.2].map((v, i) => (i ? Math.max(v, hi) : Math.min(v, lo)));
+    }
+    const f = (hi / lo) ** pad;
+    return [lo / f, hi * f];
+  }
+  if (hi === lo) return [lo - 1, hi + 1];
+  const d = (hi - lo) * pad;
+  return [lo - d, hi + d];
+}
+
+/** A short label for a tick value. */
+export function formatTick(v) {
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  if (a >= 1e5 || a < 1e-3) {
+    const e = Math.floor(Math.log10(a));
+    const m = v / 10 ** e;
+    const mantissa = Math.abs(Math.abs(m) - 1) < 1e-9 ? (m < 0 ? "-" : "") : `${Number(m.toPrecision(3))}×`;
+    return `${mantissa}10${superscript(e)}`;
+  }
+  return String(Number(v.toPrecision(4)));
+}
+
+const SUPERSCRIPTS = { "-": "⁻", 0: "⁰", 1: "¹", 2: "²", 3: "³", 4: "⁴", 5: "⁵", 6: "⁶", 7: "⁷", 8: "⁸", 9: "⁹" };
+
+function superscript(n) {
+  return String(n).split("").map((c) => SUPERSCRIPTS[c]).join("");
+}
+
+/** A value for the readout and the table: 6 significant digits. */
+export function formatValue(v) {
+  if (!Number.isFinite(v)) return String(v);
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  return a >= 1e6 || a < 1e-3 ? v.toExponential(5) : String(Number(v.toPrecision(6)));
+}

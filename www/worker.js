@@ -1,0 +1,33 @@
+// The Web Worker that runs the wasm core, so that heavy requests (hundreds
+// of modes, 10^5 samples) never block the page. One Analyzer per worker keeps
+// the spectrum while only gains, inputs or the horizon change.
+
+import init, { Analyzer } from "../pkg/beam_observer.js";
+
+const ready = init();
+let analyzer = null;
+
+/** The ArrayBuffers of the typed arrays in an analysis, to transfer them. */
+function buffers(value, out = []) {
+  if (ArrayBuffer.isView(value)) out.push(value.buffer);
+  else if (Array.isArray(value)) for (const v of value) buffers(v, out);
+  else if (value && typeof value === "object") for (const v of Object.values(value)) buffers(v, out);
+  return out;
+}
+
+self.onmessage = async (event) => {
+  const { id, scenario } = event.data;
+  try {
+    await ready;
+    analyzer = analyzer || new Analyzer();
+    const start = performance.now();
+    const analysis = analyzer.analyze(scenario);
+    const ms = performance.now() - start;
+    self.postMessage({ id, ok: true, analysis, ms }, buffers(analysis.simulation));
+  } catch (e) {
+    // a refused scenario (an Error naming the field) or, should the core
+    // ever panic, the RuntimeError: a fresh analyser for the next request
+    if (!(e instanceof Error && /^[a-z_]+(\[\d+\])?[.:[]/.test(e.message))) analyzer = null;
+    self.postMessage({ id, ok: false, message: e instanceof Error ? e.message : String(e) });
+  }
+};
