@@ -25,8 +25,9 @@ if ! command -v wasm-bindgen >/dev/null 2>&1 \
   cargo install wasm-bindgen-cli --version "${WASM_BINDGEN_VERSION}" --force
 fi
 
+# wasm-opt comes from npm's binaryen (package.json): Debian's binaryen 108 is
+# too old for rustc's wasm32 output (it breaks the externref table).
 apt_missing=()
-command -v wasm-opt >/dev/null 2>&1 || apt_missing+=(binaryen)
 [ -x /usr/bin/chromium ] || apt_missing+=(chromium)
 if [ ${#apt_missing[@]} -gt 0 ]; then
   say "installing Debian packages: ${apt_missing[*]}"
@@ -36,7 +37,8 @@ if [ ${#apt_missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y "${apt_missing[@]}"
 fi
 
-if [ -f package-lock.json ] && [ ! -d node_modules/playwright-core ]; then
+if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] \
+   || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   say "installing npm packages from package-lock.json"
   npm ci --no-audit --no-fund
 fi

@@ -1,5 +1,39 @@
 #!/usr/bin/env bash
-# Runs every test of the project: Rust unit and integration tests.
+# Runs every test of the project and fails if any fails or if a suite runs
+# nothing: Rust unit and integration tests, the wasm API under node
+# (wasm-bindgen-test), the front end's logic under node, and the browser
+# tests in headless Chromium against the built page.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --release
+export PATH="$PWD/node_modules/.bin:$PATH"
+log=$(mktemp -d)
+
+step() { printf '\n[test] %s\n' "$*"; }
+
+# a suite that reports no passed test fails the run
+require_tests() {
+  local name=$1 file=$2 pattern=$3
+  if ! grep -Eq "$pattern" "$file"; then
+    echo "[test] $name ran no test" >&2
+    exit 1
+  fi
+}
+
+step "cargo test (native core, CLI)"
+cargo test --release 2>&1 | tee "$log/cargo.txt"
+require_tests "cargo test" "$log/cargo.txt" "test result: ok\. [1-9][0-9]* passed"
+
+step "wasm-pack test --node (wasm API)"
+wasm-pack test --node --release -- --test node 2>&1 | tee "$log/wasm.txt"
+require_tests "wasm-pack test" "$log/wasm.txt" "test result: ok\. [1-9][0-9]* passed"
+
+step "front-end logic (node --test)"
+node --test tests/js/ 2>&1 | tee "$log/js.txt"
+require_tests "node --test" "$log/js.txt" "^# pass [1-9]"
+
+step "browser tests (playwright-core, chromium)"
+scripts/build.sh
+node tests/e2e/run.mjs 2>&1 | tee "$log/e2e.txt"
+require_tests "browser tests" "$log/e2e.txt" "^[1-9][0-9]* passed, 0 failed, 0 page problems"
+
+step "all suites passed"

@@ -31,19 +31,36 @@ use error::InputError;
 use galerkin::Galerkin;
 use modes::Mode;
 use scenario::{MAX_SIMULATED_MODES, Scenario};
+use simulate::PlantResponse;
+use std::cell::RefCell;
 
-/// The solved spectral problem of one beam: eigenvalues and normalised modes.
+/// The solved spectral problem of one beam: eigenvalues and normalised modes,
+/// and the last plant response simulated on it (reused while only sensors
+/// or gains change).
 #[derive(Clone, Debug)]
 pub struct Model {
     pub beam: Beam,
     pub modes: Vec<Mode>,
+    plant_cache: RefCell<Option<(PlantKey, PlantResponse)>>,
+}
+
+/// What the plant's response depends on besides the beam.
+#[derive(Clone, Debug, PartialEq)]
+struct PlantKey {
+    actuators: Vec<scenario::Actuator>,
+    input: scenario::Input,
+    q: scenario::PerMode,
+    p: scenario::PerMode,
+    horizon: f64,
+    samples: usize,
+    plant_modes: usize,
 }
 
 impl Model {
     /// Solves the `spectral` problem for the `count` lowest modes.
     pub fn new(beam: &Beam, count: usize) -> Model {
         let eigenvalues = spectrum::eigenvalues(beam, count);
-        Model { beam: beam.clone(), modes: modes::modes(beam, &eigenvalues) }
+        Model { beam: beam.clone(), modes: modes::modes(beam, &eigenvalues), plant_cache: RefCell::new(None) }
     }
 
     /// The number of modes a scenario needs: the observer's, or the plant's
@@ -77,7 +94,8 @@ impl Model {
             ));
         }
         let simulation = scenario.simulation.as_ref().map(|spec| {
-            let mut s = simulate::simulate(&plant, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
+            let response = self.plant_response(&plant, scenario, spec);
+            let mut s = simulate::simulate(&plant, response, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
             if !scenario.output.modal_series {
                 for series in [&mut s.q, &mut s.p, &mut s.q_hat, &mut s.p_hat] {
                     series.clear();
@@ -122,6 +140,31 @@ impl Model {
             shapes: scenario.output.shapes.map(|points| Shapes::sample(observed, beam.l, points)),
             notes,
         })
+    }
+}
+
+impl Model {
+    /// The plant's response for `scenario`, from the cache when only sensors
+    /// or gains changed since the last call.
+    fn plant_response(&self, plant: &Galerkin, scenario: &Scenario, spec: &scenario::SimulationSpec) -> PlantResponse {
+        let key = PlantKey {
+            actuators: scenario.actuators.clone(),
+            input: scenario.input.clone(),
+            q: scenario.initial.q.clone(),
+            p: scenario.initial.p.clone(),
+            horizon: spec.horizon,
+            samples: spec.samples,
+            plant_modes: plant.modes(),
+        };
+        let mut cache = self.plant_cache.borrow_mut();
+        if let Some((cached, response)) = cache.as_ref()
+            && *cached == key
+        {
+            return response.clone();
+        }
+        let response = simulate::plant_response(plant, &scenario.input, &scenario.initial, spec);
+        *cache = Some((key, response.clone()));
+        response
     }
 }
 

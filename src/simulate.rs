@@ -125,7 +125,7 @@ impl Exosystem {
 /// Samples per block of the blocked propagation.
 const BLOCK: usize = 32;
 /// From this state dimension on, a block of samples is one matrix product.
-const GEMM_DIMENSION: usize = 16;
+const GEMM_DIMENSION: usize = 8;
 
 /// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
 /// x(t_k). The work is done in balanced coordinates scale_i x_i (omega_j q_j
@@ -252,31 +252,21 @@ fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
     lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
 }
 
-/// Simulates the plant `plant` (its first N = `observer_modes` modes are
-/// the observer's model) and the observer with gain f on the time grid of
-/// `spec`.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    plant: &Galerkin,
-    modes: &[Mode],
-    observer_modes: usize,
-    f: &[Vec<f64>],
-    input: &Input,
-    initial: &Initial,
-    spec: &SimulationSpec,
-    kappa: f64,
-    m: f64,
-) -> Simulation {
-    let n = observer_modes;
-    let plant_modes = plant.modes();
-    let rest = plant_modes - n;
-    let sensors = plant.sensors();
+/// The plant's modal coordinates q_j(t_k), p_j(t_k): independent of the
+/// sensors and the observer, so a change of gains reuses them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantResponse {
+    pub q: Vec<Vec<f64>>,
+    pub p: Vec<Vec<f64>>,
+}
+
+/// The plant `Galerkin3`, mode by mode: [q_j, p_j, exosystem] propagated
+/// exactly on the grid of `spec`.
+pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: &SimulationSpec) -> PlantResponse {
     let samples = spec.samples;
     let h = spec.horizon / (samples - 1) as f64;
-    let t: Vec<f64> = (0..samples).map(|k| if k + 1 == samples { spec.horizon } else { k as f64 * h }).collect();
     let exo = Exosystem::new(input);
-
-    // the plant, mode by mode: [q_j, p_j, exosystem]
+    let plant_modes = plant.modes();
     let mut q = Vec::with_capacity(plant_modes);
     let mut p = Vec::with_capacity(plant_modes);
     let onsets = exo.onsets_at(2);
@@ -302,6 +292,36 @@ pub fn simulate(
         q.push(states.row(0).iter().copied().collect::<Vec<f64>>());
         p.push(states.row(1).iter().copied().collect::<Vec<f64>>());
     }
+
+    PlantResponse { q, p }
+}
+
+/// Simulates the observer with gain f against the plant `plant` (its first
+/// N = `observer_modes` modes are the observer's model) whose response is
+/// `plant_response`, on the time grid of `spec`.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    plant: &Galerkin,
+    plant_response: PlantResponse,
+    modes: &[Mode],
+    observer_modes: usize,
+    f: &[Vec<f64>],
+    input: &Input,
+    initial: &Initial,
+    spec: &SimulationSpec,
+    kappa: f64,
+    m: f64,
+) -> Simulation {
+    let n = observer_modes;
+    let plant_modes = plant.modes();
+    let rest = plant_modes - n;
+    let sensors = plant.sensors();
+    let samples = spec.samples;
+    let h = spec.horizon / (samples - 1) as f64;
+    let t: Vec<f64> = (0..samples).map(|k| if k + 1 == samples { spec.horizon } else { k as f64 * h }).collect();
+    let exo = Exosystem::new(input);
+
+    let PlantResponse { q, p } = plant_response;
 
     // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
     let observer_model = plant.truncated(n);
@@ -350,23 +370,33 @@ pub fn simulate(
     let mut error_norm2 = vec![0.0; samples];
     let mut lyapunov = vec![0.0; samples];
     let mut deflection_error2 = vec![0.0; samples];
-    let mut mode_error_energy = vec![vec![0.0; samples]; n];
-    let mut q_hat = vec![vec![0.0; samples]; n];
-    let mut p_hat = vec![vec![0.0; samples]; n];
-    for k in 0..samples {
-        let e = errors.column(k);
-        for j in 0..n {
-            let (delta_q, delta_p) = (e[2 * j], e[2 * j + 1]);
+    let mut mode_error_energy = Vec::with_capacity(n);
+    let mut q_hat = Vec::with_capacity(n);
+    let mut p_hat = Vec::with_capacity(n);
+    let stride = errors.nrows();
+    let e = errors.as_slice();
+    for j in 0..n {
+        let lambda = plant.lambda[j];
+        let mut energy_j = vec![0.0; samples];
+        let mut q_hat_j = vec![0.0; samples];
+        let mut p_hat_j = vec![0.0; samples];
+        for k in 0..samples {
+            let (delta_q, delta_p) = (e[k * stride + 2 * j], e[k * stride + 2 * j + 1]);
             let energy = 0.5 * kappa * delta_q * delta_q + 0.5 * m * delta_p * delta_p;
-            mode_error_energy[j][k] = energy;
+            energy_j[k] = energy;
             error_norm2[k] += energy;
-            lyapunov[k] += 0.5 * (delta_p * delta_p + plant.lambda[j] * delta_q * delta_q);
+            lyapunov[k] += 0.5 * (delta_p * delta_p + lambda * delta_q * delta_q);
             deflection_error2[k] += delta_q * delta_q;
-            q_hat[j][k] = q[j][k] - delta_q;
-            p_hat[j][k] = p[j][k] - delta_p;
+            q_hat_j[k] = q[j][k] - delta_q;
+            p_hat_j[k] = p[j][k] - delta_p;
         }
-        for row in &q[n..] {
-            deflection_error2[k] += row[k] * row[k];
+        mode_error_energy.push(energy_j);
+        q_hat.push(q_hat_j);
+        p_hat.push(p_hat_j);
+    }
+    for row in &q[n..] {
+        for (d, qk) in deflection_error2.iter_mut().zip(row) {
+            *d += qk * qk;
         }
     }
     let output = |coords: &[Vec<f64>], s: usize| -> Vec<f64> {

@@ -1,0 +1,32 @@
+// Times the wasm build (pkg/, from scripts/build.sh) in node: medians of the
+// paper preset's full analysis, a gamma change through the Analyzer handle,
+// and the analysis without simulation. Usage: node benches/wasm.mjs
+import init, { analyze, Analyzer } from "../pkg/beam_observer.js";
+import { readFileSync } from "node:fs";
+import os from "node:os";
+
+await init({ module_or_path: readFileSync(new URL("../pkg/beam_observer_bg.wasm", import.meta.url)) });
+
+function median(name, body) {
+  for (let i = 0; i < 50; i++) body(i); // warm up the JIT
+  const samples = [];
+  const start = performance.now();
+  let i = 0;
+  while (performance.now() - start < 2000 || samples.length < 20) {
+    const t = performance.now();
+    body(i++);
+    samples.push(performance.now() - t);
+  }
+  samples.sort((a, b) => a - b);
+  const m = samples[samples.length >> 1];
+  console.log(`${name.padEnd(58)} median ${m < 1 ? (m * 1000).toFixed(1) + " us" : m.toFixed(3) + " ms"}  (${samples.length} runs)`);
+}
+
+console.log(`node ${process.version}, ${os.cpus()[0].model}, ${os.cpus().length} cores`);
+median("wasm analysis: paper preset, no simulation", () => analyze({ simulation: false }));
+median("wasm analysis: paper preset, K = 2001", () => analyze({}));
+const handle = new Analyzer();
+median("wasm gamma change through Analyzer: paper preset, K = 2001", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) } }));
+median("wasm gamma change through Analyzer: no simulation", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) }, simulation: false }));
+median("wasm analysis: N = 50, K = 10^4", () => analyze({ modes: 50, simulation: { samples: 10000 } }));
+if (handle.solves !== 1) throw new Error(`the handle re-solved the spectrum (${handle.solves} solves)`);

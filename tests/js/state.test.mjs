@@ -1,0 +1,88 @@
+// Front-end logic that is not drawing: paths, URL hash, error placement,
+// presets and derived edits.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import {
+  PRESETS, addActuator, addSensor, decodeHash, encodeHash, fieldOfError, getPath, paperScenario,
+  parsePath, removeSensor, requestFor, setPath, signalOfKind, withNumber,
+} from "../../www/state.js";
+
+test("paths split into keys and indices", () => {
+  assert.deepEqual(parsePath("sensors[1].at"), ["sensors", 1, "at"]);
+  assert.deepEqual(parsePath("observer.gamma[0]"), ["observer", "gamma", 0]);
+  assert.throws(() => parsePath("a..b"));
+});
+
+test("setPath copies; getPath reads", () => {
+  const s = paperScenario();
+  const t = setPath(s, "observer.gamma[0]", 7);
+  assert.equal(getPath(t, "observer.gamma[0]"), 7);
+  assert.equal(getPath(s, "observer.gamma[0]"), 3, "the original is untouched");
+  assert.equal(getPath(s, "sensors[4].at"), undefined);
+});
+
+test("the URL hash round-trips a scenario and reports bad JSON", () => {
+  const s = PRESETS.half_gauge.make();
+  const hash = encodeHash(s);
+  assert.match(hash, /^#scenario=/);
+  assert.deepEqual(decodeHash(hash).scenario, s);
+  assert.equal(decodeHash(""), null);
+  assert.equal(decodeHash("#other=1"), null);
+  assert.match(decodeHash("#scenario=%7Bnot json").error, /not valid JSON/);
+  assert.match(decodeHash("#scenario=%5B1%5D").error, /not a JSON object/);
+});
+
+test("an error message lands on the control it names, or the nearest enclosing one", () => {
+  const controls = ["beam.l0", "sensors[0].at", "sensors[0]", "sensors", "observer.gamma[0]", "initial.q", "modes"];
+  assert.equal(fieldOfError("beam.l0: must lie strictly between 0 and l (got 2.1; l = 1.875)", controls), "beam.l0");
+  assert.equal(fieldOfError("sensors[0].at: must lie on the beam", controls), "sensors[0].at");
+  assert.equal(fieldOfError("sensors[0]: needs from < to", controls), "sensors[0]");
+  assert.equal(fieldOfError("initial.q[3]: must be a finite number", controls), "initial.q");
+  assert.equal(fieldOfError("observer.gamma: needs one gamma per sensor", controls), null);
+  assert.equal(fieldOfError("scenario: not valid JSON", controls), null);
+});
+
+test("sensors come with their gamma, patches with their torque", () => {
+  let s = addSensor(paperScenario(), "strain");
+  assert.equal(s.sensors.length, 2);
+  assert.equal(s.observer.gamma.length, 2);
+  assert.equal(s.sensors[1].kind, "strain");
+  s = removeSensor(s, 0);
+  assert.deepEqual(s.sensors.map((x) => x.kind), ["strain"]);
+  assert.equal(s.observer.gamma.length, 1);
+  s = addActuator(s);
+  assert.equal(s.input.torques.length, s.actuators.length);
+  assert.ok(s.actuators[0].from < s.actuators[0].to);
+});
+
+test("signals change kind keeping the amplitude", () => {
+  assert.deepEqual(signalOfKind({ kind: "sine", amplitude: 2, omega: 5, phase: 0 }, "step"), { kind: "step", amplitude: 2, at: 0 });
+  assert.deepEqual(signalOfKind({ kind: "step", amplitude: 2, at: 1 }, "zero"), { kind: "zero" });
+});
+
+test("the plant keeps at least the observer's modes", () => {
+  const s = paperScenario();
+  assert.equal(withNumber(s, "modes", 9).simulation.plant_modes, 9, "follows N without spillover");
+  const spill = PRESETS.spillover.make();
+  assert.equal(withNumber(spill, "modes", 8).simulation.plant_modes, 30, "a spillover plant stays");
+  assert.equal(withNumber(spill, "modes", 40).simulation.plant_modes, 40);
+});
+
+test("requests ask for shapes and a bounded animation field", () => {
+  const r = requestFor(paperScenario());
+  assert.equal(r.output.shapes, 161);
+  assert.ok(Math.ceil(r.simulation.samples / r.simulation.field.every) <= 401);
+  const long = requestFor(setPath(PRESETS.spillover.make(), "simulation.samples", 200001));
+  assert.equal(long.output.modal_series, false);
+  assert.equal(requestFor(paperScenario()).output.modal_series, undefined, "kept for the usual runs");
+});
+
+test("every preset is a full scenario", () => {
+  for (const [id, preset] of Object.entries(PRESETS)) {
+    const s = preset.make();
+    assert.equal(s.sensors.length, s.observer.gamma.length, id);
+    assert.ok(s.beam.l0 > 0 && s.beam.l0 < s.beam.l, id);
+  }
+  assert.equal(PRESETS.half.make().beam.l0, 1.875 / 2);
+  assert.equal(PRESETS.spillover.make().simulation.plant_modes, 30);
+});
