@@ -26,6 +26,12 @@ pub struct Analysis {
     /// W_j(x) and W_j''(x) on a grid, when `output.shapes` asks for them
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shapes: Option<Shapes>,
+    /// the gain sweep, when `design.tuning` asks for it
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tuning: Option<crate::design::Tuning>,
+    /// the placement map, when `design.placement` asks for it
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub placement: Option<crate::design::Placement>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }

@@ -13,6 +13,7 @@
 
 pub mod analysis;
 pub mod beam;
+pub mod design;
 pub mod error;
 pub mod galerkin;
 pub mod json;
@@ -138,6 +139,11 @@ impl Model {
             observer: ObserverReport::new(&observer, &scenario.gamma),
             simulation,
             shapes: scenario.output.shapes.map(|points| Shapes::sample(observed, beam.l, points)),
+            tuning: match &scenario.design.tuning {
+                Some(spec) => Some(design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec)?),
+                None => None,
+            },
+            placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
             notes,
         })
     }

@@ -162,6 +162,41 @@ pub struct Scenario {
     /// None when the scenario says `"simulation": false`
     pub simulation: Option<SimulationSpec>,
     pub output: Output,
+    /// the design aids asked for (`design`)
+    pub design: Design,
+}
+
+/// Design aids beyond the paper (`design`): each is computed only when asked.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Design {
+    pub tuning: Option<TuningSpec>,
+    pub placement: Option<PlacementSpec>,
+}
+
+/// A log sweep of a common scale sigma of the gains, gamma_s = sigma gamma_s^0.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TuningSpec {
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+}
+
+/// Sensor positions x_i = i l / (points - 1) for the placement map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlacementSpec {
+    pub points: usize,
+}
+
+impl Default for TuningSpec {
+    fn default() -> TuningSpec {
+        TuningSpec { from: 1e-4, to: 1e8, points: 200 }
+    }
+}
+
+impl Default for PlacementSpec {
+    fn default() -> PlacementSpec {
+        PlacementSpec { points: 200 }
+    }
 }
 
 impl Default for Scenario {
@@ -181,6 +216,7 @@ const SCENARIO_FIELDS: &[&str] = &[
     "initial",
     "simulation",
     "output",
+    "design",
 ];
 
 impl Scenario {
@@ -216,8 +252,62 @@ impl Scenario {
         let plant_modes = simulation.as_ref().map_or(modes, |s| s.plant_modes);
         let initial = read_initial(field("initial"), modes, plant_modes)?;
         let output = read_output(field("output"), modes)?;
-        Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output })
+        let design = read_design(field("design"), modes)?;
+        Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design })
     }
+}
+
+/// Largest number of points of a gain sweep or a placement map.
+pub const MAX_DESIGN_POINTS: usize = 2000;
+
+/// `design.tuning` / `design.placement`: `true` or an object of settings.
+fn read_design(value: Option<(&str, &Json)>, modes: usize) -> Result<Design, InputError> {
+    let mut design = Design::default();
+    let Some((path, v)) = value else { return Ok(design) };
+    let entries = Field { path, value: v }.object(&["tuning", "placement"])?;
+    let settings = |key: &str, known: &[&str]| -> Result<Option<Vec<(String, Json)>>, InputError> {
+        let p = join(path, key);
+        match get(entries, key) {
+            None | Some(Json::Bool(false)) => Ok(None),
+            Some(Json::Bool(true)) => Ok(Some(Vec::new())),
+            Some(v) => Ok(Some(Field { path: &p, value: v }.object(known)?.to_vec())),
+        }
+    };
+    if let Some(entries) = settings("tuning", &["from", "to", "points"])? {
+        let tp = join(path, "tuning");
+        let mut spec = TuningSpec::default();
+        for (key, slot) in [("from", &mut spec.from), ("to", &mut spec.to)] {
+            if let Some(v) = get(&entries, key) {
+                let p = join(&tp, key);
+                *slot = Field { path: &p, value: v }.number()?;
+                positive(&p, *slot)?;
+            }
+        }
+        if spec.from >= spec.to {
+            return Err(InputError::new(tp, format!("needs from < to (got {} and {})", spec.from, spec.to)));
+        }
+        if let Some(v) = get(&entries, "points") {
+            let p = join(&tp, "points");
+            spec.points = Field { path: &p, value: v }.integer(2, MAX_DESIGN_POINTS)?;
+        }
+        if modes > 200 {
+            return Err(InputError::new(tp, format!("sweeps the gain for at most 200 modes (got {modes})")));
+        }
+        design.tuning = Some(spec);
+    }
+    if let Some(entries) = settings("placement", &["points"])? {
+        let pp = join(path, "placement");
+        let mut spec = PlacementSpec::default();
+        if let Some(v) = get(&entries, "points") {
+            let p = join(&pp, "points");
+            spec.points = Field { path: &p, value: v }.integer(2, MAX_DESIGN_POINTS)?;
+        }
+        if spec.points * modes > MAX_SIMULATION_VALUES / 2 {
+            return Err(InputError::new(pp, format!("{} points of {modes} modes are too many", spec.points)));
+        }
+        design.placement = Some(spec);
+    }
+    Ok(design)
 }
 
 fn read_beam(value: Option<(&str, &Json)>) -> Result<Beam, InputError> {

@@ -2,26 +2,58 @@
 //! scenario file (or standard input). A refused scenario: the message on
 //! standard error, exit status 2, nothing on standard output.
 
+use beam_observer::analyze;
+use beam_observer::json::Json;
+use beam_observer::scenario::Scenario;
 use std::io::{Read, Write};
+
+/// The scenario with `design.<aid>: true` added for each flag it does not
+/// already set.
+fn with_design(json: Json, aids: &[&str]) -> Json {
+    let Json::Object(mut entries) = json else { return json };
+    if aids.is_empty() {
+        return Json::Object(entries);
+    }
+    let position = entries.iter().position(|(k, _)| k == "design");
+    let mut design = match position.map(|i| entries.remove(i).1) {
+        Some(Json::Object(d)) => d,
+        Some(other) => {
+            entries.push(("design".into(), other));
+            return Json::Object(entries);
+        }
+        None => Vec::new(),
+    };
+    for aid in aids {
+        if !design.iter().any(|(k, _)| k == aid) {
+            design.push(((*aid).into(), Json::Bool(true)));
+        }
+    }
+    entries.push(("design".into(), Json::Object(design)));
+    Json::Object(entries)
+}
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: beam-observer analyze FILE|-
+const USAGE: &str = "usage: beam-observer analyze [--tuning] [--placement] FILE|-
   prints the analysis JSON (contract.md) of the scenario in FILE, or on standard input for -;
-  exits 2 with a message naming the field when the scenario is refused";
+  exits 2 with a message naming the field when the scenario is refused
+  --tuning     add the gain sweep (as \"design\": {\"tuning\": true} would)
+  --placement  add the sensor placement map (\"design\": {\"placement\": true})";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let path = match args.as_slice() {
-        [command, path] if command == "analyze" => path,
-        [flag] if flag == "--help" || flag == "-h" => {
-            println!("{USAGE}");
-            return ExitCode::SUCCESS;
-        }
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return ExitCode::SUCCESS;
+    }
+    let (flags, rest): (Vec<&String>, Vec<&String>) = args.iter().skip(1).partition(|a| a.starts_with("--"));
+    let path = match (args.first().map(String::as_str), rest.as_slice()) {
+        (Some("analyze"), [path]) if flags.iter().all(|f| *f == "--tuning" || *f == "--placement") => path.as_str(),
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);
         }
     };
+    let design: Vec<&str> = flags.iter().map(|f| f.trim_start_matches('-')).collect();
     let text = if path == "-" {
         let mut text = String::new();
         std::io::stdin().read_to_string(&mut text).map(|_| text)
@@ -35,7 +67,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let analysis = match beam_observer::analyze_text(&text) {
+    let analysis = match Json::parse(&text).map(|json| with_design(json, &design)).and_then(|json| Scenario::from_json(&json)).and_then(|s| analyze(&s)) {
         Ok(analysis) => analysis,
         Err(e) => {
             eprintln!("{e}");
