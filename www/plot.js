@@ -62,7 +62,7 @@ export class Plot {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     const { logX, logY } = this.options;
     const d = this.data;
-    const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []);
+    const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []).concat(d.heat ? [d.heat.x] : []);
     const ys = d.series.map((s) => s.y).concat(d.hlines ? [d.hlines.map((h) => h.y)] : []);
     const [x0, x1] = d.xRange || extent(xs, { log: logX, pad: 0 });
     const [y0, y1] = d.yRange || extent(ys, { log: logY });
@@ -83,7 +83,8 @@ export class Plot {
     const top = MARGIN.top;
     const bottom = height - MARGIN.bottom;
 
-    // spans (patches) and grid
+    // heat map cells, spans (patches) and grid
+    if (this.data.heat) drawHeat(ctx, this.data.heat, x, y);
     for (const span of this.data.spans || []) {
       ctx.fillStyle = span.color || "rgba(255, 165, 0, 0.18)";
       ctx.fillRect(Math.min(x(span.from), x(span.to)), top, Math.abs(x(span.to) - x(span.from)), bottom - top);
@@ -212,13 +213,28 @@ export class Plot {
     }
   }
 
-  /** The readout: the nearest data point to the mouse. */
+  /** Data coordinates of a mouse event. */
+  at(event) {
+    const rect = this.canvas.getBoundingClientRect();
+    const { x, y } = this.layout();
+    return { x: x.invert(event.clientX - rect.left), y: y.invert(event.clientY - rect.top) };
+  }
+
+  /** The readout: the nearest data point to the mouse (or the heat cell under it). */
   hover(event) {
     if (!this.data) return;
     const rect = this.canvas.getBoundingClientRect();
     const mx = event.clientX - rect.left;
     const my = event.clientY - rect.top;
     const { x, y } = this.layout();
+    if (this.data.heat) {
+      const h = this.data.heat;
+      const row = Math.round(y.invert(my));
+      const xv = x.invert(mx);
+      const i = nearIndices(h.x, xv).reduce((b, k) => (Math.abs(h.x[k] - xv) < Math.abs(h.x[b] - xv) ? k : b), 0);
+      if (row >= 1 && row <= h.values.length) this.readout.textContent = h.describe(h.x[i], row, h.values[row - 1][i]);
+      return;
+    }
     let best = null;
     for (const s of this.data.series) {
       const n = s.x.length;
@@ -237,6 +253,31 @@ export class Plot {
     const { s, i } = best;
     this.readout.textContent = `${s.label || "value"}: ${this.options.xLabel.split(" ")[0]} = ${formatValue(s.x[i])}, ${this.options.yLabel.split(" ")[0]} = ${formatValue(s.y[i])}`;
     this.draw({ x: s.x[i], y: s.y[i] });
+  }
+}
+
+/** Viridis-like colour for t in [0, 1]. */
+export function heatColour(t) {
+  const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  const u = Math.min(1, Math.max(0, t)) * (stops.length - 1);
+  const k = Math.min(stops.length - 2, Math.floor(u));
+  const f = u - k;
+  const c = stops[k].map((a, i) => Math.round(a + f * (stops[k + 1][i] - a)));
+  return `rgb(${c[0]},${c[1]},${c[2]})`;
+}
+
+/** Rows j = 1..n of cells centred on h.x, coloured by h.colour(value). */
+function drawHeat(ctx, h, x, y) {
+  const n = h.x.length;
+  for (let j = 0; j < h.values.length; j++) {
+    const top = y(j + 1.5);
+    const bottom = y(j + 0.5);
+    for (let i = 0; i < n; i++) {
+      const left = x(i === 0 ? h.x[0] : 0.5 * (h.x[i - 1] + h.x[i]));
+      const right = x(i === n - 1 ? h.x[n - 1] : 0.5 * (h.x[i] + h.x[i + 1]));
+      ctx.fillStyle = h.colour(h.values[j][i]);
+      ctx.fillRect(left, Math.min(top, bottom), right - left + 0.5, Math.abs(bottom - top) + 0.5);
+    }
   }
 }
 

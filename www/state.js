@@ -144,12 +144,13 @@ export function withNumber(scenario, path, value) {
   return s;
 }
 
-/** Adds a sensor (with its gamma) to a scenario; returns the new scenario. */
-export function addSensor(scenario, kind) {
+/** Adds a sensor (with its gamma) to a scenario, at `at` if given; returns the new scenario. */
+export function addSensor(scenario, kind, at) {
   const s = clone(scenario);
   const l = s.beam.l;
   const sensor =
-    kind === "displacement" ? { kind }
+    at !== undefined && kind !== "strain_patch" ? { kind, at }
+    : kind === "displacement" ? { kind }
       : kind === "strain" ? { kind, at: Number((0.32 * l).toFixed(4)) }
         : { kind: "strain_patch", from: Number((0.1 * l).toFixed(4)), to: Number((0.2 * l).toFixed(4)) };
   s.sensors.push(sensor);
@@ -195,6 +196,8 @@ export function signalOfKind(signal, kind) {
 export function requestFor(scenario) {
   const s = clone(scenario);
   s.output = { galerkin: false, shapes: 161 };
+  // the design aids, while they stay cheap
+  if ((Number(s.modes) || 0) <= 40) s.design = { tuning: { points: 120 }, placement: { points: 200 } };
   // long runs: the page draws the error measures, not the modal coordinates
   if (s.simulation && (Number(s.simulation.samples) || 0) * (Number(s.simulation.plant_modes) || 0) > 2e6) s.output.modal_series = false;
   if (s.simulation && typeof s.simulation === "object") {

@@ -3,7 +3,7 @@
 // (Fig. 1), the per-mode error energy (Figs. 2-3), the beam animation and
 // the mode table.
 
-import { COLORS, Plot } from "./plot.js";
+import { COLORS, Plot, heatColour } from "./plot.js";
 import { formatValue } from "./scale.js";
 
 function element(tag, attributes = {}, ...children) {
@@ -229,5 +229,67 @@ export class ModeTable {
         element("td", { text: formatValue(m.decay_rate) }),
         element("td", { text: m.observed ? "yes" : "NO", "data-col": "observed" })));
     this.table.replaceChildren(element("thead", {}, head), element("tbody", {}, ...rows));
+  }
+}
+
+/** Slowest decay rate vs the gain scale, with the best gain one click away. */
+export class TuningPlot {
+  constructor(container, onUseBest) {
+    this.plot = new Plot(container, { title: "Slowest error decay vs gain (common scale of γ)", xLabel: "γ₁ (gain of sensor 1)", yLabel: "rate (1/s)", logX: true, logY: true });
+    this.button = element("button", { type: "button", "data-role": "use-best-gamma", text: "Use best γ" });
+    this.why = element("p", { class: "bo-why", "data-role": "why" });
+    container.append(element("div", { class: "bo-inline" }, this.button), this.why);
+    this.button.addEventListener("click", () => this.best && onUseBest(this.best));
+  }
+
+  show(analysis) {
+    const t = analysis.tuning;
+    if (!t) return;
+    const g0 = analysis.observer.gamma[0];
+    const x = t.scale.map((s) => s * g0);
+    const y = t.slowest_decay_rate.map((r) => (r === null ? NaN : r));
+    this.best = t.best_gamma;
+    this.button.textContent = `Use best γ (${t.best_gamma.map((g) => g.toPrecision(3)).join(", ")}: rate ${t.best_rate.toPrecision(3)} 1/s)`;
+    this.why.textContent = t.why.text + ".";
+    this.plot.set({
+      series: [
+        { label: "slowest decay rate", x, y },
+        { label: "current γ", x: [g0], y: [t.base_rate > 0 ? t.base_rate : NaN], mode: "points", color: COLORS[1] },
+        { label: "best γ", x: [t.best_gamma[0]], y: [t.best_rate], mode: "points", color: COLORS[2] },
+      ],
+    });
+  }
+}
+
+/** Observability margin of one more sensor at x, per mode; a click adds it. */
+export class PlacementMap {
+  constructor(container, onAdd) {
+    this.kind = element("select", { "data-role": "placement-kind", "aria-label": "sensor kind for the placement map" },
+      element("option", { value: "displacement", text: "displacement sensor" }),
+      element("option", { value: "strain", text: "strain gauge" }));
+    this.plot = new Plot(container, { title: "Sensor placement: margin |cⱼ(x)|/scale (dark = node)", xLabel: "x (m)", yLabel: "mode j", height: 260 });
+    container.append(element("div", { class: "bo-inline" }, "map for a ", this.kind, " — click the map to add one there"));
+    this.kind.addEventListener("change", () => this.analysis && this.show(this.analysis));
+    this.plot.canvas.addEventListener("click", (e) => {
+      if (!this.analysis) return;
+      const { x } = this.plot.at(e);
+      const p = this.analysis.placement;
+      if (x >= p.x[0] && x <= p.x[p.x.length - 1]) onAdd(this.kind.value, Number(x.toFixed(4)));
+    });
+  }
+
+  show(analysis) {
+    this.analysis = analysis;
+    const p = analysis.placement;
+    if (!p) return;
+    const values = this.kind.value === "strain" ? p.strain : p.displacement;
+    const colour = (v) => heatColour((Math.log10(Math.max(v, 1e-4)) + 4) / 4);
+    const describe = (x, j, v) => `mode ${j} at x = ${formatValue(x)} m: margin ${formatValue(v)}`;
+    this.plot.set({
+      series: [],
+      heat: { x: p.x, values, colour, describe },
+      xRange: [p.x[0], p.x[p.x.length - 1]],
+      yRange: [0.5, values.length + 0.5],
+    });
   }
 }

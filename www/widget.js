@@ -7,8 +7,8 @@
 import { Computer } from "./compute.js";
 import { Controls } from "./controls.js";
 import { seriesColumns, toCsv } from "./csv.js";
-import { clone, decodeHash, encodeHash, fieldOfError, paperScenario, requestFor, withNumber } from "./state.js";
-import { BeamAnimation, EigenvaluePlot, ErrorPlot, ModeErrorPlot, ModeTable, ShapePlot, element } from "./views.js";
+import { addSensor, clone, decodeHash, encodeHash, fieldOfError, paperScenario, requestFor, withNumber } from "./state.js";
+import { BeamAnimation, EigenvaluePlot, ErrorPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
 
 const STYLESHEET = new URL("./widget.css", import.meta.url).href;
 
@@ -117,7 +117,13 @@ export class Widget {
     this.error = new ErrorPlot(panel("error"));
     this.modeError = new ModeErrorPlot(panel("mode-error"));
     this.beam = new BeamAnimation(panel("beam"));
-    this.plots = [this.eigen.plot, this.shapes.plot, this.error.plot, this.modeError.plot, this.beam.plot];
+    this.tuning = new TuningPlot(panel("tuning"), (gamma) => {
+      const s = clone(this.scenario);
+      s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
+      this.setScenario(s, { render: true });
+    });
+    this.placement = new PlacementMap(panel("placement"), (kind, at) => this.setScenario(addSensor(this.scenario, kind, at), { render: true }));
+    this.plots = [this.eigen.plot, this.shapes.plot, this.error.plot, this.modeError.plot, this.beam.plot, this.tuning.plot, this.placement.plot];
   }
 
   tool(text, onClick, role) {
@@ -193,6 +199,8 @@ export class Widget {
     this.table.show(a);
     this.eigen.show(a);
     this.shapes.show(a, s);
+    this.tuning.show(a);
+    this.placement.show(a);
     if (a.simulation) {
       this.error.show(a);
       this.modeError.show(a);
@@ -210,7 +218,7 @@ export class Widget {
   }
 
   exportPngs() {
-    const names = ["eigenvalues", "mode-shapes", "error", "mode-error", "beam"];
+    const names = ["eigenvalues", "mode-shapes", "error", "mode-error", "beam", "tuning", "placement"];
     this.plots.forEach((plot, i) => plot.canvas.toBlob((blob) => blob && download(`${names[i]}.png`, blob), "image/png"));
   }
 

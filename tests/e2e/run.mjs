@@ -93,7 +93,7 @@ await test("every plot canvas has been drawn", async () => {
   const page = await newPage();
   await page.waitForTimeout(300);
   const colours = await canvasColours(page);
-  assert.equal(colours.length, 5);
+  assert.equal(colours.length, 7);
   colours.forEach((n, i) => assert.ok(n > 3, `canvas ${i} looks blank (${n} colours)`));
   await page.close();
 });
@@ -197,6 +197,35 @@ await test("a heavy request does not freeze the page", async () => {
   assert.ok(Date.now() - t0 < 1000, "main thread blocked");
   await ready(page);
   assert.equal((await tableLambdas(page)).length, 60);
+  await page.close();
+});
+
+await test("use best gamma applies the sweep's maximiser", async () => {
+  const page = await newPage();
+  const rateBefore = await page.evaluate(() => document.querySelector('[data-role="summary"]').textContent);
+  assert.match(await page.textContent('[data-role="why"]'), /mode 4 decays slowest/);
+  await page.click('[data-role="use-best-gamma"]');
+  await page.waitForFunction(() => Number(document.querySelector('[data-path="observer.gamma[0]"]').value) > 1000);
+  await ready(page);
+  const gamma = Number(await page.inputValue('[data-path="observer.gamma[0]"]'));
+  assert.ok(gamma > 1e4 && gamma < 1e7, `best gamma ${gamma}`);
+  const rateAfter = await page.textContent('[data-role="summary"]');
+  const rate = (t) => Number(/decay ([0-9.e+-]+) 1\/s/.exec(t)[1]);
+  assert.ok(rate(rateAfter) > 1e4 * rate(rateBefore), `${rateBefore} -> ${rateAfter}`);
+  await page.screenshot({ path: `${artifacts}best-gamma.png`, fullPage: true });
+  await page.close();
+});
+
+await test("clicking the placement map adds a sensor there", async () => {
+  const page = await newPage();
+  await page.selectOption('[data-role="placement-kind"]', "strain");
+  const box = await page.locator('[data-role="placement"] canvas').boundingBox();
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  await page.waitForFunction(() => document.querySelectorAll("[data-sensor]").length === 2);
+  await ready(page);
+  const at = Number(await page.inputValue('[data-path="sensors[1].at"]'));
+  assert.ok(at > 0.5 && at < 1.4, `sensor at ${at}`);
+  assert.equal(await page.inputValue('[data-path="observer.gamma[1]"]'), "0.001");
   await page.close();
 });
 
