@@ -44,6 +44,34 @@ fn main() {
         ("analysis: spillover N = 6, plant 30, K = 2001", scenario(r#"{"simulation": {"plant_modes": 30}}"#)),
         ("analysis: N = 500, no simulation, no dense matrices", scenario(r#"{"modes": 500, "simulation": false, "output": {"galerkin": false}}"#)),
     ];
+    let beam = Beam::paper();
+    let paper = scenario(r#"{"simulation": false}"#);
+    let model6 = Model::new(&beam, 6);
+    let galerkin6 = beam_observer::galerkin::Galerkin::new(&model6.modes, beam.l0, &paper.sensors, &[]);
+    let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
+    let name = "design: gain sweep, 200 points, paper preset";
+    if run(name) {
+        let spec = beam_observer::scenario::TuningSpec { points: 200, ..Default::default() };
+        median_time(name, || {
+            black_box(beam_observer::design::tune(&galerkin6, &model6.modes, &paper.sensors, &paper.gamma, amplitude, &spec).expect("tuning"));
+        });
+    }
+    let name = "design: placement map, 200 positions x 20 modes";
+    if run(name) {
+        let model20 = Model::new(&beam, 20);
+        let spec = beam_observer::scenario::PlacementSpec { points: 200 };
+        median_time(name, || {
+            black_box(beam_observer::design::placement(&model20.modes, amplitude, &spec));
+        });
+    }
+    let name = "design: Riccati (LQE) for N = 50";
+    if run(name) {
+        let model50 = Model::new(&beam, 50);
+        let galerkin50 = beam_observer::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &[]);
+        median_time(name, || {
+            black_box(beam_observer::kalman::lqe(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
+        });
+    }
     for (name, s) in &cases {
         if run(name) {
             median_time(name, || {

@@ -32,6 +32,9 @@ pub struct Analysis {
     /// the placement map, when `design.placement` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
     pub placement: Option<crate::design::Placement>,
+    /// the Kalman-Bucy filter for comparison, when `design.kalman` asks for it
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kalman: Option<crate::kalman::Kalman>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }

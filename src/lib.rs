@@ -17,6 +17,7 @@ pub mod design;
 pub mod error;
 pub mod galerkin;
 pub mod json;
+pub mod kalman;
 pub mod modes;
 pub mod observability;
 pub mod observer;
@@ -144,6 +145,10 @@ impl Model {
                 None => None,
             },
             placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
+            kalman: match &scenario.design.kalman {
+                Some(spec) => Some(kalman_report(&galerkin, &observer.f, scenario, spec)?),
+                None => None,
+            },
             notes,
         })
     }
@@ -172,6 +177,47 @@ impl Model {
         *cache = Some((key, response.clone()));
         response
     }
+}
+
+/// The Kalman-Bucy filter beside Theorem 1's observer (`design.kalman`),
+/// both simulated on the same noisy measurement when the scenario simulates.
+fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec: &scenario::KalmanSpec) -> Result<kalman::Kalman, InputError> {
+    let (l, residual) = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
+    let error = kalman::error_matrix_full(galerkin, &l);
+    let (error_eigenvalues, slowest_decay_rate) = kalman::spectrum(&error)
+        .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
+    let simulation = scenario.simulation.as_ref().map(|sim| {
+        let h = sim.horizon / (sim.samples - 1) as f64;
+        let mut gaussian = kalman::Gaussian::new(spec.seed);
+        // white noise of intensity R sampled every h: variance R / h
+        let noise: Vec<Vec<f64>> = spec
+            .measurement
+            .iter()
+            .map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect())
+            .collect();
+        let n = galerkin.modes();
+        let e0: Vec<f64> = (0..n)
+            .flat_map(|j| {
+                let i = &scenario.initial;
+                [i.q.value(j) - i.q_hat.value(j), i.p.value(j) - i.p_hat.value(j)]
+            })
+            .collect();
+        let paper_gain = nalgebra::DMatrix::from_fn(2 * n, f.first().map_or(0, Vec::len), |i, s| if i % 2 == 0 { f[i / 2][s] } else { 0.0 });
+        let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
+        kalman::NoisySimulation {
+            seed: spec.seed,
+            error_norm2: kalman::noisy_error(&error, &l, &e0, &noise, h, kappa, m),
+            paper_error_norm2: kalman::noisy_error(&observer::error_matrix(galerkin, f), &paper_gain, &e0, &noise, h, kappa, m),
+            noise,
+        }
+    });
+    Ok(kalman::Kalman {
+        L: (0..l.nrows()).map(|i| l.row(i).iter().copied().collect()).collect(),
+        error_eigenvalues,
+        slowest_decay_rate,
+        residual,
+        simulation,
+    })
 }
 
 /// The whole pipeline: scenario -> analysis.

@@ -171,6 +171,18 @@ pub struct Scenario {
 pub struct Design {
     pub tuning: Option<TuningSpec>,
     pub placement: Option<PlacementSpec>,
+    pub kalman: Option<KalmanSpec>,
+}
+
+/// The Kalman-Bucy filter's noise model and the simulation's noise seed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct KalmanSpec {
+    /// intensity of a white force on every mode (1/s^3 in modal units)
+    pub process: f64,
+    /// intensity of the white measurement noise of each sensor
+    pub measurement: Vec<f64>,
+    /// seed of the measurement noise added to y in the simulation
+    pub seed: u64,
 }
 
 /// A log sweep of a common scale sigma of the gains, gamma_s = sigma gamma_s^0.
@@ -252,7 +264,7 @@ impl Scenario {
         let plant_modes = simulation.as_ref().map_or(modes, |s| s.plant_modes);
         let initial = read_initial(field("initial"), modes, plant_modes)?;
         let output = read_output(field("output"), modes)?;
-        let design = read_design(field("design"), modes)?;
+        let design = read_design(field("design"), modes, sensors.len())?;
         Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design })
     }
 }
@@ -261,10 +273,10 @@ impl Scenario {
 pub const MAX_DESIGN_POINTS: usize = 2000;
 
 /// `design.tuning` / `design.placement`: `true` or an object of settings.
-fn read_design(value: Option<(&str, &Json)>, modes: usize) -> Result<Design, InputError> {
+fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Result<Design, InputError> {
     let mut design = Design::default();
     let Some((path, v)) = value else { return Ok(design) };
-    let entries = Field { path, value: v }.object(&["tuning", "placement"])?;
+    let entries = Field { path, value: v }.object(&["tuning", "placement", "kalman"])?;
     let settings = |key: &str, known: &[&str]| -> Result<Option<Vec<(String, Json)>>, InputError> {
         let p = join(path, key);
         match get(entries, key) {
@@ -306,6 +318,45 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize) -> Result<Design, Inp
             return Err(InputError::new(pp, format!("{} points of {modes} modes are too many", spec.points)));
         }
         design.placement = Some(spec);
+    }
+    if let Some(entries) = settings("kalman", &["process", "measurement", "seed"])? {
+        let kp = join(path, "kalman");
+        let mut spec = KalmanSpec { process: 1.0, measurement: vec![1e-8; sensors], seed: 1 };
+        if let Some(v) = get(&entries, "process") {
+            let p = join(&kp, "process");
+            spec.process = Field { path: &p, value: v }.number()?;
+            positive(&p, spec.process)?;
+        }
+        if let Some(v) = get(&entries, "measurement") {
+            let p = join(&kp, "measurement");
+            let f = Field { path: &p, value: v };
+            spec.measurement = match v {
+                Json::Number(_) => vec![f.number()?; sensors],
+                _ => {
+                    let items = f.array()?;
+                    if items.len() != sensors {
+                        return Err(f.error(format!("needs one intensity per sensor: {sensors} value(s) (got {})", items.len())));
+                    }
+                    let mut values = Vec::with_capacity(sensors);
+                    for (i, item) in items.iter().enumerate() {
+                        let pi = index(&p, i);
+                        values.push(Field { path: &pi, value: item }.number()?);
+                    }
+                    values
+                }
+            };
+            for (i, &m) in spec.measurement.iter().enumerate() {
+                positive(&index(&p, i), m)?;
+            }
+        }
+        if let Some(v) = get(&entries, "seed") {
+            let p = join(&kp, "seed");
+            spec.seed = Field { path: &p, value: v }.integer(0, u32::MAX as usize)? as u64;
+        }
+        if modes > crate::kalman::MAX_KALMAN_MODES {
+            return Err(InputError::new(kp, format!("solves the Riccati equation for at most {} modes (got {modes})", crate::kalman::MAX_KALMAN_MODES)));
+        }
+        design.kalman = Some(spec);
     }
     Ok(design)
 }

@@ -130,11 +130,12 @@ fn cli_refuses_bad_input_on_stderr_with_exit_2() {
 
 #[test]
 fn cli_flags_add_the_design_aids() {
-    let (code, stdout, stderr) = cli(r#"{"simulation": false}"#, &["analyze", "--tuning", "--placement", "-"]);
+    let (code, stdout, stderr) = cli(r#"{"simulation": false}"#, &["analyze", "--tuning", "--placement", "--kalman", "-"]);
     assert_eq!(code, 0, "{stderr}");
     let analysis: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
     assert!(analysis["tuning"]["best_rate"].as_f64().expect("best_rate") > analysis["observer"]["slowest_decay_rate"].as_f64().expect("rate"));
     assert_eq!(analysis["placement"]["x"].as_array().map(Vec::len), Some(200));
+    assert!(analysis["kalman"]["residual"].as_f64().expect("residual") < 1e-9);
     let (code, stdout, _) = cli("{}", &["analyze", "--frobnicate", "-"]);
     assert_eq!(code, 2);
     assert!(stdout.is_empty());

@@ -33,11 +33,12 @@ fn with_design(json: Json, aids: &[&str]) -> Json {
 }
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: beam-observer analyze [--tuning] [--placement] FILE|-
+const USAGE: &str = "usage: beam-observer analyze [--tuning] [--placement] [--kalman] FILE|-
   prints the analysis JSON (contract.md) of the scenario in FILE, or on standard input for -;
   exits 2 with a message naming the field when the scenario is refused
   --tuning     add the gain sweep (as \"design\": {\"tuning\": true} would)
-  --placement  add the sensor placement map (\"design\": {\"placement\": true})";
+  --placement  add the sensor placement map (\"design\": {\"placement\": true})
+  --kalman     add the Kalman-Bucy filter for comparison (\"design\": {\"kalman\": true})";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -47,7 +48,7 @@ fn main() -> ExitCode {
     }
     let (flags, rest): (Vec<&String>, Vec<&String>) = args.iter().skip(1).partition(|a| a.starts_with("--"));
     let path = match (args.first().map(String::as_str), rest.as_slice()) {
-        (Some("analyze"), [path]) if flags.iter().all(|f| *f == "--tuning" || *f == "--placement") => path.as_str(),
+        (Some("analyze"), [path]) if flags.iter().all(|f| ["--tuning", "--placement", "--kalman"].contains(&f.as_str())) => path.as_str(),
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);

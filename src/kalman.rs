@@ -1,0 +1,246 @@
+//! A second observer for comparison: the steady-state Kalman-Bucy filter
+//! (LQE) of the Galerkin model, and both observers driven by the same noisy
+//! measurement.
+//!
+//! Model: z' = A z + B u + G w, y = C z + v, with w a white force on every
+//! mode (G = the p rows, intensity `process`) and v white measurement noise
+//! (intensity `measurement[s]` per sensor). The gain is L = P C^T R^-1 with P
+//! the stabilising solution of the filter Riccati equation
+//!
+//! ```text
+//! A P + P A^T - P C^T R^-1 C P + G Q G^T = 0.
+//! ```
+//!
+//! It is solved in balanced coordinates (omega_j q_j, p_j), where A is skew,
+//! by the matrix sign function of the Hamiltonian with determinant scaling,
+//! then polished by Newton steps on the Riccati residual.
+
+use crate::error::InputError;
+use crate::galerkin::Galerkin;
+use crate::observer::error_matrix;
+use nalgebra::{Complex, DMatrix, DVector};
+use serde::Serialize;
+
+/// Largest model the Riccati solver takes.
+pub const MAX_KALMAN_MODES: usize = 60;
+
+/// The Kalman-Bucy filter and its comparison with Theorem 1's observer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct Kalman {
+    /// 2N x S gain, state order (q_1, p_1, ...)
+    pub L: Vec<Vec<f64>>,
+    /// [re, im] of the eigenvalues of A - LC
+    pub error_eigenvalues: Vec<[f64; 2]>,
+    pub slowest_decay_rate: f64,
+    /// ||Riccati(P)||_F / (||A P||_F + ||P A^T||_F + ||P C^T R^-1 C P||_F + ||G Q G^T||_F)
+    pub residual: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<NoisySimulation>,
+}
+
+/// Both observers on the same noisy y (the plant itself is noise-free).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NoisySimulation {
+    pub seed: u64,
+    /// ||e||^2 of the Kalman filter (contract.md's error_norm2 measure)
+    pub error_norm2: Vec<f64>,
+    /// ||e||^2 of Theorem 1's observer with the same noise
+    pub paper_error_norm2: Vec<f64>,
+    /// the measurement noise added to y_s at t_k
+    pub noise: Vec<Vec<f64>>,
+}
+
+/// Gaussian numbers from a seeded PCG32 and Box-Muller: the same seed gives
+/// the same sequence on every platform.
+pub struct Gaussian {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl Gaussian {
+    pub fn new(seed: u64) -> Gaussian {
+        let mut g = Gaussian { state: seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407), spare: None };
+        g.next_u32();
+        g
+    }
+
+    fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        let rot = (old >> 59) as u32;
+        xorshifted.rotate_right(rot)
+    }
+
+    /// Uniform in (0, 1].
+    fn uniform(&mut self) -> f64 {
+        let bits = (u64::from(self.next_u32()) << 21) ^ u64::from(self.next_u32() >> 11);
+        (bits as f64 + 1.0) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal number.
+    pub fn normal(&mut self) -> f64 {
+        if let Some(s) = self.spare.take() {
+            return s;
+        }
+        let (u, v) = (self.uniform(), self.uniform());
+        let radius = (-2.0 * u.ln()).sqrt();
+        let angle = 2.0 * std::f64::consts::PI * v;
+        self.spare = Some(radius * angle.sin());
+        radius * angle.cos()
+    }
+}
+
+/// The stabilising solution of A P + P A^T - P C^T R^-1 C P + W = 0 (all in
+/// the coordinates given), by the scaled sign function of the Hamiltonian
+/// H = [[A^T, -C^T R^-1 C], [-W, -A]] and Newton polishing.
+pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let s = c.transpose() * r_inv * c;
+    let mut h = DMatrix::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(&a.transpose());
+    h.view_mut((0, n), (n, n)).copy_from(&(-&s));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-w));
+    h.view_mut((n, n), (n, n)).copy_from(&(-a));
+    let mut z = h;
+    for _ in 0..100 {
+        let lu = z.clone().lu();
+        let det = lu.determinant();
+        let inverse = lu.try_inverse()?;
+        let scale = if det.is_finite() && det != 0.0 { det.abs().powf(-1.0 / (2 * n) as f64) } else { 1.0 };
+        let next = (&z * scale + inverse / scale) * 0.5;
+        let change = (&next - &z).norm() / next.norm();
+        z = next;
+        if change < 1e-13 {
+            break;
+        }
+    }
+    // [Z12; Z22 + I] P = -[Z11 + I; Z21], least squares
+    let identity = DMatrix::<f64>::identity(n, n);
+    let mut lhs = DMatrix::zeros(2 * n, n);
+    lhs.view_mut((0, 0), (n, n)).copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((n, 0), (n, n)).copy_from(&(z.view((n, n), (n, n)) + &identity));
+    let mut rhs = DMatrix::zeros(2 * n, n);
+    rhs.view_mut((0, 0), (n, n)).copy_from(&(-(z.view((0, 0), (n, n)) + &identity)));
+    rhs.view_mut((n, 0), (n, n)).copy_from(&(-z.view((n, 0), (n, n))));
+    let normal = lhs.transpose() * &lhs;
+    let mut p = normal.cholesky()?.solve(&(lhs.transpose() * rhs));
+    p = (&p + p.transpose()) * 0.5;
+    // Newton (Kleinman) polishing: (A - P S) X + X (A - P S)^T = -(W + P S P), solved densely
+    for _ in 0..3 {
+        let closed = a - &p * &s;
+        let rhs = -(w + &p * &s * &p);
+        match lyapunov(&closed, &rhs) {
+            Some(x) => p = (&x + x.transpose()) * 0.5,
+            None => break,
+        }
+    }
+    p.iter().all(|v| v.is_finite()).then_some(p)
+}
+
+/// X with M X + X M^T = Y, by the Kronecker form (small n only).
+fn lyapunov(m: &DMatrix<f64>, y: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = m.nrows();
+    if n > 40 {
+        return None;
+    }
+    let identity = DMatrix::<f64>::identity(n, n);
+    let k = identity.kronecker(m) + m.kronecker(&identity);
+    let vec_y = DVector::from_column_slice(y.as_slice());
+    let x = k.lu().solve(&vec_y)?;
+    Some(DMatrix::from_column_slice(n, n, x.as_slice()))
+}
+
+/// The residual of the filter Riccati equation, relative to its terms.
+pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
+    let ap = a * p;
+    let pa = p * a.transpose();
+    let quadratic = p * c.transpose() * r_inv * c * p;
+    let residual = &ap + &pa - &quadratic + w;
+    residual.norm() / (ap.norm() + pa.norm() + quadratic.norm() + w.norm())
+}
+
+/// The LQE for the model `galerkin` with noise intensities `process` (a
+/// white force on every mode) and `measurement` (per sensor).
+pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<(DMatrix<f64>, f64), InputError> {
+    let n = galerkin.modes();
+    let sensors = galerkin.sensors();
+    // balanced coordinates x = D z, D = diag(omega_j, 1)
+    let d: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
+    let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
+        let (mi, mj) = (i / 2, j / 2);
+        if mi != mj {
+            0.0
+        } else if i % 2 == 0 && j % 2 == 1 {
+            d[i] / d[j]
+        } else if i % 2 == 1 && j % 2 == 0 {
+            -galerkin.lambda[mi] * d[i] / d[j]
+        } else {
+            0.0
+        }
+    });
+    let c = DMatrix::from_fn(sensors, 2 * n, |s, j| if j % 2 == 0 { galerkin.c[j / 2][s] / d[j] } else { 0.0 });
+    let r_inv = DMatrix::from_fn(sensors, sensors, |i, j| if i == j { 1.0 / measurement[i] } else { 0.0 });
+    let w = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i == j && i % 2 == 1 { process } else { 0.0 });
+    let refuse = || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
+    let p_balanced = filter_riccati(&a, &c, &r_inv, &w).ok_or_else(refuse)?;
+    let residual = riccati_residual(&a, &c, &r_inv, &w, &p_balanced);
+    // L = P C^T R^-1 in balanced coordinates, then back: L_z = D^-1 L_x
+    let l_balanced = &p_balanced * c.transpose() * &r_inv;
+    let l = DMatrix::from_fn(2 * n, sensors, |i, s| l_balanced[(i, s)] / d[i]);
+    Ok((l, residual))
+}
+
+/// The error matrix A - LC for a full 2N x S gain.
+pub fn error_matrix_full(galerkin: &Galerkin, l: &DMatrix<f64>) -> DMatrix<f64> {
+    let zero_gain: Vec<Vec<f64>> = vec![vec![0.0; galerkin.sensors()]; galerkin.modes()];
+    let mut m = error_matrix(galerkin, &zero_gain);
+    for i in 0..m.nrows() {
+        for k in 0..galerkin.modes() {
+            let lc: f64 = (0..galerkin.sensors()).map(|s| l[(i, s)] * galerkin.c[k][s]).sum();
+            m[(i, 2 * k)] -= lc;
+        }
+    }
+    m
+}
+
+/// Eigenvalues of a small dense matrix as [re, im], and -max re.
+pub fn spectrum(m: &DMatrix<f64>) -> Option<(Vec<[f64; 2]>, f64)> {
+    let n = m.nrows();
+    let schur = nalgebra::linalg::Schur::try_new(m.clone(), f64::EPSILON, 100 * n.max(10))?;
+    let values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    let slowest = values.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
+    Some((values.iter().map(|z| [z.re, z.im]).collect(), slowest))
+}
+
+/// e_{k+1} = exp(E h) e_k + Gamma v_k with v held over each interval
+/// (zero-order hold of the sampled noise), exactly; returns ||e||^2.
+pub fn noisy_error(
+    error: &DMatrix<f64>,
+    gain: &DMatrix<f64>,
+    e0: &[f64],
+    noise: &[Vec<f64>],
+    h: f64,
+    kappa: f64,
+    m: f64,
+) -> Vec<f64> {
+    let n = error.nrows();
+    let sensors = gain.ncols();
+    let samples = noise.first().map_or(0, Vec::len);
+    // [[E, -L], [0, 0]] h exponentiated: [[Phi, Gamma], [0, I]]
+    let mut augmented = DMatrix::zeros(n + sensors, n + sensors);
+    augmented.view_mut((0, 0), (n, n)).copy_from(error);
+    augmented.view_mut((0, n), (n, sensors)).copy_from(&(-gain));
+    let step = (augmented * h).exp();
+    let phi = step.view((0, 0), (n, n)).clone_owned();
+    let gamma = step.view((0, n), (n, sensors)).clone_owned();
+    let mut e = DVector::from_column_slice(e0);
+    let mut out = Vec::with_capacity(samples);
+    for k in 0..samples {
+        out.push((0..n / 2).map(|j| 0.5 * kappa * e[2 * j] * e[2 * j] + 0.5 * m * e[2 * j + 1] * e[2 * j + 1]).sum());
+        let v = DVector::from_fn(sensors, |s, _| noise[s][k]);
+        e = &phi * &e + &gamma * v;
+    }
+    out
+}
