@@ -3,7 +3,7 @@
 // (path, value); structural edits (add/remove, kinds, presets) report a new
 // scenario. Inline error messages sit next to the control they name.
 
-import { PRESETS, addActuator, addSensor, getPath, removeActuator, removeSensor, setPath, signalOfKind } from "./state.js";
+import { PRESETS, addActuator, addSensor, getPath, removeActuator, removeSensor, setPath, signalOfKind, withKalman } from "./state.js";
 import { element } from "./views.js";
 
 const BEAM_FIELDS = [
@@ -69,6 +69,19 @@ export class Controls {
       this.number("initial.p", "p(0)", "1/s", "plant modal velocity"),
       this.number("initial.q_hat", "q̂(0)", "", "observer"),
       this.number("initial.p_hat", "p̂(0)", "1/s", "observer"),
+    ]));
+    const kalman = scenario.design && scenario.design.kalman;
+    const toggle = element("input", { type: "checkbox", "data-role": "kalman-toggle" });
+    toggle.checked = Boolean(kalman);
+    toggle.addEventListener("change", () => this.handlers.onScenario(withKalman(this.scenario, toggle.checked)));
+    c.append(this.section("Kalman filter (comparison)", [
+      element("label", { class: "bo-row" }, toggle, " compare with the steady-state Kalman–Bucy filter"),
+      ...(kalman ? [
+        this.number("design.kalman.process", "Q", "", "process noise intensity: a white force on every mode"),
+        this.number("design.kalman.measurement", "R", "", "measurement noise intensity (every sensor)"),
+        this.number("design.kalman.seed", "seed", "", "seed of the measurement noise", { step: "1", min: "0" }),
+      ] : []),
+      this.errorSlot("design.kalman"),
     ]));
     const sim = scenario.simulation;
     c.append(this.section("Simulation", sim ? [

@@ -144,6 +144,17 @@ export function withNumber(scenario, path, value) {
   return s;
 }
 
+/** The Kalman filter comparison switched on (default intensities) or off. */
+export function withKalman(scenario, on) {
+  const s = clone(scenario);
+  if (on) s.design = { ...(s.design || {}), kalman: { process: 1, measurement: 1e-8, seed: 1 } };
+  else if (s.design) {
+    delete s.design.kalman;
+    if (Object.keys(s.design).length === 0) delete s.design;
+  }
+  return s;
+}
+
 /** Adds a sensor (with its gamma) to a scenario, at `at` if given; returns the new scenario. */
 export function addSensor(scenario, kind, at) {
   const s = clone(scenario);
@@ -197,7 +208,7 @@ export function requestFor(scenario) {
   const s = clone(scenario);
   s.output = { galerkin: false, shapes: 161 };
   // the design aids, while they stay cheap
-  if ((Number(s.modes) || 0) <= 40) s.design = { tuning: { points: 120 }, placement: { points: 200 } };
+  if ((Number(s.modes) || 0) <= 40) s.design = { ...(s.design || {}), tuning: { points: 120 }, placement: { points: 200 } };
   // long runs: the page draws the error measures, not the modal coordinates
   if (s.simulation && (Number(s.simulation.samples) || 0) * (Number(s.simulation.plant_modes) || 0) > 2e6) s.output.modal_series = false;
   if (s.simulation && typeof s.simulation === "object") {

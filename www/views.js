@@ -293,3 +293,31 @@ export class PlacementMap {
     });
   }
 }
+
+/** Theorem 1's observer and the Kalman-Bucy filter on the same noisy y. */
+export class KalmanPlot {
+  constructor(container) {
+    this.plot = new Plot(container, { title: "Noisy y: Theorem 1's observer vs the Kalman filter", xLabel: "t (s)", yLabel: "‖e‖² (J)", logY: true, legend: "bottom-left" });
+    this.text = element("p", { class: "bo-why", "data-role": "kalman-summary" });
+    container.append(this.text);
+    this.container = container;
+  }
+
+  show(analysis) {
+    const k = analysis.kalman;
+    this.container.hidden = !k;
+    if (!k) return;
+    this.text.textContent =
+      `Slowest error decay: Kalman filter ${formatValue(k.slowest_decay_rate)} 1/s, Theorem 1's observer ${formatValue(analysis.observer.slowest_decay_rate)} 1/s ` +
+      `(Riccati residual ${k.residual.toExponential(1)}).`;
+    const s = k.simulation;
+    if (!s) return;
+    const t = analysis.simulation.t;
+    this.plot.set({
+      series: [
+        { label: "Theorem 1 observer, noisy y", x: t, y: s.paper_error_norm2 },
+        { label: "Kalman filter, noisy y", x: t, y: s.error_norm2, color: COLORS[2] },
+      ],
+    });
+  }
+}

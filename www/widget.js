@@ -8,7 +8,7 @@ import { Computer } from "./compute.js";
 import { Controls } from "./controls.js";
 import { seriesColumns, toCsv } from "./csv.js";
 import { addSensor, clone, decodeHash, encodeHash, fieldOfError, paperScenario, requestFor, withNumber } from "./state.js";
-import { BeamAnimation, EigenvaluePlot, ErrorPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
+import { BeamAnimation, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
 
 const STYLESHEET = new URL("./widget.css", import.meta.url).href;
 
@@ -32,6 +32,8 @@ function complete(partial) {
   if (s.simulation && !(p.simulation && p.simulation.plant_modes)) s.simulation.plant_modes = Math.max(s.simulation.plant_modes, s.modes);
   if (s.simulation) delete s.simulation.field;
   delete s.output;
+  delete s.design;
+  if (p.design && p.design.kalman) s.design = { kalman: p.design.kalman === true ? { process: 1, measurement: 1e-8, seed: 1 } : p.design.kalman };
   return s;
 }
 
@@ -123,7 +125,8 @@ export class Widget {
       this.setScenario(s, { render: true });
     });
     this.placement = new PlacementMap(panel("placement"), (kind, at) => this.setScenario(addSensor(this.scenario, kind, at), { render: true }));
-    this.plots = [this.eigen.plot, this.shapes.plot, this.error.plot, this.modeError.plot, this.beam.plot, this.tuning.plot, this.placement.plot];
+    this.kalman = new KalmanPlot(panel("kalman"));
+    this.plots = [this.eigen.plot, this.shapes.plot, this.error.plot, this.modeError.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
   }
 
   tool(text, onClick, role) {
@@ -201,6 +204,7 @@ export class Widget {
     this.shapes.show(a, s);
     this.tuning.show(a);
     this.placement.show(a);
+    this.kalman.show(a);
     if (a.simulation) {
       this.error.show(a);
       this.modeError.show(a);
@@ -218,7 +222,7 @@ export class Widget {
   }
 
   exportPngs() {
-    const names = ["eigenvalues", "mode-shapes", "error", "mode-error", "beam", "tuning", "placement"];
+    const names = ["eigenvalues", "mode-shapes", "error", "mode-error", "beam", "tuning", "placement", "kalman"];
     this.plots.forEach((plot, i) => plot.canvas.toBlob((blob) => blob && download(`${names[i]}.png`, blob), "image/png"));
   }
 

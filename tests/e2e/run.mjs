@@ -93,8 +93,9 @@ await test("every plot canvas has been drawn", async () => {
   const page = await newPage();
   await page.waitForTimeout(300);
   const colours = await canvasColours(page);
-  assert.equal(colours.length, 7);
-  colours.forEach((n, i) => assert.ok(n > 3, `canvas ${i} looks blank (${n} colours)`));
+  assert.equal(colours.length, 8);
+  // the Kalman comparison (canvas 7) is hidden until switched on
+  colours.slice(0, 7).forEach((n, i) => assert.ok(n > 3, `canvas ${i} looks blank (${n} colours)`));
   await page.close();
 });
 
@@ -226,6 +227,21 @@ await test("clicking the placement map adds a sensor there", async () => {
   const at = Number(await page.inputValue('[data-path="sensors[1].at"]'));
   assert.ok(at > 0.5 && at < 1.4, `sensor at ${at}`);
   assert.equal(await page.inputValue('[data-path="observer.gamma[1]"]'), "0.001");
+  await page.close();
+});
+
+await test("the Kalman filter comparison draws both observers on noisy data", async () => {
+  const page = await newPage();
+  await page.check('[data-role="kalman-toggle"]');
+  await page.waitForFunction(() => /Kalman filter/.test(document.querySelector('[data-role="kalman-summary"]').textContent));
+  await ready(page);
+  const summary = await page.textContent('[data-role="kalman-summary"]');
+  const rates = [...summary.matchAll(/([0-9.]+(?:e[-+]?[0-9]+)?) 1\/s/g)].map((m) => Number(m[1]));
+  assert.ok(rates[0] > 1e3 * rates[1], summary);
+  const colours = await canvasColours(page);
+  assert.ok(colours[7] > 3, "Kalman plot drawn");
+  assert.match(await page.evaluate(() => location.hash), /kalman/);
+  await page.screenshot({ path: `${artifacts}kalman.png`, fullPage: true });
   await page.close();
 });
 
