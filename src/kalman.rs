@@ -12,8 +12,9 @@
 //! ```
 //!
 //! It is solved in balanced coordinates (omega_j q_j, p_j), where A is skew,
-//! by the matrix sign function of the Hamiltonian with determinant scaling,
-//! then polished by Newton steps on the Riccati residual.
+//! by the matrix sign function of the Hamiltonian with Frobenius-norm
+//! scaling, then (up to 10 modes, where its residual is above 1e-12)
+//! polished by Newton steps.
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
@@ -105,10 +106,11 @@ pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, 
     h.view_mut((n, n), (n, n)).copy_from(&(-a));
     let mut z = h;
     for _ in 0..100 {
-        let lu = z.clone().lu();
-        let det = lu.determinant();
-        let inverse = lu.try_inverse()?;
-        let scale = if det.is_finite() && det != 0.0 { det.abs().powf(-1.0 / (2 * n) as f64) } else { 1.0 };
+        let inverse = z.clone().try_inverse()?;
+        // Frobenius-norm scaling: |c| = sqrt(||Z^-1|| / ||Z||), suited to
+        // the beam's eigenvalues spread over decades near the imaginary axis
+        let scale = (inverse.norm() / z.norm()).sqrt();
+        let scale = if scale.is_finite() && scale > 0.0 { scale } else { 1.0 };
         let next = (&z * scale + inverse / scale) * 0.5;
         let change = (&next - &z).norm() / next.norm();
         z = next;
@@ -127,8 +129,12 @@ pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, 
     let normal = lhs.transpose() * &lhs;
     let mut p = normal.cholesky()?.solve(&(lhs.transpose() * rhs));
     p = (&p + p.transpose()) * 0.5;
-    // Newton (Kleinman) polishing: (A - P S) X + X (A - P S)^T = -(W + P S P), solved densely
+    // Newton (Kleinman) polishing where the sign function left a residual:
+    // (A - P S) X + X (A - P S)^T = -(W + P S P), solved densely (small n)
     for _ in 0..3 {
+        if riccati_residual(a, c, r_inv, w, &p) < 1e-12 {
+            break;
+        }
         let closed = a - &p * &s;
         let rhs = -(w + &p * &s * &p);
         match lyapunov(&closed, &rhs) {
@@ -142,7 +148,7 @@ pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, 
 /// X with M X + X M^T = Y, by the Kronecker form (small n only).
 fn lyapunov(m: &DMatrix<f64>, y: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = m.nrows();
-    if n > 40 {
+    if n > 20 {
         return None;
     }
     let identity = DMatrix::<f64>::identity(n, n);
