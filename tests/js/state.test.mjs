@@ -86,3 +86,13 @@ test("every preset is a full scenario", () => {
   assert.equal(PRESETS.half.make().beam.l0, 1.875 / 2);
   assert.equal(PRESETS.spillover.make().simulation.plant_modes, 30);
 });
+
+test("the Kalman comparison switches on with defaults and off cleanly", async () => {
+  const { withKalman } = await import("../../www/state.js");
+  const on = withKalman(paperScenario(), true);
+  assert.deepEqual(on.design.kalman, { process: 1, measurement: 1e-8, seed: 1 });
+  const request = requestFor(on);
+  assert.ok(request.design.kalman && request.design.tuning, "the request keeps the user's Kalman settings");
+  const off = withKalman(on, false);
+  assert.equal(off.design, undefined);
+});
