@@ -196,12 +196,7 @@ fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec:
             .map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect())
             .collect();
         let n = galerkin.modes();
-        let e0: Vec<f64> = (0..n)
-            .flat_map(|j| {
-                let i = &scenario.initial;
-                [i.q.value(j) - i.q_hat.value(j), i.p.value(j) - i.p_hat.value(j)]
-            })
-            .collect();
+        let e0 = simulate::initial_error(&scenario.initial, n);
         let paper_gain = nalgebra::DMatrix::from_fn(2 * n, f.first().map_or(0, Vec::len), |i, s| if i % 2 == 0 { f[i / 2][s] } else { 0.0 });
         let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
         kalman::NoisySimulation {

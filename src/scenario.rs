@@ -328,26 +328,7 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Re
             positive(&p, spec.process)?;
         }
         if let Some(v) = get(&entries, "measurement") {
-            let p = join(&kp, "measurement");
-            let f = Field { path: &p, value: v };
-            spec.measurement = match v {
-                Json::Number(_) => vec![f.number()?; sensors],
-                _ => {
-                    let items = f.array()?;
-                    if items.len() != sensors {
-                        return Err(f.error(format!("needs one intensity per sensor: {sensors} value(s) (got {})", items.len())));
-                    }
-                    let mut values = Vec::with_capacity(sensors);
-                    for (i, item) in items.iter().enumerate() {
-                        let pi = index(&p, i);
-                        values.push(Field { path: &pi, value: item }.number()?);
-                    }
-                    values
-                }
-            };
-            for (i, &m) in spec.measurement.iter().enumerate() {
-                positive(&index(&p, i), m)?;
-            }
+            spec.measurement = per_sensor(&join(&kp, "measurement"), v, sensors, "intensity")?;
         }
         if let Some(v) = get(&entries, "seed") {
             let p = join(&kp, "seed");
@@ -507,31 +488,35 @@ fn read_actuators(value: Option<(&str, &Json)>, beam: &Beam) -> Result<Vec<Actua
 fn read_gamma(value: Option<(&str, &Json)>, sensors: usize) -> Result<Vec<f64>, InputError> {
     let Some((path, v)) = value else { return Ok(vec![3.0; sensors]) };
     let entries = Field { path, value: v }.object(&["gamma"])?;
-    let gp = join(path, "gamma");
-    let Some(g) = get(entries, "gamma") else { return Ok(vec![3.0; sensors]) };
-    let gf = Field { path: &gp, value: g };
-    let gamma = match g {
-        Json::Number(_) => vec![gf.number()?; sensors],
+    match get(entries, "gamma") {
+        Some(g) => per_sensor(&join(path, "gamma"), g, sensors, "gamma"),
+        None => Ok(vec![3.0; sensors]),
+    }
+}
+
+/// A positive number for every sensor, or an array of one per sensor
+/// (`observer.gamma`, `design.kalman.measurement`).
+fn per_sensor(path: &str, value: &Json, sensors: usize, what: &str) -> Result<Vec<f64>, InputError> {
+    let f = Field { path, value };
+    let values = match value {
+        Json::Number(_) => vec![f.number()?; sensors],
         _ => {
-            let items = gf.array()?;
+            let items = f.array()?;
             if items.len() != sensors {
-                return Err(gf.error(format!(
-                    "needs one gamma per sensor: {sensors} value(s) (got {})",
-                    items.len()
-                )));
+                return Err(f.error(format!("needs one {what} per sensor: {sensors} value(s) (got {})", items.len())));
             }
-            let mut gamma = Vec::with_capacity(items.len());
+            let mut values = Vec::with_capacity(items.len());
             for (s, item) in items.iter().enumerate() {
-                let p = index(&gp, s);
-                gamma.push(Field { path: &p, value: item }.number()?);
+                let p = index(path, s);
+                values.push(Field { path: &p, value: item }.number()?);
             }
-            gamma
+            values
         }
     };
-    for (s, &g) in gamma.iter().enumerate() {
-        positive(&index(&gp, s), g)?;
+    for (s, &v) in values.iter().enumerate() {
+        positive(&index(path, s), v)?;
     }
-    Ok(gamma)
+    Ok(values)
 }
 
 fn read_signal(path: &str, v: &Json) -> Result<Signal, InputError> {

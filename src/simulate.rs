@@ -296,6 +296,11 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     PlantResponse { q, p }
 }
 
+/// e(0) = z(0) - zbar(0) over the observer's n modes: (Delta_1, delta_1, ...).
+pub fn initial_error(initial: &Initial, n: usize) -> Vec<f64> {
+    (0..n).flat_map(|j| [initial.q.value(j) - initial.q_hat.value(j), initial.p.value(j) - initial.p_hat.value(j)]).collect()
+}
+
 /// Simulates the observer with gain f against the plant `plant` (its first
 /// N = `observer_modes` modes are the observer's model) whose response is
 /// `plant_response`, on the time grid of `spec`.
@@ -326,11 +331,7 @@ pub fn simulate(
     // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
     let observer_model = plant.truncated(n);
     let (ne, nr) = (2 * n, 2 * rest);
-    let mut e0 = DVector::zeros(ne);
-    for j in 0..n {
-        e0[2 * j] = initial.q.value(j) - initial.q_hat.value(j);
-        e0[2 * j + 1] = initial.p.value(j) - initial.p_hat.value(j);
-    }
+    let e0 = DVector::from_vec(initial_error(initial, n));
     let errors = if rest == 0 {
         let scale = oscillator_scale(&plant.lambda[..n], 0);
         propagate(&error_matrix(&observer_model, f), &scale, &[], &e0, h, samples, &[])
