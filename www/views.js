@@ -235,7 +235,7 @@ export class ModeTable {
 /** Slowest decay rate vs the gain scale, with the best gain one click away. */
 export class TuningPlot {
   constructor(container, onUseBest) {
-    this.plot = new Plot(container, { title: "Slowest error decay vs gain (common scale of γ)", xLabel: "γ₁ (gain of sensor 1)", yLabel: "rate (1/s)", logX: true, logY: true });
+    this.plot = new Plot(container, { title: "Slowest error decay vs gain (common scale of γ)", xLabel: "γ₁ (gain of sensor 1)", yLabel: "rate (1/s)", logX: true, logY: true, legend: "bottom-right" });
     this.button = element("button", { type: "button", "data-role": "use-best-gamma", text: "Use best γ" });
     this.why = element("p", { class: "bo-why", "data-role": "why" });
     container.append(element("div", { class: "bo-inline" }, this.button), this.why);
