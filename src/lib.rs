@@ -105,6 +105,14 @@ impl Model {
             }
             s
         });
+        if let Some(s) = &simulation
+            && !s.is_finite()
+        {
+            return Err(InputError::new(
+                "simulation",
+                "the simulation overflowed (values beyond 1e308); lower simulation.horizon or the input amplitudes and frequencies",
+            ));
+        }
 
         let modes = observed
             .iter()

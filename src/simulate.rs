@@ -47,6 +47,25 @@ pub struct Simulation {
     pub field: Option<DeflectionField>,
 }
 
+impl Simulation {
+    /// True when every value is a finite number.
+    pub fn is_finite(&self) -> bool {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let all = |rows: &[Vec<f64>]| rows.iter().all(|r| finite(r));
+        finite(&self.error_norm2)
+            && finite(&self.lyapunov)
+            && finite(&self.deflection_error2)
+            && all(&self.mode_error_energy)
+            && all(&self.q)
+            && all(&self.p)
+            && all(&self.q_hat)
+            && all(&self.p_hat)
+            && all(&self.y)
+            && all(&self.y_hat)
+            && self.field.as_ref().is_none_or(|f| all(&f.w) && all(&f.w_hat))
+    }
+}
+
 /// w(x, t) and w_hat(x, t) on a grid, for animation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DeflectionField {

@@ -140,3 +140,11 @@ fn cli_flags_add_the_design_aids() {
     assert_eq!(code, 2);
     assert!(stdout.is_empty());
 }
+
+#[test]
+fn an_overflowing_simulation_is_refused_not_returned_as_nan() {
+    for json in [r#"{"simulation": {"horizon": 1e300}}"#, r#"{"input": {"force": {"kind": "sine", "amplitude": 1e300, "omega": 1e300}}}"#] {
+        let message = beam_observer::analyze_text(json).map(|_| ()).expect_err(json).to_string();
+        assert!(message.starts_with("simulation: the simulation overflowed"), "{message}");
+    }
+}
