@@ -50,7 +50,8 @@ pub struct Simulation {
 impl Simulation {
     /// True when every value is a finite number.
     pub fn is_finite(&self) -> bool {
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        // x * 0 is NaN exactly for infinite or NaN x: a sum that vectorises
+        let finite = |v: &[f64]| v.iter().map(|x| x * 0.0).sum::<f64>() == 0.0;
         let all = |rows: &[Vec<f64>]| rows.iter().all(|r| finite(r));
         finite(&self.error_norm2)
             && finite(&self.lyapunov)
@@ -254,9 +255,21 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
     }
 }
 
-/// y = Phi x for a d x d column-major Phi, as column sweeps that vectorise.
+/// y = Phi x for a d x d column-major Phi, as column sweeps that vectorise
+/// (into a register-sized accumulator for small d).
 fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
     let d = x.len();
+    if d <= SMALL_DIMENSION {
+        let mut acc = [0.0f64; SMALL_DIMENSION];
+        let acc = &mut acc[..d];
+        for (column, &xj) in phi.chunks_exact(d).zip(x) {
+            for (a, &p) in acc.iter_mut().zip(column) {
+                *a += p * xj;
+            }
+        }
+        y.copy_from_slice(acc);
+        return;
+    }
     y.fill(0.0);
     for (column, &xj) in phi.chunks_exact(d).zip(x) {
         for (yi, &p) in y.iter_mut().zip(column) {
@@ -264,6 +277,9 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
         }
     }
 }
+
+/// States up to this dimension accumulate on the stack in [`apply`].
+const SMALL_DIMENSION: usize = 16;
 
 /// The balancing scale of a state made of `lambda.len()` (q, p) pairs and
 /// `extra` other states: (sqrt(lambda_j), 1) per pair, 1 for the rest.
