@@ -2,8 +2,8 @@
 //! propagated exactly (model.md, "Time propagation").
 //!
 //! - The plant: every mode is an undamped oscillator q'' + lambda q = b . u(t);
-//!   with the inputs' exosystem, [q_j, p_j, exosystem] is a small autonomous
-//!   system, exact at resonance too.
+//!   with the inputs' exosystem, a group of modes [q_j, p_j, ..., exosystem]
+//!   is a small autonomous system, exact at resonance too.
 //! - The error e = z_N - zbar: e' = (A - FC) e - F C_rest z_rest, where
 //!   z_rest are the plant modes beyond the observer's N (spillover). Without
 //!   spillover e_{k+1} = exp((A - FC) h) e_k. With it, [e; z_rest; exosystem]
@@ -142,7 +142,10 @@ impl Exosystem {
     }
 }
 
-/// Samples per block of the blocked propagation.
+/// Plant modes propagated together (sharing the exosystem): enough for the
+/// blocked products to pay, few enough that the block-diagonal work stays small.
+const PLANT_GROUP: usize = 8;
+/// Samples per block of the blocked propagation (a power of two).
 const BLOCK: usize = 32;
 /// From this state dimension on, a block of samples is one matrix product.
 const GEMM_DIMENSION: usize = 8;
@@ -189,8 +192,7 @@ fn propagate(
 fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, h: f64, onsets: &[Onset]) {
     let samples = out.ncols();
     let d = out.nrows();
-    let exp = |t: f64| -> DMatrix<f64> {
-        let mut e = (m * t).exp();
+    let exact_rotations = |mut e: DMatrix<f64>, t: f64| -> DMatrix<f64> {
         for &(i, omega) in rotations {
             let (sin, cos) = (omega * t).sin_cos();
             e[(i, i)] = cos;
@@ -200,8 +202,16 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         }
         e
     };
+    let exp = |t: f64| exact_rotations((m * t).exp(), t);
     let step = exp(h);
-    let block_step = if samples > 2 * BLOCK { Some(exp(BLOCK as f64 * h)) } else { None };
+    // exp(M B h) = exp(M h)^B by squaring (B a power of two)
+    let block_step = (samples > 2 * BLOCK).then(|| {
+        let mut power = step.clone();
+        for _ in 0..BLOCK.trailing_zeros() {
+            power = &power * &power;
+        }
+        exact_rotations(power, BLOCK as f64 * h)
+    });
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
     let mut split: Vec<(usize, Onset)> = onsets
@@ -304,28 +314,35 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     let plant_modes = plant.modes();
     let mut q = Vec::with_capacity(plant_modes);
     let mut p = Vec::with_capacity(plant_modes);
-    let onsets = exo.onsets_at(2);
-    for j in 0..plant_modes {
-        let d = 2 + exo.dimension;
-        let mut mj = DMatrix::zeros(d, d);
-        mj[(0, 1)] = 1.0;
-        mj[(1, 0)] = -plant.lambda[j];
-        for (i, state) in exo.input_state.iter().enumerate() {
-            if let Some(state) = state {
-                mj[(1, 2 + state)] += plant.b[j][i];
-            }
-        }
-        exo.write(&mut mj, 2);
+    // modes in groups sharing one exosystem: [q_j, p_j, ..., exosystem]
+    for first in (0..plant_modes).step_by(PLANT_GROUP) {
+        let group = first..(first + PLANT_GROUP).min(plant_modes);
+        let g = 2 * group.len();
+        let d = g + exo.dimension;
+        let mut mg = DMatrix::zeros(d, d);
         let mut x0 = DVector::zeros(d);
-        x0[0] = initial.q.value(j);
-        x0[1] = initial.p.value(j);
-        x0.rows_mut(2, exo.dimension).copy_from_slice(&exo.initial);
-        let scale = oscillator_scale(&plant.lambda[j..=j], exo.dimension);
-        let mut rotations = vec![(0, plant.lambda[j].sqrt())];
-        rotations.extend(exo.rotations_at(2));
-        let states = propagate(&mj, &scale, &rotations, &x0, h, samples, &onsets);
-        q.push(states.row(0).iter().copied().collect::<Vec<f64>>());
-        p.push(states.row(1).iter().copied().collect::<Vec<f64>>());
+        let mut rotations = Vec::with_capacity(group.len() + exo.rotations.len());
+        for (r, j) in group.clone().enumerate() {
+            mg[(2 * r, 2 * r + 1)] = 1.0;
+            mg[(2 * r + 1, 2 * r)] = -plant.lambda[j];
+            for (i, state) in exo.input_state.iter().enumerate() {
+                if let Some(state) = state {
+                    mg[(2 * r + 1, g + state)] += plant.b[j][i];
+                }
+            }
+            x0[2 * r] = initial.q.value(j);
+            x0[2 * r + 1] = initial.p.value(j);
+            rotations.push((2 * r, plant.lambda[j].sqrt()));
+        }
+        exo.write(&mut mg, g);
+        x0.rows_mut(g, exo.dimension).copy_from_slice(&exo.initial);
+        rotations.extend(exo.rotations_at(g));
+        let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
+        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g));
+        for r in 0..group.len() {
+            q.push(states.row(2 * r).iter().copied().collect::<Vec<f64>>());
+            p.push(states.row(2 * r + 1).iter().copied().collect::<Vec<f64>>());
+        }
     }
 
     PlantResponse { q, p }
