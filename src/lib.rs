@@ -76,8 +76,12 @@ impl Model {
         self.beam == scenario.beam && self.modes.len() >= Model::modes_needed(scenario)
     }
 
-    /// The full analysis of `scenario` on this model (which must cover it).
+    /// The full analysis of `scenario` on this model; a model that does not
+    /// cover the scenario (another beam, too few modes) is solved afresh.
     pub fn analyze(&self, scenario: &Scenario) -> Result<Analysis, InputError> {
+        if !self.covers(scenario) {
+            return Model::new(&scenario.beam, Model::modes_needed(scenario)).analyze(scenario);
+        }
         let n = scenario.modes;
         let beam = &self.beam;
         let plant_modes = Model::modes_needed(scenario);

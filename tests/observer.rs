@@ -174,3 +174,14 @@ fn large_gains_fall_back_to_a_dense_solver_and_stay_stable() {
     }
     assert!(a.observer.slowest_decay_rate > 0.0);
 }
+
+#[test]
+fn a_model_reused_for_another_beam_or_more_modes_gives_the_fresh_answer() {
+    let model = Model::new(&Beam::paper(), 3);
+    for json in [r#"{"modes": 6, "simulation": false}"#, r#"{"beam": {"m": 0.09}, "modes": 2, "simulation": false}"#] {
+        let s = scenario(json);
+        let reused = model.analyze(&s).expect("analysis");
+        let fresh = analyze(&s).expect("analysis");
+        assert_eq!(reused.eigenvalues, fresh.eigenvalues, "{json}");
+    }
+}
