@@ -19,6 +19,7 @@
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
 use crate::observer::error_matrix;
+use crate::simulate::error_energy;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 
@@ -244,7 +245,7 @@ pub fn noisy_error(
     let mut e = DVector::from_column_slice(e0);
     let mut out = Vec::with_capacity(samples);
     for k in 0..samples {
-        out.push((0..n / 2).map(|j| 0.5 * kappa * e[2 * j] * e[2 * j] + 0.5 * m * e[2 * j + 1] * e[2 * j + 1]).sum());
+        out.push((0..n / 2).map(|j| error_energy(kappa, m, e[2 * j], e[2 * j + 1])).sum());
         let v = DVector::from_fn(sensors, |s, _| noise[s][k]);
         e = &phi * &e + &gamma * v;
     }

@@ -101,7 +101,7 @@ impl Model {
         }
         let simulation = scenario.simulation.as_ref().map(|spec| {
             let response = self.plant_response(&plant, scenario, spec);
-            let mut s = simulate::simulate(&plant, response, all, n, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
+            let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
             if !scenario.output.modal_series {
                 for series in [&mut s.q, &mut s.p, &mut s.q_hat, &mut s.p_hat] {
                     series.clear();

@@ -131,6 +131,19 @@ impl Exosystem {
         }
     }
 
+    /// Writes mode j of `plant` as the oscillator [q, p]' = [[0, 1], [-lambda, 0]] [q, p]
+    /// + [0, b_j . u] at rows/columns row, row + 1 of m, its inputs read from
+    /// the exosystem at `offset`.
+    fn write_mode(&self, m: &mut DMatrix<f64>, row: usize, plant: &Galerkin, j: usize, offset: usize) {
+        m[(row, row + 1)] = 1.0;
+        m[(row + 1, row)] = -plant.lambda[j];
+        for (i, state) in self.input_state.iter().enumerate() {
+            if let Some(state) = state {
+                m[(row + 1, offset + state)] += plant.b[j][i];
+            }
+        }
+    }
+
     /// The rotation blocks (first state, omega) moved by `offset`.
     fn rotations_at(&self, offset: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         self.rotations.iter().map(move |&(state, omega)| (state + offset, omega))
@@ -323,13 +336,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         let mut x0 = DVector::zeros(d);
         let mut rotations = Vec::with_capacity(group.len() + exo.rotations.len());
         for (r, j) in group.clone().enumerate() {
-            mg[(2 * r, 2 * r + 1)] = 1.0;
-            mg[(2 * r + 1, 2 * r)] = -plant.lambda[j];
-            for (i, state) in exo.input_state.iter().enumerate() {
-                if let Some(state) = state {
-                    mg[(2 * r + 1, g + state)] += plant.b[j][i];
-                }
-            }
+            exo.write_mode(&mut mg, 2 * r, plant, j, g);
             x0[2 * r] = initial.q.value(j);
             x0[2 * r + 1] = initial.p.value(j);
             rotations.push((2 * r, plant.lambda[j].sqrt()));
@@ -348,20 +355,25 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     PlantResponse { q, p }
 }
 
+/// kappa/2 Delta^2 + m/2 delta^2: a mode's share of error_norm2 (Fig. 1).
+pub fn error_energy(kappa: f64, m: f64, delta_q: f64, delta_p: f64) -> f64 {
+    0.5 * kappa * delta_q * delta_q + 0.5 * m * delta_p * delta_p
+}
+
 /// e(0) = z(0) - zbar(0) over the observer's n modes: (Delta_1, delta_1, ...).
 pub fn initial_error(initial: &Initial, n: usize) -> Vec<f64> {
     (0..n).flat_map(|j| [initial.q.value(j) - initial.q_hat.value(j), initial.p.value(j) - initial.p_hat.value(j)]).collect()
 }
 
-/// Simulates the observer with gain f against the plant `plant` (its first
-/// N = `observer_modes` modes are the observer's model) whose response is
+/// Simulates the observer with gain f against the plant `plant` whose first
+/// N modes are the observer's model `observer_model` and whose response is
 /// `plant_response`, on the time grid of `spec`.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     plant: &Galerkin,
     plant_response: PlantResponse,
     modes: &[Mode],
-    observer_modes: usize,
+    observer_model: &Galerkin,
     f: &[Vec<f64>],
     input: &Input,
     initial: &Initial,
@@ -369,7 +381,7 @@ pub fn simulate(
     kappa: f64,
     m: f64,
 ) -> Simulation {
-    let n = observer_modes;
+    let n = observer_model.modes();
     let plant_modes = plant.modes();
     let rest = plant_modes - n;
     let sensors = plant.sensors();
@@ -381,16 +393,15 @@ pub fn simulate(
     let PlantResponse { q, p } = plant_response;
 
     // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
-    let observer_model = plant.truncated(n);
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
     let errors = if rest == 0 {
         let scale = oscillator_scale(&plant.lambda[..n], 0);
-        propagate(&error_matrix(&observer_model, f), &scale, &[], &e0, h, samples, &[])
+        propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[])
     } else {
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
-        mx.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(&observer_model, f));
+        mx.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(observer_model, f));
         for r in 0..rest {
             let j = n + r;
             // -F C_rest: q_i rows of e, q_j columns of z_rest
@@ -398,13 +409,7 @@ pub fn simulate(
                 let fc: f64 = f[i].iter().zip(&plant.c[j]).map(|(a, b)| a * b).sum();
                 mx[(2 * i, ne + 2 * r)] = -fc;
             }
-            mx[(ne + 2 * r, ne + 2 * r + 1)] = 1.0;
-            mx[(ne + 2 * r + 1, ne + 2 * r)] = -plant.lambda[j];
-            for (i, state) in exo.input_state.iter().enumerate() {
-                if let Some(state) = state {
-                    mx[(ne + 2 * r + 1, ne + nr + state)] += plant.b[j][i];
-                }
-            }
+            exo.write_mode(&mut mx, ne + 2 * r, plant, j, ne + nr);
         }
         exo.write(&mut mx, ne + nr);
         let mut x0 = DVector::zeros(dimension);
@@ -435,7 +440,7 @@ pub fn simulate(
         let mut p_hat_j = vec![0.0; samples];
         for k in 0..samples {
             let (delta_q, delta_p) = (e[k * stride + 2 * j], e[k * stride + 2 * j + 1]);
-            let energy = 0.5 * kappa * delta_q * delta_q + 0.5 * m * delta_p * delta_p;
+            let energy = error_energy(kappa, m, delta_q, delta_p);
             energy_j[k] = energy;
             error_norm2[k] += energy;
             lyapunov[k] += 0.5 * (delta_p * delta_p + lambda * delta_q * delta_q);

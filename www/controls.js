@@ -27,11 +27,6 @@ export class Controls {
     this.handlers = handlers;
   }
 
-  /** All control paths (for placing error messages). */
-  get paths() {
-    return [...this.container.querySelectorAll("[data-path]")].map((e) => e.dataset.path);
-  }
-
   /** Rebuilds every control from the scenario. */
   render(scenario) {
     this.scenario = scenario;
