@@ -144,10 +144,44 @@ export function withNumber(scenario, path, value) {
   return s;
 }
 
+/** The Kalman comparison's settings when it is switched on. */
+const KALMAN_DEFAULTS = { process: 1, measurement: 1e-8, seed: 1 };
+
+/**
+ * The full scenario the controls edit, from a partial one (a link, an
+ * import, an embedding attribute): the paper preset where fields are
+ * missing, one gamma per sensor, one torque per patch, a plant of at least
+ * N modes, and of the design aids only the Kalman comparison (the others are
+ * asked for by `requestFor`).
+ */
+export function completeScenario(partial) {
+  const s = paperScenario();
+  const p = clone(partial || {});
+  if (p.beam) Object.assign(s.beam, p.beam);
+  for (const key of ["modes", "sensors", "actuators"]) if (p[key] !== undefined) s[key] = p[key];
+  if (p.initial) s.initial = { ...s.initial, ...p.initial };
+  if (p.observer && p.observer.gamma !== undefined) {
+    s.observer.gamma = Array.isArray(p.observer.gamma) ? p.observer.gamma : s.sensors.map(() => p.observer.gamma);
+  } else s.observer.gamma = s.sensors.map((_, i) => (i < s.observer.gamma.length ? s.observer.gamma[i] : 3));
+  if (p.input) {
+    if (p.input.force) s.input.force = p.input.force;
+    if (p.input.torques) s.input.torques = p.input.torques;
+  }
+  while (s.input.torques.length < s.actuators.length) s.input.torques.push({ kind: "zero" });
+  if (p.simulation === false) s.simulation = false;
+  else {
+    s.simulation = { ...s.simulation, ...(typeof p.simulation === "object" ? p.simulation : {}) };
+    if (!(p.simulation && p.simulation.plant_modes)) s.simulation.plant_modes = Math.max(6, s.modes);
+    delete s.simulation.field;
+  }
+  if (p.design && p.design.kalman) s.design = { kalman: p.design.kalman === true ? { ...KALMAN_DEFAULTS } : p.design.kalman };
+  return s;
+}
+
 /** The Kalman filter comparison switched on (default intensities) or off. */
 export function withKalman(scenario, on) {
   const s = clone(scenario);
-  if (on) s.design = { ...(s.design || {}), kalman: { process: 1, measurement: 1e-8, seed: 1 } };
+  if (on) s.design = { ...(s.design || {}), kalman: { ...KALMAN_DEFAULTS } };
   else if (s.design) {
     delete s.design.kalman;
     if (Object.keys(s.design).length === 0) delete s.design;

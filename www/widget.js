@@ -7,35 +7,10 @@
 import { Computer } from "./compute.js";
 import { Controls } from "./controls.js";
 import { seriesColumns, toCsv } from "./csv.js";
-import { addSensor, clone, decodeHash, encodeHash, fieldOfError, paperScenario, requestFor, withNumber } from "./state.js";
+import { addSensor, clone, completeScenario as complete, decodeHash, encodeHash, fieldOfError, requestFor, withNumber } from "./state.js";
 import { BeamAnimation, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
 
 const STYLESHEET = new URL("./widget.css", import.meta.url).href;
-
-/** Fills in what the widget's controls need (lists, torques) from a partial scenario. */
-function complete(partial) {
-  const s = paperScenario();
-  const p = clone(partial || {});
-  if (p.beam) Object.assign(s.beam, p.beam);
-  for (const key of ["modes", "sensors", "actuators", "initial"]) if (p[key] !== undefined) s[key] = p[key];
-  if (p.initial) s.initial = { ...paperScenario().initial, ...p.initial };
-  if (p.observer && p.observer.gamma !== undefined) {
-    s.observer.gamma = Array.isArray(p.observer.gamma) ? p.observer.gamma : s.sensors.map(() => p.observer.gamma);
-  } else s.observer.gamma = s.sensors.map((_, i) => (i < s.observer.gamma.length ? s.observer.gamma[i] : 3));
-  if (p.input) {
-    if (p.input.force) s.input.force = p.input.force;
-    if (p.input.torques) s.input.torques = p.input.torques;
-  }
-  while (s.input.torques.length < s.actuators.length) s.input.torques.push({ kind: "zero" });
-  if (p.simulation === false) s.simulation = false;
-  else if (p.simulation) s.simulation = { ...s.simulation, plant_modes: p.simulation.plant_modes || Math.max(s.modes, 6), ...p.simulation };
-  if (s.simulation && !(p.simulation && p.simulation.plant_modes)) s.simulation.plant_modes = Math.max(s.simulation.plant_modes, s.modes);
-  if (s.simulation) delete s.simulation.field;
-  delete s.output;
-  delete s.design;
-  if (p.design && p.design.kalman) s.design = { kalman: p.design.kalman === true ? { process: 1, measurement: 1e-8, seed: 1 } : p.design.kalman };
-  return s;
-}
 
 function download(name, blob) {
   const a = element("a", { href: URL.createObjectURL(blob), download: name });

@@ -96,3 +96,19 @@ test("the Kalman comparison switches on with defaults and off cleanly", async ()
   const off = withKalman(on, false);
   assert.equal(off.design, undefined);
 });
+
+test("a partial scenario is completed for the controls", async () => {
+  const { completeScenario } = await import("../../www/state.js");
+  const s = completeScenario({ modes: 9, observer: { gamma: 7 }, actuators: [{ kind: "piezo_patch", from: 0.3, to: 0.5 }], design: { kalman: true, tuning: true } });
+  assert.equal(s.simulation.plant_modes, 9, "the plant has at least N modes");
+  assert.deepEqual(s.observer.gamma, [7]);
+  assert.deepEqual(s.input.torques, [{ kind: "zero" }]);
+  assert.deepEqual(s.design, { kalman: { process: 1, measurement: 1e-8, seed: 1 } });
+  assert.equal(s.beam.l0, 1.4);
+  assert.equal(completeScenario({ simulation: false }).simulation, false);
+  const spill = completeScenario({ simulation: { plant_modes: 30, field: { points: 5 } } });
+  assert.equal(spill.simulation.plant_modes, 30);
+  assert.equal(spill.simulation.field, undefined);
+  assert.equal(spill.simulation.horizon, 20);
+  assert.deepEqual(completeScenario({ initial: { q: 0.5 } }).initial, { q: 0.5, p: 0.1, q_hat: 0, p_hat: 0 });
+});
