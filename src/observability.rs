@@ -46,27 +46,18 @@ pub fn sensor_margin(mode: &Mode, sensor: &Sensor, coefficient: f64, amplitude: 
 /// on a beam whose mode amplitude is sqrt(2/(rho l)).
 pub fn observability(galerkin: &Galerkin, modes: &[Mode], sensors: &[Sensor], amplitude: f64) -> Observability {
     let n = modes.len();
-    // scaled[j][s] = c_sj / scale, zeroed where the sensor does not see the mode
-    let scaled: Vec<Vec<f64>> = modes
+    // sensor_margins[j][s] = |c_sj| / scale of sensor s
+    let sensor_margins: Vec<Vec<f64>> = modes
         .iter()
         .zip(&galerkin.c)
-        .map(|(mode, cj)| {
-            sensors
-                .iter()
-                .zip(cj)
-                .map(|(sensor, &c)| {
-                    let margin = sensor_margin(mode, sensor, c, amplitude);
-                    if margin > MARGIN_TOLERANCE { c.signum() * margin } else { 0.0 }
-                })
-                .collect()
-        })
+        .map(|(mode, cj)| sensors.iter().zip(cj).map(|(sensor, &c)| sensor_margin(mode, sensor, c, amplitude)).collect())
         .collect();
-    let margin: Vec<f64> = modes
+    let margin: Vec<f64> = sensor_margins.iter().map(|mj| mj.iter().copied().fold(0.0, f64::max)).collect();
+    // scaled[j][s] = c_sj / scale, zeroed where the sensor does not see the mode
+    let scaled: Vec<Vec<f64>> = sensor_margins
         .iter()
         .zip(&galerkin.c)
-        .map(|(mode, cj)| {
-            sensors.iter().zip(cj).map(|(s, &c)| sensor_margin(mode, s, c, amplitude)).fold(0.0, f64::max)
-        })
+        .map(|(mj, cj)| mj.iter().zip(cj).map(|(&m, &c)| if m > MARGIN_TOLERANCE { c.signum() * m } else { 0.0 }).collect())
         .collect();
 
     let mut unobservable = vec![false; n];
