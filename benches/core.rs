@@ -64,12 +64,16 @@ fn main() {
             black_box(beam_observer::design::placement(&model20.modes, amplitude, &spec));
         });
     }
-    let name = "design: Riccati (LQE) for N = 50";
+    let name = "design: Riccati (LQE) for N = 50 (secular equation)";
     if run(name) {
         let model50 = Model::new(&beam, 50);
         let galerkin50 = beam_observer::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &[]);
         median_time(name, || {
             black_box(beam_observer::kalman::lqe(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
+        });
+        let name = "design: Riccati for N = 50 by the sign function (fallback)";
+        median_time(name, || {
+            black_box(beam_observer::kalman::lqe_by_sign_function(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
         });
     }
     for (name, s) in &cases {

@@ -11,10 +11,41 @@
 //! A P + P A^T - P C^T R^-1 C P + G Q G^T = 0.
 //! ```
 //!
-//! It is solved in balanced coordinates (omega_j q_j, p_j), where A is skew,
-//! by the matrix sign function of the Hamiltonian with Frobenius-norm
-//! scaling, then (up to 10 modes, where its residual is above 1e-12)
-//! polished by Newton steps.
+//! It is solved in balanced coordinates (omega_j q_j, p_j), where A is skew.
+//!
+//! ## The filter from a secular equation
+//!
+//! The Hamiltonian H = [[A^T, -S], [-W, -A]] (S = C^T R^-1 C, W = G Q G^T)
+//! is H0 - [I; 0] C^T R^-1 C [0, I] with H0 block-triangular, so its
+//! eigenvalues mu are the roots of det M(mu) with
+//!
+//! ```text
+//! M = R + q sum_j c_j c_j^T / (mu^2 + lambda_j)^2      (S x S, q = process)
+//! ```
+//!
+//! (the spectral factorisation of R + G(mu) Q G(-mu)^T). In zeta = mu^2 the
+//! polynomial prod_j (zeta + lambda_j)^2 det M has degree 2N: two roots near
+//! each -lambda_j, a conjugate pair zeta = -lambda_a + delta, conj. They are
+//! found by Aberth's iteration with each root written as its offset delta
+//! from the anchor, the anchor's double pole removed by the determinant
+//! lemma (tau det M ~ det R_a (delta^2 + q c_a^T R_a^-1 c_a)), as in
+//! `observer`. The stable mu of each root are the filter's error eigenvalues
+//! (those of A - LC), and its eigenvector (mu - H0)^-1 [I; 0] C^T u, u =
+//! R_a^-1 c_a, is known in closed form, mode by mode:
+//!
+//! ```text
+//! v1_j = -c_j^T u / (zeta + lambda_j) [mu / omega_j; 1],
+//! v2_j = q c_j^T u / (zeta + lambda_j)^2 [-omega_j; mu],
+//! ```
+//!
+//! so P = X2 X1^-1 needs one real 2N x 2N solve. Scaled by its anchor's
+//! block, X1 is close to block-diagonal wherever the filter's shifts are
+//! small beside the gaps of the spectrum, which is the beam's regime.
+//! Where the iteration does not converge cleanly (overdamped filter modes,
+//! near-repeated eigenvalues) or the solution's residual is above 1e-11,
+//! the matrix sign function of H with Frobenius-norm scaling takes over
+//! (polished by Newton steps up to 10 modes), and a dense Schur
+//! decomposition gives the eigenvalues.
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
@@ -37,6 +68,8 @@ pub struct Kalman {
     pub slowest_decay_rate: f64,
     /// ||Riccati(P)||_F / (||A P||_F + ||P A^T||_F + ||P C^T R^-1 C P||_F + ||G Q G^T||_F)
     pub residual: f64,
+    /// "secular" or "sign" (module doc)
+    pub method: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulation: Option<NoisySimulation>,
 }
@@ -168,35 +201,292 @@ pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>
     residual.norm() / (ap.norm() + pa.norm() + quadratic.norm() + w.norm())
 }
 
+/// The steady-state Kalman-Bucy filter of a Galerkin model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Filter {
+    /// L = P C^T R^-1 (2N x S), state order (q_1, p_1, ...)
+    pub gain: DMatrix<f64>,
+    /// the Riccati residual of P, relative to its terms
+    pub residual: f64,
+    /// the 2N eigenvalues of A - LC
+    pub error_eigenvalues: Vec<C64>,
+    /// "secular" (eigenvectors from the secular equation) or "sign" (matrix
+    /// sign function and dense Schur)
+    pub method: &'static str,
+}
+
+type C64 = Complex<f64>;
+
+/// Residual above which the secular solution gives way to the sign function.
+const SECULAR_RESIDUAL: f64 = 1e-11;
+
 /// The LQE for the model `galerkin` with noise intensities `process` (a
-/// white force on every mode) and `measurement` (per sensor).
-pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<(DMatrix<f64>, f64), InputError> {
-    let n = galerkin.modes();
-    let sensors = galerkin.sensors();
-    // balanced coordinates x = D z, D = diag(omega_j, 1)
-    let d: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
-    let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
-        let (mi, mj) = (i / 2, j / 2);
-        if mi != mj {
-            0.0
-        } else if i % 2 == 0 && j % 2 == 1 {
-            d[i] / d[j]
-        } else if i % 2 == 1 && j % 2 == 0 {
-            -galerkin.lambda[mi] * d[i] / d[j]
-        } else {
-            0.0
-        }
+/// white force on every mode) and `measurement` (per sensor): by the
+/// secular equation, or where that does not give a residual below 1e-11 by
+/// [`lqe_by_sign_function`] (the one with the smaller residual is kept).
+pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Filter, InputError> {
+    let balanced = Balanced::new(galerkin, process, measurement)?;
+    let secular = secular_riccati(&galerkin.lambda, &galerkin.c, process, measurement).map(|(p, error_eigenvalues)| Filter {
+        gain: balanced.gain(&p),
+        residual: balanced.residual(&p),
+        error_eigenvalues,
+        method: "secular",
     });
-    let c = DMatrix::from_fn(sensors, 2 * n, |s, j| if j % 2 == 0 { galerkin.c[j / 2][s] / d[j] } else { 0.0 });
-    let r_inv = DMatrix::from_fn(sensors, sensors, |i, j| if i == j { 1.0 / measurement[i] } else { 0.0 });
-    let w = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i == j && i % 2 == 1 { process } else { 0.0 });
-    let refuse = || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
-    let p_balanced = filter_riccati(&a, &c, &r_inv, &w).ok_or_else(refuse)?;
-    let residual = riccati_residual(&a, &c, &r_inv, &w, &p_balanced);
-    // L = P C^T R^-1 in balanced coordinates, then back: L_z = D^-1 L_x
-    let l_balanced = &p_balanced * c.transpose() * &r_inv;
-    let l = DMatrix::from_fn(2 * n, sensors, |i, s| l_balanced[(i, s)] / d[i]);
-    Ok((l, residual))
+    match secular {
+        Some(filter) if filter.residual < SECULAR_RESIDUAL => Ok(filter),
+        // a strongly coupled filter (noise ratios of 1e20): the better of the two
+        Some(filter) => match balanced.by_sign_function(galerkin) {
+            Ok(sign) if sign.residual < filter.residual => Ok(sign),
+            _ => Ok(filter),
+        },
+        None => balanced.by_sign_function(galerkin),
+    }
+}
+
+/// The LQE by the matrix sign function of the Hamiltonian and the error
+/// eigenvalues by a dense Schur decomposition (the fallback of [`lqe`],
+/// and an independent check of it).
+pub fn lqe_by_sign_function(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Filter, InputError> {
+    Balanced::new(galerkin, process, measurement)?.by_sign_function(galerkin)
+}
+
+/// The filter problem in balanced coordinates x = D z, D = diag(omega_j, 1),
+/// where A is skew.
+struct Balanced {
+    d: Vec<f64>,
+    a: DMatrix<f64>,
+    c: DMatrix<f64>,
+    r_inv: DMatrix<f64>,
+    w: DMatrix<f64>,
+}
+
+impl Balanced {
+    fn new(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Balanced, InputError> {
+        let n = galerkin.modes();
+        let sensors = galerkin.sensors();
+        if let Some(j) = galerkin.c.iter().position(|cj| cj.iter().all(|&x| x == 0.0)) {
+            return Err(InputError::new(
+                "design.kalman",
+                format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
+            ));
+        }
+        let d: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
+        let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
+            let (mi, mj) = (i / 2, j / 2);
+            if mi != mj {
+                0.0
+            } else if i % 2 == 0 && j % 2 == 1 {
+                d[i] / d[j]
+            } else if i % 2 == 1 && j % 2 == 0 {
+                -galerkin.lambda[mi] * d[i] / d[j]
+            } else {
+                0.0
+            }
+        });
+        let c = DMatrix::from_fn(sensors, 2 * n, |s, j| if j % 2 == 0 { galerkin.c[j / 2][s] / d[j] } else { 0.0 });
+        let r_inv = DMatrix::from_fn(sensors, sensors, |i, j| if i == j { 1.0 / measurement[i] } else { 0.0 });
+        let w = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i == j && i % 2 == 1 { process } else { 0.0 });
+        Ok(Balanced { d, a, c, r_inv, w })
+    }
+
+    fn residual(&self, p: &DMatrix<f64>) -> f64 {
+        riccati_residual(&self.a, &self.c, &self.r_inv, &self.w, p)
+    }
+
+    /// L = P C^T R^-1 in balanced coordinates, then back: L_z = D^-1 L_x.
+    fn gain(&self, p: &DMatrix<f64>) -> DMatrix<f64> {
+        let l_balanced = p * self.c.transpose() * &self.r_inv;
+        DMatrix::from_fn(l_balanced.nrows(), l_balanced.ncols(), |i, s| l_balanced[(i, s)] / self.d[i])
+    }
+
+    fn by_sign_function(&self, galerkin: &Galerkin) -> Result<Filter, InputError> {
+        let refuse = || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
+        let p = filter_riccati(&self.a, &self.c, &self.r_inv, &self.w).ok_or_else(refuse)?;
+        let gain = self.gain(&p);
+        let error_eigenvalues = spectrum(&error_matrix_full(galerkin, &gain))
+            .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
+        Ok(Filter { gain, residual: self.residual(&p), error_eigenvalues, method: "sign" })
+    }
+}
+
+/// The stabilising P of the filter Riccati equation (balanced coordinates)
+/// and the eigenvalues of A - LC, two per mode in mode order (Im >= 0 first),
+/// from the secular equation (module doc); None where Aberth's iteration
+/// does not converge cleanly.
+fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
+    let n = lambda.len();
+    let secular = Secular { lambda, c, process, measurement };
+    // first-order guesses delta^2 = -q c_a^T R_a(0)^-1 c_a, inside the gap
+    let mut delta: Vec<C64> = (0..n)
+        .map(|a| {
+            let kappa = secular.anchored(a, C64::new(0.0, 0.0))?.kappa;
+            let guess = C64::new(0.0, 1.0) * kappa.sqrt();
+            let limit = 0.25 * secular.gap(a);
+            Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
+        })
+        .collect::<Option<_>>()?;
+    let mut converged = false;
+    let mut done = vec![false; n];
+    for _ in 0..MAX_SECULAR_ITERATIONS {
+        let mut all_done = true;
+        for k in 0..n {
+            if done[k] {
+                continue;
+            }
+            let newton = secular.newton_step(k, delta[k])?;
+            // Aberth's repulsion from the other roots and all conjugates:
+            // zeta_k - zeta_l = (lambda_l - lambda_k) + (delta_k - delta_l)
+            let mut repulsion = C64::new(0.0, 2.0 * delta[k].im).inv();
+            for l in (0..n).filter(|&l| l != k) {
+                let gap = C64::new(lambda[l] - lambda[k], 0.0);
+                repulsion += (gap + delta[k] - delta[l]).inv() + (gap + delta[k] - delta[l].conj()).inv();
+            }
+            let step = newton / (C64::new(1.0, 0.0) - newton * repulsion);
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            delta[k] -= step;
+            if step.norm() <= 4.0 * f64::EPSILON * delta[k].norm() || step.norm() < f64::MIN_POSITIVE {
+                done[k] = true;
+            } else {
+                all_done = false;
+            }
+        }
+        if all_done {
+            converged = true;
+            break;
+        }
+    }
+    // each root a distinct conjugate pair (not an overdamped filter mode)
+    if !converged || delta.iter().any(|z| z.im.is_nan() || z.im <= 0.0) {
+        return None;
+    }
+    let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
+    let q = process;
+    let mut x1 = DMatrix::zeros(2 * n, 2 * n);
+    let mut x2 = DMatrix::zeros(2 * n, 2 * n);
+    let mut eigenvalues = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        // mu^2 = -lambda_k + delta, mu = -(i omega_k + tau) the stable root
+        // with Im < 0: tau = delta / (i omega (1 + sqrt(1 - delta / lambda)))
+        let one = C64::new(1.0, 0.0);
+        let tau = delta[k] / (C64::new(0.0, omega[k]) * (one + (one - delta[k] / lambda[k]).sqrt()));
+        let mu = -(C64::new(0.0, omega[k]) + tau);
+        if mu.re.is_nan() || mu.re >= 0.0 {
+            return None;
+        }
+        eigenvalues.push(mu.conj());
+        eigenvalues.push(mu);
+        let u = secular.anchored(k, delta[k])?.u;
+        let projection = |j: usize| -> C64 { c[j].iter().zip(u.iter()).map(|(&cs, &us)| cs * us).sum() };
+        let own = projection(k);
+        if own == C64::new(0.0, 0.0) {
+            return None;
+        }
+        // the column scaled by -delta_k / (c_k^T u) so that v1_k = [mu / omega_k; 1]
+        for j in 0..n {
+            let offset = C64::new(lambda[j] - lambda[k], 0.0) + delta[k];
+            let weight = projection(j) / own * (delta[k] / offset);
+            let v1 = [weight * mu / omega[j], weight];
+            let v2 = [weight * (q * omega[j]) / offset, -weight * q * mu / offset];
+            for (row, (x, y)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
+                x1[(row, 2 * k)] = x.re;
+                x1[(row, 2 * k + 1)] = x.im;
+                x2[(row, 2 * k)] = y.re;
+                x2[(row, 2 * k + 1)] = y.im;
+            }
+        }
+    }
+    // P = X2 X1^-1: X1^T P^T = X2^T
+    let p_transposed = x1.transpose().lu().solve(&x2.transpose())?;
+    let p = (&p_transposed + p_transposed.transpose()) * 0.5;
+    p.iter().all(|v| v.is_finite()).then_some((p, eigenvalues))
+}
+
+const MAX_SECULAR_ITERATIONS: usize = 200;
+
+/// The secular matrix M(zeta) of the filter (module doc), anchored at a
+/// pole -lambda_a.
+struct Secular<'a> {
+    lambda: &'a [f64],
+    c: &'a [Vec<f64>],
+    process: f64,
+    measurement: &'a [f64],
+}
+
+/// M at zeta = -lambda_a + delta with the anchor's pole taken out.
+struct Anchored {
+    /// sum over the other poles of d/dzeta log (zeta + lambda_j)^2
+    poles: C64,
+    /// tr(R_a^-1 R_a')
+    trace: C64,
+    /// q c_a^T R_a^-1 c_a and its derivative in delta
+    kappa: C64,
+    kappa_prime: C64,
+    /// R_a^-1 c_a, the null vector of M at a root
+    u: DVector<C64>,
+}
+
+impl Secular<'_> {
+    /// Distance from -lambda_a to its nearest other pole.
+    fn gap(&self, a: usize) -> f64 {
+        let mut gap = self.lambda[a];
+        if a > 0 {
+            gap = gap.min(self.lambda[a] - self.lambda[a - 1]);
+        }
+        if a + 1 < self.lambda.len() {
+            gap = gap.min(self.lambda[a + 1] - self.lambda[a]);
+        }
+        gap
+    }
+
+    /// R_a = R + q sum_{j != a} c_j c_j^T / (zeta + lambda_j)^2, its
+    /// derivative, and what the Newton step and the eigenvector need.
+    fn anchored(&self, a: usize, delta: C64) -> Option<Anchored> {
+        let sensors = self.measurement.len();
+        let q = self.process;
+        let mut rest = DMatrix::from_fn(sensors, sensors, |i, j| C64::new(if i == j { self.measurement[i] } else { 0.0 }, 0.0));
+        let mut rest_prime = DMatrix::<C64>::zeros(sensors, sensors);
+        let mut poles = C64::new(0.0, 0.0);
+        for (j, cj) in self.c.iter().enumerate().filter(|&(j, _)| j != a) {
+            let inverse = (C64::new(self.lambda[j] - self.lambda[a], 0.0) + delta).inv();
+            let square = inverse * inverse;
+            poles += 2.0 * inverse;
+            let (value, slope) = (q * square, -2.0 * q * square * inverse);
+            for s in 0..sensors {
+                for t in 0..sensors {
+                    let cc = cj[s] * cj[t];
+                    rest[(s, t)] += value * cc;
+                    rest_prime[(s, t)] += slope * cc;
+                }
+            }
+        }
+        let ca = DVector::from_fn(sensors, |s, _| C64::new(self.c[a][s], 0.0));
+        let lu = rest.lu();
+        let u = lu.solve(&ca)?;
+        let rest_inv_prime = lu.solve(&rest_prime)?;
+        let kappa = q * ca.dot(&u);
+        let kappa_prime = -q * ca.dot(&(&rest_inv_prime * &u));
+        Some(Anchored { poles, trace: rest_inv_prime.trace(), kappa, kappa_prime, u })
+    }
+
+    /// Newton's correction p/p' at zeta = -lambda_a + delta: p ~ det R_a h,
+    /// h = delta^2 + kappa, so p'/p = (other poles) + tr(R_a^-1 R_a') + h'/h.
+    fn newton_step(&self, a: usize, delta: C64) -> Option<C64> {
+        let m = self.anchored(a, delta)?;
+        let h = delta * delta + m.kappa;
+        let h_prime = 2.0 * delta + m.kappa_prime;
+        let denominator = h * (m.poles + m.trace) + h_prime;
+        (denominator != C64::new(0.0, 0.0)).then(|| h / denominator)
+    }
+}
+
+/// Eigenvalues of a small dense matrix.
+fn spectrum(m: &DMatrix<f64>) -> Option<Vec<C64>> {
+    let n = m.nrows();
+    let schur = nalgebra::linalg::Schur::try_new(m.clone(), f64::EPSILON, 100 * n.max(10))?;
+    let values: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
+    values.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(values)
 }
 
 /// The error matrix A - LC for a full 2N x S gain.
@@ -210,15 +500,6 @@ pub fn error_matrix_full(galerkin: &Galerkin, l: &DMatrix<f64>) -> DMatrix<f64> 
         }
     }
     m
-}
-
-/// Eigenvalues of a small dense matrix as [re, im], and -max re.
-pub fn spectrum(m: &DMatrix<f64>) -> Option<(Vec<[f64; 2]>, f64)> {
-    let n = m.nrows();
-    let schur = nalgebra::linalg::Schur::try_new(m.clone(), f64::EPSILON, 100 * n.max(10))?;
-    let values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
-    let slowest = values.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
-    Some((values.iter().map(|z| [z.re, z.im]).collect(), slowest))
 }
 
 /// e_{k+1} = exp(E h) e_k + Gamma v_k with v held over each interval

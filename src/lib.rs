@@ -194,10 +194,9 @@ impl Model {
 /// The Kalman-Bucy filter beside Theorem 1's observer (`design.kalman`),
 /// both simulated on the same noisy measurement when the scenario simulates.
 fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec: &scenario::KalmanSpec) -> Result<kalman::Kalman, InputError> {
-    let (l, residual) = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
-    let error = kalman::error_matrix_full(galerkin, &l);
-    let (error_eigenvalues, slowest_decay_rate) = kalman::spectrum(&error)
-        .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
+    let filter = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
+    let l = &filter.gain;
+    let error = kalman::error_matrix_full(galerkin, l);
     let simulation = scenario.simulation.as_ref().map(|sim| {
         let h = sim.horizon / (sim.samples - 1) as f64;
         let mut gaussian = kalman::Gaussian::new(spec.seed);
@@ -213,16 +212,17 @@ fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec:
         let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
         kalman::NoisySimulation {
             seed: spec.seed,
-            error_norm2: kalman::noisy_error(&error, &l, &e0, &noise, h, kappa, m),
+            error_norm2: kalman::noisy_error(&error, l, &e0, &noise, h, kappa, m),
             paper_error_norm2: kalman::noisy_error(&observer::error_matrix(galerkin, f), &paper_gain, &e0, &noise, h, kappa, m),
             noise,
         }
     });
     Ok(kalman::Kalman {
         L: (0..l.nrows()).map(|i| l.row(i).iter().copied().collect()).collect(),
-        error_eigenvalues,
-        slowest_decay_rate,
-        residual,
+        error_eigenvalues: filter.error_eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+        slowest_decay_rate: filter.error_eigenvalues.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min),
+        residual: filter.residual,
+        method: filter.method,
         simulation,
     })
 }

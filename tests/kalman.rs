@@ -60,3 +60,98 @@ fn noise_is_reproducible_from_its_seed() {
     // both start from the same error
     assert_eq!(a.error_norm2[0], a.paper_error_norm2[0]);
 }
+
+/// The dense A - LC of the analysis, built here from the reported lambda_j,
+/// c_sj and L, in the coordinates (omega_j q_j, p_j), where A is skew and a
+/// dense eigensolver's backward error is eps omega_N rather than eps lambda_N.
+fn dense_filter_error_matrix(a: &beam_observer::analysis::Analysis, l: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
+    let n = a.modes.len();
+    let scale = |i: usize| if i % 2 == 0 { a.eigenvalues[i / 2].sqrt() } else { 1.0 };
+    nalgebra::DMatrix::from_fn(2 * n, 2 * n, |i, j| {
+        let plant = if i / 2 != j / 2 {
+            0.0
+        } else if i % 2 == 0 && j % 2 == 1 {
+            1.0
+        } else if i % 2 == 1 && j % 2 == 0 {
+            -a.eigenvalues[i / 2]
+        } else {
+            0.0
+        };
+        let lc: f64 = if j % 2 == 0 { l[i].iter().zip(&a.modes[j / 2].c).map(|(x, c)| x * c).sum() } else { 0.0 };
+        (plant - lc) * scale(i) / scale(j)
+    })
+}
+
+#[test]
+fn secular_filter_matches_the_sign_function_and_a_dense_eigensolver() {
+    for json in [
+        r#"{"modes": 50, "simulation": false, "design": {"kalman": true}}"#,
+        r#"{"modes": 20, "simulation": false, "design": {"kalman": {"process": 100, "measurement": 1e-10}}}"#,
+        r#"{"modes": 30, "simulation": false, "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.3}, {"kind": "strain", "at": 1.1}],
+            "observer": {"gamma": [3, 1e-3, 1e-3]}, "design": {"kalman": {"measurement": [1e-8, 1e-6, 1e-2]}}}"#,
+    ] {
+        let s = scenario(json);
+        let a = analyze(&s).expect("analysis");
+        let k = a.kalman.as_ref().expect("kalman");
+        assert_eq!(k.method, "secular", "{json}");
+        // the gain against the matrix sign function of the 4N x 4N Hamiltonian
+        let model = beam_observer::Model::new(&s.beam, s.modes);
+        let galerkin = beam_observer::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
+        let spec = s.design.kalman.as_ref().expect("kalman spec");
+        let sign = beam_observer::kalman::lqe_by_sign_function(&galerkin, spec.process, &spec.measurement).expect("sign function");
+        assert_eq!(sign.method, "sign");
+        let (mut difference, mut norm) = (0.0_f64, 0.0_f64);
+        for (i, row) in k.L.iter().enumerate() {
+            for (s, &l) in row.iter().enumerate() {
+                difference += (l - sign.gain[(i, s)]).powi(2);
+                norm += l * l;
+            }
+        }
+        assert!((difference / norm).sqrt() < 1e-9, "{json}: L differs from the sign function's by {:e}", (difference / norm).sqrt());
+        // each eigenvalue is one of the dense matrix's (to its backward error)
+        let dense = nalgebra::linalg::Schur::new(dense_filter_error_matrix(&a, &k.L)).complex_eigenvalues();
+        for &[re, im] in &k.error_eigenvalues {
+            let z = nalgebra::Complex::new(re, im);
+            let nearest = dense.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-10 * z.norm(), "{json}: {z} is {nearest:e} from the dense spectrum");
+        }
+    }
+}
+
+#[test]
+fn weakly_observed_filter_modes_decay_at_the_first_order_rate() {
+    // for q c^2 / r small beside the spectral gaps, the filter's mode a decays at
+    // |c_a| sqrt(q / r) / (2 omega_a) (the 2 x 2 Riccati equation expanded);
+    // the rates are ~1e-9 next to |Im| up to 1e4, below a dense eigensolver's
+    // resolution
+    let (q, r): (f64, f64) = (1e-6, 1e2);
+    let json = format!(r#"{{"modes": 20, "simulation": false, "design": {{"kalman": {{"process": {q}, "measurement": {r}}}}}}}"#);
+    let a = analyze(&scenario(&json)).expect("analysis");
+    let k = a.kalman.expect("kalman");
+    assert_eq!(k.error_eigenvalues.len(), 40);
+    for (j, mode) in a.modes.iter().enumerate() {
+        let expected = mode.c[0].abs() * (q / r).sqrt() / (2.0 * a.eigenvalues[j].sqrt());
+        let pair = &k.error_eigenvalues[2 * j..2 * j + 2];
+        for [re, im] in pair {
+            assert!(relative(-re, expected) < 1e-6, "mode {}: rate {} vs {expected}", j + 1, -re);
+            assert!(relative(im.abs(), a.eigenvalues[j].sqrt()) < 1e-9, "mode {}: frequency {im}", j + 1);
+        }
+    }
+}
+
+#[test]
+fn a_mode_no_sensor_sees_is_refused_naming_the_kalman_section() {
+    // l0 = l/2: the shaker sits on a node of every second mode
+    let json = r#"{"beam": {"l0": 0.9375}, "modes": 4, "simulation": false}"#;
+    let a = analyze(&scenario(json)).expect("analysis without the filter");
+    let unseen = a.modes.iter().position(|m| m.c[0] == 0.0).expect("a mode with a node at l0");
+    let with_kalman = json.replace(r#""simulation": false"#, r#""simulation": false, "design": {"kalman": true}"#);
+    match analyze(&scenario(&with_kalman)) {
+        Err(e) => {
+            let text = e.to_string();
+            assert!(text.starts_with("design.kalman"), "{text}");
+            assert!(text.contains(&format!("mode {} ", unseen + 1)), "{text}");
+        }
+        Ok(a) => panic!("an unobservable mode got a filter: residual {}", a.kalman.expect("kalman").residual),
+    }
+}

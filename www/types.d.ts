@@ -27,7 +27,12 @@ export interface Scenario {
     horizon?: number; samples?: number; plant_modes?: number;
     field?: { points?: number; every?: number };
   };
-  output?: { galerkin?: boolean; shapes?: number };
+  output?: { galerkin?: boolean; shapes?: number; modal_series?: boolean };
+  design?: {
+    tuning?: boolean | { from?: number; to?: number; points?: number };
+    placement?: boolean | { points?: number };
+    kalman?: boolean | { process?: number; measurement?: number | number[]; seed?: number };
+  };
 }
 
 export interface ModeReport {
@@ -64,5 +69,16 @@ export interface Analysis {
   };
   simulation?: SimulationResult;
   shapes?: { x: number[]; w: number[][]; ddw: number[][] };
+  tuning?: {
+    scale: number[]; slowest_decay_rate: (number | null)[]; slowest_mode: number[];
+    best_scale: number; best_gamma: number[]; best_rate: number; best_mode: number; base_rate: number;
+    why: { mode: number; rate: number; rate_estimate: number; margin: number[]; nearest_node: (number | null)[]; text: string };
+  };
+  placement?: { x: number[]; displacement: number[][]; strain: number[][] };
+  kalman?: {
+    L: number[][]; error_eigenvalues: [number, number][]; slowest_decay_rate: number;
+    residual: number; method: "secular" | "sign";
+    simulation?: { seed: number; error_norm2: number[]; paper_error_norm2: number[]; noise: number[][] };
+  };
   notes: string[];
 }

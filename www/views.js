@@ -309,7 +309,7 @@ export class KalmanPlot {
     if (!k) return;
     this.text.textContent =
       `Slowest error decay: Kalman filter ${formatValue(k.slowest_decay_rate)} 1/s, Theorem 1's observer ${formatValue(analysis.observer.slowest_decay_rate)} 1/s ` +
-      `(Riccati residual ${k.residual.toExponential(1)}).`;
+      `(Riccati residual ${k.residual.toExponential(1)}, ${k.method === "secular" ? "solved by the secular equation" : "solved by the matrix sign function"}).`;
     const s = k.simulation;
     if (!s) return;
     const t = analysis.simulation.t;
