@@ -16,7 +16,7 @@ use crate::galerkin::Galerkin;
 use crate::modes::Mode;
 use crate::observer::error_matrix;
 use crate::scenario::{Initial, Input, Signal, SimulationSpec};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector};
 use serde::Serialize;
 
 /// The simulated series (contract.md `simulation`). Per-mode and per-sensor
@@ -50,8 +50,19 @@ pub struct Simulation {
 impl Simulation {
     /// True when every value is a finite number.
     pub fn is_finite(&self) -> bool {
-        // x * 0 is NaN exactly for infinite or NaN x: a sum that vectorises
-        let finite = |v: &[f64]| v.iter().map(|x| x * 0.0).sum::<f64>() == 0.0;
+        // x * 0 is NaN exactly for infinite or NaN x; summed in four
+        // independent lanes, so that the sum vectorises
+        let finite = |v: &[f64]| {
+            let mut lanes = [0.0f64; 4];
+            let chunks = v.chunks_exact(4);
+            let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+            for chunk in chunks {
+                for (lane, x) in lanes.iter_mut().zip(chunk) {
+                    *lane += x * 0.0;
+                }
+            }
+            lanes.iter().sum::<f64>() + rest == 0.0
+        };
         let all = |rows: &[Vec<f64>]| rows.iter().all(|r| finite(r));
         finite(&self.error_norm2)
             && finite(&self.lyapunov)
@@ -195,8 +206,11 @@ fn propagate(
     if samples >= 2 {
         propagate_balanced(m, rotations, &mut out, h, &onsets);
     }
-    for (i, mut row) in out.row_iter_mut().enumerate() {
-        row /= scale[i];
+    let inverse_scale: Vec<f64> = scale.iter().map(|s| 1.0 / s).collect();
+    for column in out.as_mut_slice().chunks_exact_mut(d) {
+        for (x, s) in column.iter_mut().zip(&inverse_scale) {
+            *x *= s;
+        }
     }
     out
 }
@@ -243,9 +257,19 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         while c < segment_end {
             match &block_step {
                 Some(block_step) if c >= k + BLOCK && d >= GEMM_DIMENSION => {
+                    // x_{c..c+width} = exp(M B h) x_{c-B..c-B+width}, written in place
                     let width = BLOCK.min(segment_end - c);
-                    let next = block_step * out.columns(c - BLOCK, width);
-                    out.columns_mut(c, width).copy_from(&next);
+                    let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
+                    let source = &head[(c - BLOCK) * d..(c - BLOCK + width) * d];
+                    let target = &mut tail[..width * d];
+                    if cfg!(target_arch = "wasm32") {
+                        // no SIMD kernel in matrixmultiply for wasm: its scalar
+                        // fallback packs and masks every tile
+                        block_product(block_step.as_slice(), source, target);
+                    } else {
+                        let mut target = DMatrixViewMut::from_slice(target, d, width);
+                        block_step.mul_to(&DMatrixView::from_slice(source, d, width), &mut target);
+                    }
                     c += width;
                 }
                 _ => {
@@ -275,6 +299,53 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         x = exp(segment_end as f64 * h - now) * x;
         out.set_column(segment_end, &x);
         k = segment_end + 1;
+    }
+}
+
+/// Y = Phi X for a d x d column-major Phi and d x w column-major X, Y:
+/// register tiles of four rows by two columns (eight accumulators, six loads
+/// per eight multiply-adds) without packing, for targets where
+/// matrixmultiply has only its scalar fallback (wasm).
+pub fn block_product(phi: &[f64], x: &[f64], y: &mut [f64]) {
+    let d = (phi.len() as f64).sqrt() as usize;
+    debug_assert_eq!(d * d, phi.len());
+    let tile_rows = d - d % 4;
+    let mut columns_x = x.chunks_exact(d);
+    let mut columns_y = y.chunks_exact_mut(d);
+    loop {
+        match (columns_x.next(), columns_x.next()) {
+            (Some(x0), Some(x1)) => {
+                let (Some(y0), Some(y1)) = (columns_y.next(), columns_y.next()) else { return };
+                for i in (0..tile_rows).step_by(4) {
+                    let (mut acc0, mut acc1) = ([0.0f64; 4], [0.0f64; 4]);
+                    for ((column, &b0), &b1) in phi.chunks_exact(d).zip(x0).zip(x1) {
+                        let a = &column[i..i + 4];
+                        for r in 0..4 {
+                            acc0[r] += a[r] * b0;
+                            acc1[r] += a[r] * b1;
+                        }
+                    }
+                    y0[i..i + 4].copy_from_slice(&acc0);
+                    y1[i..i + 4].copy_from_slice(&acc1);
+                }
+                for i in tile_rows..d {
+                    let (mut s0, mut s1) = (0.0, 0.0);
+                    for ((column, &b0), &b1) in phi.chunks_exact(d).zip(x0).zip(x1) {
+                        s0 += column[i] * b0;
+                        s1 += column[i] * b1;
+                    }
+                    y0[i] = s0;
+                    y1[i] = s1;
+                }
+            }
+            (Some(x0), None) => {
+                if let Some(y0) = columns_y.next() {
+                    apply(phi, x0, y0);
+                }
+                return;
+            }
+            _ => return,
+        }
     }
 }
 
@@ -431,22 +502,28 @@ pub fn simulate(
     let mut mode_error_energy = Vec::with_capacity(n);
     let mut q_hat = Vec::with_capacity(n);
     let mut p_hat = Vec::with_capacity(n);
-    let stride = errors.nrows();
-    let e = errors.as_slice();
+    // one row per error coordinate, contiguous in time
+    let error_rows = errors.rows(0, ne).transpose();
+    let error_rows = error_rows.as_slice();
     for j in 0..n {
         let lambda = plant.lambda[j];
+        let delta_q = &error_rows[2 * j * samples..(2 * j + 1) * samples];
+        let delta_p = &error_rows[(2 * j + 1) * samples..(2 * j + 2) * samples];
         let mut energy_j = vec![0.0; samples];
         let mut q_hat_j = vec![0.0; samples];
         let mut p_hat_j = vec![0.0; samples];
-        for k in 0..samples {
-            let (delta_q, delta_p) = (e[k * stride + 2 * j], e[k * stride + 2 * j + 1]);
-            let energy = error_energy(kappa, m, delta_q, delta_p);
-            energy_j[k] = energy;
-            error_norm2[k] += energy;
-            lyapunov[k] += 0.5 * (delta_p * delta_p + lambda * delta_q * delta_q);
-            deflection_error2[k] += delta_q * delta_q;
-            q_hat_j[k] = q[j][k] - delta_q;
-            p_hat_j[k] = p[j][k] - delta_p;
+        // zipped slices of one length: no bounds checks in the loop
+        let totals = error_norm2.iter_mut().zip(lyapunov.iter_mut()).zip(deflection_error2.iter_mut());
+        let estimates = energy_j.iter_mut().zip(q_hat_j.iter_mut()).zip(p_hat_j.iter_mut());
+        let inputs = delta_q.iter().zip(delta_p).zip(q[j].iter().zip(&p[j]));
+        for (((&dq, &dp), (&qk, &pk)), (((norm2, v), deflection), ((energy, qh), ph))) in inputs.zip(totals.zip(estimates)) {
+            let e = error_energy(kappa, m, dq, dp);
+            *energy = e;
+            *norm2 += e;
+            *v += 0.5 * (dp * dp + lambda * dq * dq);
+            *deflection += dq * dq;
+            *qh = qk - dq;
+            *ph = pk - dp;
         }
         mode_error_energy.push(energy_j);
         q_hat.push(q_hat_j);

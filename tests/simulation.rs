@@ -201,3 +201,20 @@ fn deflection_field_matches_the_modal_sum() {
     // at t = 0 the estimate is zero
     assert!(field.w_hat[0].iter().all(|&w| w == 0.0));
 }
+
+#[test]
+fn the_wasm_block_product_is_the_matrix_product() {
+    // the tiled kernel that wasm builds use for a block of samples, checked
+    // natively against nalgebra's product for dimensions with and without
+    // a row remainder and an odd number of columns
+    for (d, w) in [(12, 32), (13, 7), (3, 5), (8, 1)] {
+        let phi = nalgebra::DMatrix::from_fn(d, d, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.1 * i as f64);
+        let x = nalgebra::DMatrix::from_fn(d, w, |i, j| ((i * 5 + j * 13) % 17) as f64 * 0.25 - 2.0);
+        let mut y = vec![0.0; d * w];
+        beam_observer::simulate::block_product(phi.as_slice(), x.as_slice(), &mut y);
+        let expected = &phi * &x;
+        for (got, want) in y.iter().zip(expected.as_slice()) {
+            assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "d = {d}, w = {w}: {got} vs {want}");
+        }
+    }
+}

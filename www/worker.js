@@ -4,7 +4,12 @@
 
 import init, { Analyzer } from "../pkg/beam_observer.js";
 
-const ready = init();
+// a browser without WebAssembly SIMD cannot compile the core: say so
+const ready = init().catch((e) => {
+  throw new Error(
+    `this browser cannot run the computation core (it needs WebAssembly with SIMD: Chrome or Edge 91+, Firefox 89+, Safari 16.4+): ${e instanceof Error ? e.message : e}`,
+  );
+});
 let analyzer = null;
 
 /** The ArrayBuffers of the typed arrays in an analysis, to transfer them. */
