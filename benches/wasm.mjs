@@ -29,4 +29,5 @@ const handle = new Analyzer();
 median("wasm gamma change through Analyzer: paper preset, K = 2001", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) } }));
 median("wasm gamma change through Analyzer: no simulation", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) }, simulation: false }));
 median("wasm analysis: N = 50, K = 10^4", () => analyze({ modes: 50, simulation: { samples: 10000 } }));
+median("wasm analysis: N = 50 with the Kalman filter, no simulation", () => analyze({ modes: 50, simulation: false, design: { kalman: true } }));
 if (handle.solves !== 1) throw new Error(`the handle re-solved the spectrum (${handle.solves} solves)`);
