@@ -325,38 +325,8 @@ fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[
             Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
         })
         .collect::<Option<_>>()?;
-    let mut converged = false;
-    let mut done = vec![false; n];
-    for _ in 0..MAX_SECULAR_ITERATIONS {
-        let mut all_done = true;
-        for k in 0..n {
-            if done[k] {
-                continue;
-            }
-            let newton = secular.newton_step(k, delta[k])?;
-            // Aberth's repulsion from the other roots and all conjugates:
-            // zeta_k - zeta_l = (lambda_l - lambda_k) + (delta_k - delta_l)
-            let mut repulsion = C64::new(0.0, 2.0 * delta[k].im).inv();
-            for l in (0..n).filter(|&l| l != k) {
-                let gap = C64::new(lambda[l] - lambda[k], 0.0);
-                repulsion += (gap + delta[k] - delta[l]).inv() + (gap + delta[k] - delta[l].conj()).inv();
-            }
-            let step = newton / (C64::new(1.0, 0.0) - newton * repulsion);
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            delta[k] -= step;
-            if step.norm() <= 4.0 * f64::EPSILON * delta[k].norm() || step.norm() < f64::MIN_POSITIVE {
-                done[k] = true;
-            } else {
-                all_done = false;
-            }
-        }
-        if all_done {
-            converged = true;
-            break;
-        }
-    }
+    let anchors: Vec<C64> = lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
+    let converged = crate::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_SECULAR_ITERATIONS, |k, d| secular.newton_step(k, d));
     // each root a distinct conjugate pair (not an overdamped filter mode)
     if !converged || delta.iter().any(|z| z.im.is_nan() || z.im <= 0.0) {
         return None;

@@ -11,6 +11,7 @@
 //! [`analyze`] chains them; [`Model`] keeps the spectrum so that a change of
 //! gains, inputs or horizon does not solve the eigenproblem again.
 
+pub mod aberth;
 pub mod analysis;
 pub mod beam;
 pub mod design;

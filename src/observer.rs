@@ -129,47 +129,15 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
             if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess }
         })
         .collect();
-    let mut done = vec![false; n];
-    for _ in 0..MAX_ITERATIONS {
-        let mut all_done = true;
-        for k in 0..n {
-            if done[k] {
-                continue;
-            }
-            let s = C64::new(0.0, omega[k]) + tau[k];
-            let newton = work.newton_step(omega, g, k, tau[k])?;
-            // Aberth's repulsion from the other roots and all conjugates
-            let mut repulsion = (s - s.conj()).inv();
-            for l in 0..n {
-                if l == k {
-                    continue;
-                }
-                let d = C64::new(0.0, omega[k] - omega[l]) + (tau[k] - tau[l]);
-                let dc = C64::new(0.0, omega[k] + omega[l]) + (tau[k] - tau[l].conj());
-                repulsion += d.inv() + dc.inv();
-            }
-            let step = newton / (C64::new(1.0, 0.0) - newton * repulsion);
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            tau[k] -= step;
-            if step.norm() <= 4.0 * f64::EPSILON * tau[k].norm() || step.norm() < f64::MIN_POSITIVE {
-                done[k] = true;
-            } else {
-                all_done = false;
-            }
-        }
-        if all_done {
-            let roots: Vec<C64> = (0..n).map(|k| C64::new(tau[k].re, omega[k] + tau[k].im)).collect();
-            // each root stays in the upper half plane, near its own anchor,
-            // and (Theorem 1) in the closed left half plane
-            let sane = roots.iter().enumerate().all(|(k, z)| {
-                z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * neighbour_gap(omega, k)
-            });
-            return sane.then_some(roots);
-        }
+    let anchors: Vec<C64> = omega.iter().map(|&w| C64::new(0.0, w)).collect();
+    if !crate::aberth::refine_with_conjugates(&anchors, &mut tau, MAX_ITERATIONS, |k, t| work.newton_step(omega, g, k, t)) {
+        return None;
     }
-    None
+    let roots: Vec<C64> = (0..n).map(|k| C64::new(tau[k].re, omega[k] + tau[k].im)).collect();
+    // each root stays in the upper half plane, near its own anchor,
+    // and (Theorem 1) in the closed left half plane
+    let sane = roots.iter().enumerate().all(|(k, z)| z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * neighbour_gap(omega, k));
+    sane.then_some(roots)
 }
 
 /// Distance from omega_a to its nearest other pole (+-i omega_j or the

@@ -1,0 +1,47 @@
+//! Aberth's simultaneous iteration for the roots of a secular equation that
+//! sit next to known anchors (the poles of `observer` and `kalman`), each
+//! root written as its anchor plus an offset carried on its own, so that a
+//! root 1e-16 from its anchor keeps its digits. The roots come with their
+//! conjugates, which repel like the others but need no update of their own.
+
+use nalgebra::Complex;
+
+type C64 = Complex<f64>;
+
+/// Refines `offsets` (root k = anchors[k] + offsets[k]) until every Newton
+/// correction is below rounding; `newton(k, offset)` returns p/p' at root k.
+/// False when a correction is not finite or `max_iterations` do not settle.
+pub fn refine_with_conjugates(anchors: &[C64], offsets: &mut [C64], max_iterations: usize, mut newton: impl FnMut(usize, C64) -> Option<C64>) -> bool {
+    let n = anchors.len();
+    let mut done = vec![false; n];
+    for _ in 0..max_iterations {
+        let mut all_done = true;
+        for k in 0..n {
+            if done[k] {
+                continue;
+            }
+            let Some(correction) = newton(k, offsets[k]) else { return false };
+            // r_k - r_l = (a_k - a_l) + (t_k - t_l), and the same with the
+            // conjugates, the anchors' differences taken first (exact)
+            let mut repulsion = ((anchors[k] - anchors[k].conj()) + (offsets[k] - offsets[k].conj())).inv();
+            for l in (0..n).filter(|&l| l != k) {
+                repulsion += ((anchors[k] - anchors[l]) + (offsets[k] - offsets[l])).inv()
+                    + ((anchors[k] - anchors[l].conj()) + (offsets[k] - offsets[l].conj())).inv();
+            }
+            let step = correction / (C64::new(1.0, 0.0) - correction * repulsion);
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return false;
+            }
+            offsets[k] -= step;
+            if step.norm() <= 4.0 * f64::EPSILON * offsets[k].norm() || step.norm() < f64::MIN_POSITIVE {
+                done[k] = true;
+            } else {
+                all_done = false;
+            }
+        }
+        if all_done {
+            return true;
+        }
+    }
+    false
+}
