@@ -238,6 +238,7 @@ await test("the Kalman filter comparison draws both observers on noisy data", as
   const summary = await page.textContent('[data-role="kalman-summary"]');
   const rates = [...summary.matchAll(/([0-9.]+(?:e[-+]?[0-9]+)?) 1\/s/g)].map((m) => Number(m[1]));
   assert.ok(rates[0] > 1e3 * rates[1], summary);
+  assert.match(summary, /solved by the secular equation/);
   const colours = await canvasColours(page);
   assert.ok(colours[7] > 3, "Kalman plot drawn");
   assert.match(await page.evaluate(() => location.hash), /kalman/);
