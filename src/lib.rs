@@ -119,6 +119,19 @@ impl Model {
             ));
         }
 
+        let kalman = match &scenario.design.kalman {
+            Some(spec) => Some(kalman_report(&galerkin, &observer.f, scenario, spec)?),
+            None => None,
+        };
+        if let Some(k) = &kalman
+            && k.residual > kalman::TRUSTED_RESIDUAL
+        {
+            notes.push(format!(
+                "design.kalman: the Riccati residual is {:.1e} (above {:.0e}): noise intensities this far apart make the filter equation stiff, so its gain is approximate",
+                k.residual,
+                kalman::TRUSTED_RESIDUAL
+            ));
+        }
         let modes = observed
             .iter()
             .enumerate()
@@ -158,10 +171,7 @@ impl Model {
                 None => None,
             },
             placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
-            kalman: match &scenario.design.kalman {
-                Some(spec) => Some(kalman_report(&galerkin, &observer.f, scenario, spec)?),
-                None => None,
-            },
+            kalman,
             notes,
         })
     }

@@ -155,3 +155,26 @@ fn a_mode_no_sensor_sees_is_refused_naming_the_kalman_section() {
         Ok(a) => panic!("an unobservable mode got a filter: residual {}", a.kalman.expect("kalman").residual),
     }
 }
+
+#[test]
+fn a_stiff_filter_equation_is_noted_exactly_when_its_residual_is_large() {
+    // process / measurement from 1 (mild) to 1e28 (the filter's poles spread
+    // over many decades): the note appears exactly when the residual passes
+    // 1e-9, and the mild case is clean
+    let mut flagged = 0;
+    for (q, r) in [(1.0, 1.0), (1.0, 1e-8), (1e6, 1e-14), (1e12, 1e-16)] {
+        let json = format!(r#"{{"modes": 40, "simulation": false, "design": {{"kalman": {{"process": {q:e}, "measurement": {r:e}}}}}}}"#);
+        let a = analyze(&scenario(&json)).expect("analysis");
+        let residual = a.kalman.expect("kalman").residual;
+        assert!(residual.is_finite(), "{json}");
+        let noted = a.notes.iter().any(|n| n.starts_with("design.kalman: the Riccati residual"));
+        assert_eq!(noted, residual > 1e-9, "{json}: residual {residual:e}, notes {:?}", a.notes);
+        if q / r < 1e10 {
+            assert!(residual < 1e-12, "{json}: residual {residual:e}");
+        }
+        flagged += usize::from(noted);
+    }
+    // the ratio 1e28 is beyond what either solver reaches 1e-9 on today; should
+    // that change, take a stiffer case so that the note stays exercised
+    assert!(flagged >= 1, "no case was stiff enough to be noted");
+}
