@@ -28,7 +28,7 @@
 //! each -lambda_j, a conjugate pair zeta = -lambda_a + delta, conj. They are
 //! found by Aberth's iteration with each root written as its offset delta
 //! from the anchor, the anchor's double pole removed by the determinant
-//! lemma (tau det M ~ det R_a (delta^2 + q c_a^T R_a^-1 c_a)), as in
+//! lemma (delta^2 det M = det R_a (delta^2 + q c_a^T R_a^-1 c_a)), as in
 //! `observer`. The stable mu of each root are the filter's error eigenvalues
 //! (those of A - LC), and its eigenvector (mu - H0)^-1 [I; 0] C^T u, u =
 //! R_a^-1 c_a, is known in closed form, mode by mode:
@@ -41,8 +41,10 @@
 //! so P = X2 X1^-1 needs one real 2N x 2N solve. Scaled by its anchor's
 //! block, X1 is close to block-diagonal wherever the filter's shifts are
 //! small beside the gaps of the spectrum, which is the beam's regime.
-//! Where the iteration does not converge cleanly (overdamped filter modes,
-//! near-repeated eigenvalues) or the solution's residual is above 1e-11,
+//! No root is real (M is positive definite for real zeta), so the filter
+//! has no overdamped mode. Where the iteration does not converge cleanly
+//! (near-repeated eigenvalues) or the solution's residual is above 1e-11
+//! (noise ratios of 1e20 and beyond, where X1 is far from block-diagonal),
 //! the matrix sign function of H with Frobenius-norm scaling takes over
 //! (polished by Newton steps up to 10 modes), and a dense Schur
 //! decomposition gives the eigenvalues.
@@ -331,7 +333,8 @@ fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[
         .collect::<Option<_>>()?;
     let anchors: Vec<C64> = lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
     let converged = crate::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_SECULAR_ITERATIONS, |k, d| secular.newton_step(k, d));
-    // each root a distinct conjugate pair (not an overdamped filter mode)
+    // each root in the upper half plane: M is positive definite for real
+    // zeta, so no root is real, and one that is flags a failed iteration
     if !converged || delta.iter().any(|z| z.im.is_nan() || z.im <= 0.0) {
         return None;
     }
