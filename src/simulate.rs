@@ -178,10 +178,10 @@ const GEMM_DIMENSION: usize = 8;
 /// x(t_k). The work is done in balanced coordinates scale_i x_i (omega_j q_j
 /// beside p_j), where an oscillator block is a rotation of norm omega_j
 /// instead of a matrix of norm lambda_j, so exp(M h) keeps full accuracy
-/// for high modes. Between onsets, x_k = exp(M h) x_{k-1} for the first BLOCK samples
-/// and then BLOCK samples at a time, x_{k..k+B} = exp(M B h) x_{k-B..k} (one
-/// matrix product, fewer roundings per sample); an interval holding onsets is
-/// split at them.
+/// for high modes. Between onsets, from x_{k-1}: the next 1, 2, 4, ... samples
+/// as exp(M 2^i h) times as many before them, then BLOCK samples at a time,
+/// x_{k..k+B} = exp(M B h) x_{k-B..k} (one matrix product each, few
+/// roundings per sample); an interval holding onsets is split at them.
 ///
 /// `rotations` lists the diagonal 2 x 2 blocks (first index, omega) of a
 /// block upper triangular M that are free oscillators, [[0, omega],
@@ -230,15 +230,17 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         e
     };
     let exp = |t: f64| exact_rotations((m * t).exp(), t);
-    let step = exp(h);
-    // exp(M B h) = exp(M h)^B by squaring (B a power of two)
-    let block_step = (samples > 2 * BLOCK).then(|| {
-        let mut power = step.clone();
-        for _ in 0..BLOCK.trailing_zeros() {
-            power = &power * &power;
+    // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring, when there are blocks
+    let mut powers = vec![exp(h)];
+    if samples > 2 * BLOCK {
+        for i in 1..=BLOCK.trailing_zeros() {
+            let previous = &powers[powers.len() - 1];
+            let mut square = DMatrix::zeros(d, d);
+            multiply_columns(previous, previous.as_slice(), square.as_mut_slice());
+            powers.push(exact_rotations(square, (1usize << i) as f64 * h));
         }
-        exact_rotations(power, BLOCK as f64 * h)
-    });
+    }
+    let doubling = powers.len() > 1;
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
     let mut split: Vec<(usize, Onset)> = onsets
@@ -251,37 +253,20 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
     let mut next_split = 0;
     while k < samples {
         let segment_end = split.get(next_split).map_or(samples, |s| s.0);
-        // regular samples k..segment_end: single steps, then whole blocks as
-        // one matrix product where the state is large enough for it to pay
+        // regular samples k..segment_end from x_{k-1}: with `known` samples
+        // since x_{k-1}, the next `level` = min(known, BLOCK) (a power of two)
+        // are exp(M level h) times the `level` before them, one product each
+        // (x_k from x_{k-1}, then x_{k+1..k+3} from x_{k-1..k+1}, ...); no
+        // sample is more than log2(BLOCK) + (its blocks) products from x_{k-1}
         let mut c = k;
         while c < segment_end {
-            match &block_step {
-                Some(block_step) if c >= k + BLOCK && d >= GEMM_DIMENSION => {
-                    // x_{c..c+width} = exp(M B h) x_{c-B..c-B+width}, written in place
-                    let width = BLOCK.min(segment_end - c);
-                    let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
-                    let source = &head[(c - BLOCK) * d..(c - BLOCK + width) * d];
-                    let target = &mut tail[..width * d];
-                    if cfg!(target_arch = "wasm32") {
-                        // no SIMD kernel in matrixmultiply for wasm: its scalar
-                        // fallback packs and masks every tile
-                        block_product(block_step.as_slice(), source, target);
-                    } else {
-                        let mut target = DMatrixViewMut::from_slice(target, d, width);
-                        block_step.mul_to(&DMatrixView::from_slice(source, d, width), &mut target);
-                    }
-                    c += width;
-                }
-                _ => {
-                    let (map, source) = match &block_step {
-                        Some(block_step) if c >= k + BLOCK => (block_step, c - BLOCK),
-                        _ => (&step, c - 1),
-                    };
-                    let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
-                    apply(map.as_slice(), &head[source * d..(source + 1) * d], &mut tail[..d]);
-                    c += 1;
-                }
-            }
+            let known = c + 1 - k;
+            let level = if doubling { known.min(BLOCK) } else { 1 };
+            let width = level.min(segment_end - c);
+            let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
+            let source = &head[(c - level) * d..(c - level + width) * d];
+            multiply_columns(&powers[level.trailing_zeros() as usize], source, &mut tail[..width * d]);
+            c += width;
         }
         if segment_end == samples {
             break;
@@ -299,6 +284,24 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         x = exp(segment_end as f64 * h - now) * x;
         out.set_column(segment_end, &x);
         k = segment_end + 1;
+    }
+}
+
+/// Y = Phi X for column-major X, Y (d x w), written in place: the tiled
+/// [`block_product`] in wasm (matrixmultiply has no SIMD kernel there, and
+/// its scalar fallback packs and masks every tile), matrixmultiply natively
+/// where a product pays, column sweeps below.
+fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
+    let d = phi.nrows();
+    let width = x.len() / d;
+    if cfg!(target_arch = "wasm32") {
+        block_product(phi.as_slice(), x, y);
+    } else if d >= GEMM_DIMENSION && width > 1 {
+        phi.mul_to(&DMatrixView::from_slice(x, d, width), &mut DMatrixViewMut::from_slice(y, d, width));
+    } else {
+        for (column_x, column_y) in x.chunks_exact(d).zip(y.chunks_exact_mut(d)) {
+            apply(phi.as_slice(), column_x, column_y);
+        }
     }
 }
 
