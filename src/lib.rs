@@ -207,7 +207,6 @@ impl Model {
 fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec: &scenario::KalmanSpec) -> Result<kalman::Kalman, InputError> {
     let filter = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
     let l = &filter.gain;
-    let error = kalman::error_matrix_full(galerkin, l);
     let simulation = scenario.simulation.as_ref().map(|sim| {
         let h = sim.horizon / (sim.samples - 1) as f64;
         let mut gaussian = kalman::Gaussian::new(spec.seed);
@@ -223,7 +222,7 @@ fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec:
         let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
         kalman::NoisySimulation {
             seed: spec.seed,
-            error_norm2: kalman::noisy_error(&error, l, &e0, &noise, h, kappa, m),
+            error_norm2: kalman::noisy_error(&kalman::error_matrix_full(galerkin, l), l, &e0, &noise, h, kappa, m),
             paper_error_norm2: kalman::noisy_error(&observer::error_matrix(galerkin, f), &paper_gain, &e0, &noise, h, kappa, m),
             noise,
         }
@@ -231,7 +230,7 @@ fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec:
     Ok(kalman::Kalman {
         L: (0..l.nrows()).map(|i| l.row(i).iter().copied().collect()).collect(),
         error_eigenvalues: filter.error_eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
-        slowest_decay_rate: filter.error_eigenvalues.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min),
+        slowest_decay_rate: observer::slowest_decay_rate(&filter.error_eigenvalues),
         residual: filter.residual,
         method: filter.method,
         simulation,

@@ -107,8 +107,14 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
     };
     let error_eigenvalues: Vec<C64> = pairs.iter().flatten().copied().collect();
     let decay_rate: Vec<f64> = pairs.iter().map(|[x, y]| -x.re.max(y.re)).collect();
-    let slowest_decay_rate = error_eigenvalues.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
+    let slowest_decay_rate = slowest_decay_rate(&error_eigenvalues);
     Ok(Observer { f, error_eigenvalues, decay_rate, slowest_decay_rate, method })
+}
+
+/// -max Re over the eigenvalues of an error matrix: the decay rate of its
+/// slowest mode (Theorem 1's observer, the Kalman filter).
+pub fn slowest_decay_rate(eigenvalues: &[C64]) -> f64 {
+    eigenvalues.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min)
 }
 
 /// The roots near +i omega_a of p(s) (module doc), by Aberth's iteration in
