@@ -497,7 +497,7 @@ pub fn noisy_error(
     let mut augmented = DMatrix::zeros(n + sensors, n + sensors);
     augmented.view_mut((0, 0), (n, n)).copy_from(error);
     augmented.view_mut((0, n), (n, sensors)).copy_from(&(-gain));
-    let step = (augmented * h).exp();
+    let step = crate::expm::expm(&(augmented * h));
     let phi = step.view((0, 0), (n, n)).clone_owned();
     let gamma = step.view((0, n), (n, sensors)).clone_owned();
     let mut e = DVector::from_column_slice(e0);

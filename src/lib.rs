@@ -16,6 +16,7 @@ pub mod analysis;
 pub mod beam;
 pub mod design;
 pub mod error;
+pub mod expm;
 pub mod galerkin;
 pub mod json;
 pub mod kalman;

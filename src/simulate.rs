@@ -175,10 +175,10 @@ const BLOCK: usize = 32;
 const GEMM_DIMENSION: usize = 8;
 
 /// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
-/// x(t_k). The work is done in balanced coordinates scale_i x_i (omega_j q_j
-/// beside p_j), where an oscillator block is a rotation of norm omega_j
-/// instead of a matrix of norm lambda_j, so exp(M h) keeps full accuracy
-/// for high modes. Between onsets, from x_{k-1}: the next 1, 2, 4, ... samples
+/// x(t_k) in balanced coordinates, scale_i x_i (omega_j q_j beside p_j),
+/// where an oscillator block is a rotation of norm omega_j instead of a
+/// matrix of norm lambda_j, so exp(M h) keeps full accuracy for high modes;
+/// the caller divides by the scale as it reads the states. Between onsets, from x_{k-1}: the next 1, 2, 4, ... samples
 /// as exp(M 2^i h) times as many before them, then BLOCK samples at a time,
 /// x_{k..k+B} = exp(M B h) x_{k-B..k} (one matrix product each, few
 /// roundings per sample); an interval holding onsets is split at them.
@@ -206,12 +206,6 @@ fn propagate(
     if samples >= 2 {
         propagate_balanced(m, rotations, &mut out, h, &onsets);
     }
-    let inverse_scale: Vec<f64> = scale.iter().map(|s| 1.0 / s).collect();
-    for column in out.as_mut_slice().chunks_exact_mut(d) {
-        for (x, s) in column.iter_mut().zip(&inverse_scale) {
-            *x *= s;
-        }
-    }
     out
 }
 
@@ -229,7 +223,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         }
         e
     };
-    let exp = |t: f64| exact_rotations((m * t).exp(), t);
+    let exp = |t: f64| exact_rotations(crate::expm::expm(&(m * t)), t);
     // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring, when there are blocks
     let mut powers = vec![exp(h)];
     if samples > 2 * BLOCK {
@@ -421,7 +415,10 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
         let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g));
         for r in 0..group.len() {
-            q.push(states.row(2 * r).iter().copied().collect::<Vec<f64>>());
+            // times 1/omega as the error's series are read (ErrorSeries), so
+            // that equal q and Delta give q_hat = 0 exactly
+            let inverse_omega = 1.0 / scale[2 * r];
+            q.push(states.row(2 * r).iter().map(|x| x * inverse_omega).collect::<Vec<f64>>());
             p.push(states.row(2 * r + 1).iter().copied().collect::<Vec<f64>>());
         }
     }
@@ -499,39 +496,8 @@ pub fn simulate(
         propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr))
     };
 
-    let mut error_norm2 = vec![0.0; samples];
-    let mut lyapunov = vec![0.0; samples];
-    let mut deflection_error2 = vec![0.0; samples];
-    let mut mode_error_energy = Vec::with_capacity(n);
-    let mut q_hat = Vec::with_capacity(n);
-    let mut p_hat = Vec::with_capacity(n);
-    // one row per error coordinate, contiguous in time
-    let error_rows = errors.rows(0, ne).transpose();
-    let error_rows = error_rows.as_slice();
-    for j in 0..n {
-        let lambda = plant.lambda[j];
-        let delta_q = &error_rows[2 * j * samples..(2 * j + 1) * samples];
-        let delta_p = &error_rows[(2 * j + 1) * samples..(2 * j + 2) * samples];
-        let mut energy_j = vec![0.0; samples];
-        let mut q_hat_j = vec![0.0; samples];
-        let mut p_hat_j = vec![0.0; samples];
-        // zipped slices of one length: no bounds checks in the loop
-        let totals = error_norm2.iter_mut().zip(lyapunov.iter_mut()).zip(deflection_error2.iter_mut());
-        let estimates = energy_j.iter_mut().zip(q_hat_j.iter_mut()).zip(p_hat_j.iter_mut());
-        let inputs = delta_q.iter().zip(delta_p).zip(q[j].iter().zip(&p[j]));
-        for (((&dq, &dp), (&qk, &pk)), (((norm2, v), deflection), ((energy, qh), ph))) in inputs.zip(totals.zip(estimates)) {
-            let e = error_energy(kappa, m, dq, dp);
-            *energy = e;
-            *norm2 += e;
-            *v += 0.5 * (dp * dp + lambda * dq * dq);
-            *deflection += dq * dq;
-            *qh = qk - dq;
-            *ph = pk - dp;
-        }
-        mode_error_energy.push(energy_j);
-        q_hat.push(q_hat_j);
-        p_hat.push(p_hat_j);
-    }
+    let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =
+        ErrorSeries::new(errors.as_slice(), errors.nrows(), &plant.lambda[..n], &q, &p, kappa, m);
     for row in &q[n..] {
         for (d, qk) in deflection_error2.iter_mut().zip(row) {
             *d += qk * qk;
@@ -574,5 +540,69 @@ fn deflection_field(
         t: frames.iter().map(|&k| t[k]).collect(),
         w: frames.iter().map(|&k| sum(q, k)).collect(),
         w_hat: frames.iter().map(|&k| sum(q_hat, k)).collect(),
+    }
+}
+
+
+/// The series of the observer's n modes, from the error e = (Delta_j,
+/// delta_j) in balanced coordinates (omega_j Delta_j, delta_j) and the
+/// plant's q_j, p_j.
+struct ErrorSeries {
+    error_norm2: Vec<f64>,
+    lyapunov: Vec<f64>,
+    /// sum_j Delta_j^2 (the plant's modes beyond n are added by the caller)
+    deflection_error2: Vec<f64>,
+    mode_error_energy: Vec<Vec<f64>>,
+    q_hat: Vec<Vec<f64>>,
+    p_hat: Vec<Vec<f64>>,
+}
+
+/// Samples per chunk of the pass over the error's columns: a chunk of
+/// columns stays in cache while each mode's series is written from it.
+const SERIES_CHUNK: usize = 256;
+
+impl ErrorSeries {
+    /// `errors` holds one column of `d` balanced states per sample, the
+    /// error's 2n first; `lambda` the observer's n eigenvalues.
+    fn new(errors: &[f64], d: usize, lambda: &[f64], q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
+        let n = lambda.len();
+        let samples = errors.len() / d;
+        let mut s = ErrorSeries {
+            error_norm2: vec![0.0; samples],
+            lyapunov: vec![0.0; samples],
+            deflection_error2: vec![0.0; samples],
+            mode_error_energy: vec![vec![0.0; samples]; n],
+            q_hat: vec![vec![0.0; samples]; n],
+            p_hat: vec![vec![0.0; samples]; n],
+        };
+        for (chunk, columns) in errors.chunks(SERIES_CHUNK * d).enumerate() {
+            let range = chunk * SERIES_CHUNK..chunk * SERIES_CHUNK + columns.len() / d;
+            for (j, &lambda) in lambda.iter().enumerate() {
+                let inverse_omega = 1.0 / lambda.sqrt();
+                // zipped slices of one length: no bounds checks in the loop
+                let totals = s.error_norm2[range.clone()]
+                    .iter_mut()
+                    .zip(&mut s.lyapunov[range.clone()])
+                    .zip(&mut s.deflection_error2[range.clone()]);
+                let estimates = s.mode_error_energy[j][range.clone()]
+                    .iter_mut()
+                    .zip(&mut s.q_hat[j][range.clone()])
+                    .zip(&mut s.p_hat[j][range.clone()]);
+                let plant = q[j][range.clone()].iter().zip(&p[j][range.clone()]);
+                for ((column, (&qk, &pk)), (((norm2, v), deflection), ((energy, qh), ph))) in
+                    columns.chunks_exact(d).zip(plant).zip(totals.zip(estimates))
+                {
+                    let (dq, dp) = (column[2 * j] * inverse_omega, column[2 * j + 1]);
+                    let e = error_energy(kappa, m, dq, dp);
+                    *energy = e;
+                    *norm2 += e;
+                    *v += 0.5 * (dp * dp + lambda * dq * dq);
+                    *deflection += dq * dq;
+                    *qh = qk - dq;
+                    *ph = pk - dp;
+                }
+            }
+        }
+        s
     }
 }
