@@ -105,9 +105,10 @@ impl Model {
             let response = self.plant_response(&plant, scenario, spec);
             let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
             if !scenario.output.modal_series {
-                for series in [&mut s.q, &mut s.p, &mut s.q_hat, &mut s.p_hat] {
-                    series.clear();
-                }
+                s.q = Default::default();
+                s.p = Default::default();
+                s.q_hat.clear();
+                s.p_hat.clear();
             }
             s
         });

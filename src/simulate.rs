@@ -18,6 +18,7 @@ use crate::observer::error_matrix;
 use crate::scenario::{Initial, Input, Signal, SimulationSpec};
 use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector};
 use serde::Serialize;
+use std::sync::Arc;
 
 /// The simulated series (contract.md `simulation`). Per-mode and per-sensor
 /// series are indexed [mode or sensor][sample].
@@ -33,9 +34,10 @@ pub struct Simulation {
     /// ||w - w_hat||^2 in the H-norm's position part, rho int (w - w_hat)^2 +
     /// m (w - w_hat)(l0)^2 = sum_{j<=N} Delta_j^2 + sum_{j>N} q_j^2
     pub deflection_error2: Vec<f64>,
-    /// the plant's modal coordinates (plant_modes of them)
-    pub q: Vec<Vec<f64>>,
-    pub p: Vec<Vec<f64>>,
+    /// the plant's modal coordinates (plant_modes of them), shared with the
+    /// plant response they come from
+    pub q: Arc<Vec<Vec<f64>>>,
+    pub p: Arc<Vec<Vec<f64>>>,
     /// the observer's (N of them)
     pub q_hat: Vec<Vec<f64>>,
     pub p_hat: Vec<Vec<f64>>,
@@ -379,11 +381,12 @@ fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
 }
 
 /// The plant's modal coordinates q_j(t_k), p_j(t_k): independent of the
-/// sensors and the observer, so a change of gains reuses them.
+/// sensors and the observer, so a change of gains reuses them (shared, not
+/// copied, with the simulations that report them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantResponse {
-    pub q: Vec<Vec<f64>>,
-    pub p: Vec<Vec<f64>>,
+    pub q: Arc<Vec<Vec<f64>>>,
+    pub p: Arc<Vec<Vec<f64>>>,
 }
 
 /// The plant `Galerkin3`, mode by mode: [q_j, p_j, exosystem] propagated
@@ -423,7 +426,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         }
     }
 
-    PlantResponse { q, p }
+    PlantResponse { q: Arc::new(q), p: Arc::new(p) }
 }
 
 /// kappa/2 Delta^2 + m/2 delta^2: a mode's share of error_norm2 (Fig. 1).
