@@ -53,7 +53,7 @@ fn pade_coefficients(m: usize) -> &'static [f64] {
 
 fn product(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(a.nrows(), b.ncols());
-    block_product(a.as_slice(), b.as_slice(), out.as_mut_slice());
+    block_product(a.as_slice(), a.nrows(), b.as_slice(), out.as_mut_slice());
     out
 }
 

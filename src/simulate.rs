@@ -291,7 +291,7 @@ fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     let d = phi.nrows();
     let width = x.len() / d;
     if cfg!(target_arch = "wasm32") {
-        block_product(phi.as_slice(), x, y);
+        block_product(phi.as_slice(), d, x, y);
     } else if d >= GEMM_DIMENSION && width > 1 {
         phi.mul_to(&DMatrixView::from_slice(x, d, width), &mut DMatrixViewMut::from_slice(y, d, width));
     } else {
@@ -301,23 +301,31 @@ fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// Y = Phi X for a d x d column-major Phi and d x w column-major X, Y:
-/// register tiles of four rows by two columns (eight accumulators, six loads
-/// per eight multiply-adds) without packing, for targets where
-/// matrixmultiply has only its scalar fallback (wasm).
-pub fn block_product(phi: &[f64], x: &[f64], y: &mut [f64]) {
-    let d = (phi.len() as f64).sqrt() as usize;
-    debug_assert_eq!(d * d, phi.len());
-    let tile_rows = d - d % 4;
-    let mut columns_x = x.chunks_exact(d);
-    let mut columns_y = y.chunks_exact_mut(d);
+/// Y = Phi X for a column-major Phi of `rows` rows (rows x inner) and
+/// column-major X (inner x w), Y (rows x w): register tiles of four rows by
+/// two columns (eight accumulators, six loads per eight multiply-adds)
+/// without packing, for targets where matrixmultiply has only its scalar
+/// fallback (wasm).
+pub fn block_product(phi: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
+    if rows == 0 {
+        return;
+    }
+    let inner = phi.len() / rows;
+    debug_assert_eq!(rows * inner, phi.len());
+    if inner == 0 {
+        y.fill(0.0);
+        return;
+    }
+    let tile_rows = rows - rows % 4;
+    let mut columns_x = x.chunks_exact(inner);
+    let mut columns_y = y.chunks_exact_mut(rows);
     loop {
         match (columns_x.next(), columns_x.next()) {
             (Some(x0), Some(x1)) => {
                 let (Some(y0), Some(y1)) = (columns_y.next(), columns_y.next()) else { return };
                 for i in (0..tile_rows).step_by(4) {
                     let (mut acc0, mut acc1) = ([0.0f64; 4], [0.0f64; 4]);
-                    for ((column, &b0), &b1) in phi.chunks_exact(d).zip(x0).zip(x1) {
+                    for ((column, &b0), &b1) in phi.chunks_exact(rows).zip(x0).zip(x1) {
                         let a = &column[i..i + 4];
                         for r in 0..4 {
                             acc0[r] += a[r] * b0;
@@ -327,9 +335,9 @@ pub fn block_product(phi: &[f64], x: &[f64], y: &mut [f64]) {
                     y0[i..i + 4].copy_from_slice(&acc0);
                     y1[i..i + 4].copy_from_slice(&acc1);
                 }
-                for i in tile_rows..d {
+                for i in tile_rows..rows {
                     let (mut s0, mut s1) = (0.0, 0.0);
-                    for ((column, &b0), &b1) in phi.chunks_exact(d).zip(x0).zip(x1) {
+                    for ((column, &b0), &b1) in phi.chunks_exact(rows).zip(x0).zip(x1) {
                         s0 += column[i] * b0;
                         s1 += column[i] * b1;
                     }
@@ -348,14 +356,15 @@ pub fn block_product(phi: &[f64], x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// y = Phi x for a d x d column-major Phi, as column sweeps that vectorise
-/// (into a register-sized accumulator for small d).
+/// y = Phi x for a column-major Phi of y.len() rows and x.len() columns, as
+/// column sweeps that vectorise (into a register-sized accumulator for
+/// short y).
 fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
-    let d = x.len();
-    if d <= SMALL_DIMENSION {
+    let rows = y.len();
+    if rows <= SMALL_DIMENSION {
         let mut acc = [0.0f64; SMALL_DIMENSION];
-        let acc = &mut acc[..d];
-        for (column, &xj) in phi.chunks_exact(d).zip(x) {
+        let acc = &mut acc[..rows];
+        for (column, &xj) in phi.chunks_exact(rows).zip(x) {
             for (a, &p) in acc.iter_mut().zip(column) {
                 *a += p * xj;
             }
@@ -364,14 +373,14 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
         return;
     }
     y.fill(0.0);
-    for (column, &xj) in phi.chunks_exact(d).zip(x) {
+    for (column, &xj) in phi.chunks_exact(rows).zip(x) {
         for (yi, &p) in y.iter_mut().zip(column) {
             *yi += p * xj;
         }
     }
 }
 
-/// States up to this dimension accumulate on the stack in [`apply`].
+/// Outputs up to this length accumulate on the stack in [`apply`].
 const SMALL_DIMENSION: usize = 16;
 
 /// The balancing scale of a state made of `lambda.len()` (q, p) pairs and
@@ -533,17 +542,17 @@ fn deflection_field(
 ) -> DeflectionField {
     let l = modes.first().map_or(1.0, Mode::length);
     let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
-    let shapes: Vec<Vec<f64>> = modes.iter().take(q.len()).map(|mode| x.iter().map(|&xi| mode.w(xi)).collect()).collect();
+    // W_j(x_i), column-major points x modes
+    let shapes: Vec<f64> = modes.iter().take(q.len()).flat_map(|mode| x.iter().map(|&xi| mode.w(xi))).collect();
     let frames: Vec<usize> = (0..t.len()).step_by(every).collect();
-    let sum = |coords: &[Vec<f64>], k: usize| -> Vec<f64> {
-        (0..points).map(|i| coords.iter().zip(&shapes).map(|(c, w)| c[k] * w[i]).sum()).collect()
+    // every frame at once: [w(x_i, t_f)] = [W_j(x_i)] [q_j(t_f)], one product
+    let field = |coords: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        let frame_coords: Vec<f64> = frames.iter().flat_map(|&k| coords.iter().map(move |c| c[k])).collect();
+        let mut w = vec![0.0; points * frames.len()];
+        block_product(&shapes[..points * coords.len()], points, &frame_coords, &mut w);
+        w.chunks_exact(points).map(<[f64]>::to_vec).collect()
     };
-    DeflectionField {
-        x,
-        t: frames.iter().map(|&k| t[k]).collect(),
-        w: frames.iter().map(|&k| sum(q, k)).collect(),
-        w_hat: frames.iter().map(|&k| sum(q_hat, k)).collect(),
-    }
+    DeflectionField { x, t: frames.iter().map(|&k| t[k]).collect(), w: field(q), w_hat: field(q_hat) }
 }
 
 

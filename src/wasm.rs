@@ -59,8 +59,25 @@ fn series(values: &[f64]) -> JsValue {
     Float64Array::from(values).into()
 }
 
+/// Per-mode, per-sensor or per-frame series as an Array of Float64Array
+/// views of one ArrayBuffer: one allocation and copy out of wasm memory
+/// for all rows (the animation's field has hundreds of short rows).
 fn series_list(rows: &[Vec<f64>]) -> JsValue {
-    rows.iter().map(|r| series(r)).collect::<Array>().into()
+    let mut values = Vec::with_capacity(rows.iter().map(Vec::len).sum());
+    for row in rows {
+        values.extend_from_slice(row);
+    }
+    let buffer = Float64Array::from(values.as_slice());
+    let mut start = 0u32;
+    rows.iter()
+        .map(|row| {
+            let end = start + row.len() as u32;
+            let view = buffer.subarray(start, end);
+            start = end;
+            view
+        })
+        .collect::<Array>()
+        .into()
 }
 
 fn set(object: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {

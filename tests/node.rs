@@ -153,6 +153,14 @@ fn parity_with_the_native_build() {
         .fold(0.0, |m: f64, v| m.max(v.abs()));
     assert!(plant_scale > 0.1);
     compare_scaled("analysis.simulation", &get(&wasm, "simulation"), &native_simulation, plant_scale);
+    // the rows of a per-mode or per-frame series are views of one buffer
+    for key in ["q", "q_hat", "mode_error_energy", "y", "field.w", "field.w_hat"] {
+        let rows: Vec<Float64Array> = Array::from(&get(&wasm, &format!("simulation.{key}"))).iter().map(|r| r.unchecked_into()).collect();
+        assert!(rows.len() > 1, "{key}");
+        assert!(rows.iter().all(|r| r.buffer() == rows[0].buffer()), "{key}: one buffer");
+        let offsets: Vec<u32> = rows.iter().map(|r| r.byte_offset()).collect();
+        assert!(offsets.windows(2).all(|w| w[1] == w[0] + rows[0].byte_length()), "{key}: consecutive rows");
+    }
     Reflect::delete_property(native.unchecked_ref::<js_sys::Object>(), &"simulation".into()).expect("delete");
     compare("analysis", &wasm, &native);
 }

@@ -189,32 +189,43 @@ fn resonant_forcing_grows_linearly_as_the_closed_form_says() {
 
 #[test]
 fn deflection_field_matches_the_modal_sum() {
-    let a = run(r#"{"simulation": {"samples": 11, "horizon": 1, "field": {"points": 5, "every": 5}}}"#);
+    let a = run(r#"{"simulation": {"samples": 11, "horizon": 1, "field": {"points": 5, "every": 5}}, "initial": {"q_hat": [0, 0.02, 0, 0, 0, 0.01]}, "output": {"shapes": 5}}"#);
     let sim = a.simulation.expect("sim");
     let field = sim.field.expect("field");
     assert_eq!(field.t, vec![0.0, 0.5, 1.0]);
     assert_eq!(field.x.len(), 5);
+    // w(x_i, t) = sum_j q_j(t) W_j(x_i), the shapes sampled on the same grid
+    let shapes = a.shapes.expect("shapes");
+    for (f, k) in [0, 5, 10].into_iter().enumerate() {
+        for i in 0..5 {
+            let w: f64 = (0..6).map(|j| sim.q[j][k] * shapes.w[j][i]).sum();
+            let w_hat: f64 = (0..6).map(|j| sim.q_hat[j][k] * shapes.w[j][i]).sum();
+            assert!((field.w[f][i] - w).abs() < 1e-14 && (field.w_hat[f][i] - w_hat).abs() < 1e-14, "frame {f}, x_{i}");
+        }
+    }
     // the hinged ends do not move
     for frame in field.w.iter().chain(&field.w_hat) {
         assert!(frame[0].abs() < 1e-12 && frame[4].abs() < 1e-12);
     }
-    // at t = 0 the estimate is zero
-    assert!(field.w_hat[0].iter().all(|&w| w == 0.0));
+    // at t = 0 the estimate is its initial state: zero but for modes 2 and 6
+    let w_hat0: Vec<f64> = (0..5).map(|i| 0.02 * shapes.w[1][i] + 0.01 * shapes.w[5][i]).collect();
+    assert!(field.w_hat[0].iter().zip(&w_hat0).all(|(a, b)| (a - b).abs() < 1e-15));
 }
 
 #[test]
 fn the_wasm_block_product_is_the_matrix_product() {
-    // the tiled kernel that wasm builds use for a block of samples, checked
-    // natively against nalgebra's product for dimensions with and without
-    // a row remainder and an odd number of columns
-    for (d, w) in [(12, 32), (13, 7), (3, 5), (8, 1)] {
-        let phi = nalgebra::DMatrix::from_fn(d, d, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.1 * i as f64);
-        let x = nalgebra::DMatrix::from_fn(d, w, |i, j| ((i * 5 + j * 13) % 17) as f64 * 0.25 - 2.0);
-        let mut y = vec![0.0; d * w];
-        beam_observer::simulate::block_product(phi.as_slice(), x.as_slice(), &mut y);
+    // the tiled kernel that wasm builds use for a block of samples (and
+    // every build for the deflection field), checked against nalgebra's
+    // product for shapes with and without a row remainder, an odd number
+    // of columns, and rectangular factors
+    for (rows, inner, w) in [(12, 12, 32), (13, 13, 7), (3, 3, 5), (8, 8, 1), (81, 6, 334), (5, 30, 3), (1, 4, 2)] {
+        let phi = nalgebra::DMatrix::from_fn(rows, inner, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.1 * i as f64);
+        let x = nalgebra::DMatrix::from_fn(inner, w, |i, j| ((i * 5 + j * 13) % 17) as f64 * 0.25 - 2.0);
+        let mut y = vec![f64::NAN; rows * w];
+        beam_observer::simulate::block_product(phi.as_slice(), rows, x.as_slice(), &mut y);
         let expected = &phi * &x;
         for (got, want) in y.iter().zip(expected.as_slice()) {
-            assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "d = {d}, w = {w}: {got} vs {want}");
+            assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "{rows} x {inner} times {inner} x {w}: {got} vs {want}");
         }
     }
 }

@@ -42,6 +42,11 @@ export interface ModeReport {
   margin: number; observed: boolean; decay_rate: number;
 }
 
+/**
+ * The simulated series. The rows of each `Float64Array[]` field are views
+ * of one ArrayBuffer per field (transfer each buffer once; copy a row with
+ * `row.slice()`).
+ */
 export interface SimulationResult {
   t: Float64Array; error_norm2: Float64Array; lyapunov: Float64Array;
   deflection_error2: Float64Array;

@@ -12,9 +12,12 @@ const ready = init().catch((e) => {
 });
 let analyzer = null;
 
-/** The ArrayBuffers of the typed arrays in an analysis, to transfer them. */
-function buffers(value, out = []) {
-  if (ArrayBuffer.isView(value)) out.push(value.buffer);
+/**
+ * The ArrayBuffers of the typed arrays in an analysis, each once (the rows
+ * of a per-mode or per-frame series share one), to transfer them.
+ */
+function buffers(value, out = new Set()) {
+  if (ArrayBuffer.isView(value)) out.add(value.buffer);
   else if (Array.isArray(value)) for (const v of value) buffers(v, out);
   else if (value && typeof value === "object") for (const v of Object.values(value)) buffers(v, out);
   return out;
@@ -28,7 +31,7 @@ self.onmessage = async (event) => {
     const start = performance.now();
     const analysis = analyzer.analyze(scenario);
     const ms = performance.now() - start;
-    self.postMessage({ id, ok: true, analysis, ms }, buffers(analysis.simulation));
+    self.postMessage({ id, ok: true, analysis, ms }, [...buffers(analysis.simulation)]);
   } catch (e) {
     // a refused scenario (an Error naming the field) or, should the core
     // ever panic, the RuntimeError: a fresh analyser for the next request
