@@ -1,8 +1,10 @@
 // Times the wasm build (pkg/, from scripts/build.sh) in node: medians of the
-// paper preset's full analysis, a gamma change through the Analyzer handle,
-// and the analysis without simulation. Usage: node benches/wasm.mjs
+// paper preset's full analysis, a gamma change through the Analyzer handle
+// (the default request, and the widget's), and the analysis without
+// simulation. Usage: node benches/wasm.mjs
 import init, { analyze, Analyzer } from "../pkg/beam_observer.js";
 import { readFileSync } from "node:fs";
+import { paperScenario, requestFor } from "../www/state.js";
 import os from "node:os";
 
 await init({ module_or_path: readFileSync(new URL("../pkg/beam_observer_bg.wasm", import.meta.url)) });
@@ -28,6 +30,13 @@ median("wasm analysis: paper preset, K = 2001", () => analyze({}));
 const handle = new Analyzer();
 median("wasm gamma change through Analyzer: paper preset, K = 2001", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) } }));
 median("wasm gamma change through Analyzer: no simulation", (i) => handle.analyze({ observer: { gamma: 3 + (i % 50) }, simulation: false }));
+// what the widget asks for on a gain change: shapes, the animation's field,
+// the gain sweep and the placement map besides the analysis
+const widget = requestFor(paperScenario());
+const withoutDesign = { ...widget, design: undefined };
+const widgetHandle = new Analyzer();
+median("wasm gamma change, the widget's request (paper preset)", (i) => widgetHandle.analyze({ ...widget, observer: { gamma: [3 + (i % 50)] } }));
+median("wasm gamma change, the widget's request without design aids", (i) => widgetHandle.analyze({ ...withoutDesign, observer: { gamma: [3 + (i % 50)] } }));
 median("wasm analysis: N = 50, K = 10^4", () => analyze({ modes: 50, simulation: { samples: 10000 } }));
 median("wasm analysis: N = 50 with the Kalman filter, no simulation", () => analyze({ modes: 50, simulation: false, design: { kalman: true } }));
-if (handle.solves !== 1) throw new Error(`the handle re-solved the spectrum (${handle.solves} solves)`);
+if (handle.solves !== 1 || widgetHandle.solves !== 1) throw new Error(`a handle re-solved the spectrum (${handle.solves}, ${widgetHandle.solves} solves)`);

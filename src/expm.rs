@@ -6,12 +6,13 @@
 //! matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26, 2005):
 //! the lowest degree whose theta_m bounds ||A||_1 gives exp(A) to unit
 //! roundoff in exact arithmetic; beyond theta_13, A is scaled by 2^-s and
-//! r_13(A 2^-s) squared s times. The products go through the tiled
-//! [`block_product`], so that they vectorise in wasm too (nalgebra's `exp`
-//! estimates norms of powers with extra products and multiplies through
-//! matrixmultiply's scalar fallback there).
+//! r_13(A 2^-s) squared s times. The products are the propagation's
+//! ([`crate::simulate::block_product`] in wasm, matrixmultiply natively), so
+//! that they vectorise in wasm too (nalgebra's `exp` estimates norms of
+//! powers with extra products and multiplies through matrixmultiply's scalar
+//! fallback there).
 
-use crate::simulate::block_product;
+use crate::simulate::multiply_columns;
 use nalgebra::DMatrix;
 
 /// theta_m of Higham (2005), Table 2.3: ||A||_1 <= theta_m bounds the
@@ -53,7 +54,7 @@ fn pade_coefficients(m: usize) -> &'static [f64] {
 
 fn product(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(a.nrows(), b.ncols());
-    block_product(a.as_slice(), a.nrows(), b.as_slice(), out.as_mut_slice());
+    multiply_columns(a, b.as_slice(), out.as_mut_slice());
     out
 }
 

@@ -144,9 +144,9 @@ impl Exosystem {
         }
     }
 
-    /// Writes mode j of `plant` as the oscillator [q, p]' = [[0, 1], [-lambda, 0]] [q, p]
-    /// + [0, b_j . u] at rows/columns row, row + 1 of m, its inputs read from
-    /// the exosystem at `offset`.
+    /// Writes mode j of `plant` as the oscillator [q, p]' = [[0, 1], [-lambda,
+    /// 0]] [q, p] plus [0, b_j . u] at rows/columns row, row + 1 of m, its
+    /// inputs read from the exosystem at `offset`.
     fn write_mode(&self, m: &mut DMatrix<f64>, row: usize, plant: &Galerkin, j: usize, offset: usize) {
         m[(row, row + 1)] = 1.0;
         m[(row + 1, row)] = -plant.lambda[j];
@@ -287,7 +287,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
 /// [`block_product`] in wasm (matrixmultiply has no SIMD kernel there, and
 /// its scalar fallback packs and masks every tile), matrixmultiply natively
 /// where a product pays, column sweeps below.
-fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
+pub(crate) fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     let d = phi.nrows();
     let width = x.len() / d;
     if cfg!(target_arch = "wasm32") {
