@@ -52,11 +52,13 @@ pub struct Simulation {
 impl Simulation {
     /// True when every value is a finite number.
     pub fn is_finite(&self) -> bool {
-        // x * 0 is NaN exactly for infinite or NaN x; summed in four
-        // independent lanes, so that the sum vectorises
+        // x * 0 is NaN exactly for infinite or NaN x; summed in sixteen
+        // independent lanes, so that the sum vectorises and eight vector
+        // additions are in flight at once (four lanes waited on the
+        // latency of each addition)
         let finite = |v: &[f64]| {
-            let mut lanes = [0.0f64; 4];
-            let chunks = v.chunks_exact(4);
+            let mut lanes = [0.0f64; 16];
+            let chunks = v.chunks_exact(16);
             let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
             for chunk in chunks {
                 for (lane, x) in lanes.iter_mut().zip(chunk) {
