@@ -136,13 +136,20 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
         })
         .collect();
     let anchors: Vec<C64> = omega.iter().map(|&w| C64::new(0.0, w)).collect();
-    if !crate::aberth::refine_with_conjugates(&anchors, &mut tau, MAX_ITERATIONS, |k, t| work.newton_step(omega, g, k, t)) {
+    // a root that wanders a whole gap from its anchor has left the regime
+    // of this iteration (overdamped or colliding modes): give up at once
+    // for the dense fallback instead of iterating on (accepted roots stay
+    // within half a gap throughout, in every case the tests and the gain
+    // sweeps run)
+    let gaps: Vec<f64> = (0..n).map(|a| neighbour_gap(omega, a)).collect();
+    let newton = |k: usize, t: C64| if t.norm() > gaps[k] { None } else { work.newton_step(omega, g, k, t) };
+    if !crate::aberth::refine_with_conjugates(&anchors, &mut tau, MAX_ITERATIONS, newton) {
         return None;
     }
     let roots: Vec<C64> = (0..n).map(|k| C64::new(tau[k].re, omega[k] + tau[k].im)).collect();
     // each root stays in the upper half plane, near its own anchor,
     // and (Theorem 1) in the closed left half plane
-    let sane = roots.iter().enumerate().all(|(k, z)| z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * neighbour_gap(omega, k));
+    let sane = roots.iter().enumerate().all(|(k, z)| z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * gaps[k]);
     sane.then_some(roots)
 }
 

@@ -176,6 +176,36 @@ fn large_gains_fall_back_to_a_dense_solver_and_stay_stable() {
 }
 
 #[test]
+fn across_a_gain_sweep_every_error_spectrum_is_the_dense_one() {
+    // the paper's sensor and the half-length beam with a strain gauge, gains
+    // from 1e-4 to 1e8 times the preset's: the secular equation where its
+    // roots stay near their anchors (all small gains), the dense fallback
+    // where modes become overdamped, and either way the eigenvalues of A - FC
+    for json in [
+        r#"{"simulation": false}"#,
+        r#"{"simulation": false, "beam": {"l0": 0.9375}, "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.6}], "observer": {"gamma": [3, 0.001]}}"#,
+    ] {
+        let s = scenario(json);
+        let model = Model::new(&s.beam, s.modes);
+        let g = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
+        let scale = g.lambda[g.modes() - 1].sqrt();
+        for i in 0..=48 {
+            let sigma = 10f64.powf(-4.0 + 0.25 * i as f64);
+            let gamma: Vec<f64> = s.gamma.iter().map(|x| x * sigma).collect();
+            let o = observer(&g, &gamma).expect("observer");
+            if sigma <= 1.0 {
+                assert_eq!(o.method, "secular", "{json}: sigma = {sigma}");
+            }
+            let dense = error_matrix(&g, &o.f).complex_eigenvalues();
+            for z in &o.error_eigenvalues {
+                let nearest = dense.iter().map(|d| (d - z).norm()).fold(f64::INFINITY, f64::min);
+                assert!(nearest < 1e-9 * scale, "{json}: sigma = {sigma}: {z} ({}) has no dense partner ({nearest})", o.method);
+            }
+        }
+    }
+}
+
+#[test]
 fn a_model_reused_for_another_beam_or_more_modes_gives_the_fresh_answer() {
     let model = Model::new(&Beam::paper(), 3);
     for json in [r#"{"modes": 6, "simulation": false}"#, r#"{"beam": {"m": 0.09}, "modes": 2, "simulation": false}"#] {
