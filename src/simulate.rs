@@ -164,6 +164,32 @@ impl Exosystem {
         self.rotations.iter().map(move |&(state, omega)| (state + offset, omega))
     }
 
+    /// The exosystem's state at t_k = k h, k < samples, in closed form
+    /// (dimension x samples): A sin(nu t + phi), A cos(nu t + phi) per sine
+    /// (its initial state rotated);
+    /// a step's amplitude from the first sample at or after its onset, as
+    /// [`propagate`] switches it on.
+    fn states(&self, h: f64, samples: usize) -> DMatrix<f64> {
+        let mut s = DMatrix::from_fn(self.dimension, samples, |i, _| self.initial[i]);
+        for &(state, omega) in &self.rotations {
+            // the initial (A sin phi, A cos phi) rotated by nu t
+            let (s0, c0) = (self.initial[state], self.initial[state + 1]);
+            for k in 0..samples {
+                let (sin, cos) = (omega * (k as f64 * h)).sin_cos();
+                s[(state, k)] = s0 * cos + c0 * sin;
+                s[(state + 1, k)] = c0 * cos - s0 * sin;
+            }
+        }
+        let last = (samples - 1) as f64 * h;
+        for o in self.onsets.iter().filter(|o| o.at > 0.0 && o.at <= last) {
+            let first = ((o.at / h).ceil() as usize).clamp(1, samples - 1);
+            for k in first..samples {
+                s[(o.state, k)] = o.amplitude;
+            }
+        }
+        s
+    }
+
     /// The onsets with their states moved by `offset`.
     fn onsets_at(&self, offset: usize) -> Vec<Onset> {
         self.onsets.iter().map(|o| Onset { state: o.state + offset, ..*o }).collect()
@@ -192,6 +218,13 @@ const GEMM_DIMENSION: usize = 8;
 /// [-omega, 0]] once balanced: their block of exp(M t) is set to the exact
 /// rotation, so that a free mode keeps its energy to rounding over any
 /// number of steps.
+///
+/// `known` = (r, X): the states from row r on are already known at every
+/// sample (X, (d - r) x samples, unbalanced), as for a block upper
+/// triangular M whose lower block is the plant's cached response: only the
+/// first r rows are propagated, each product taking the first r rows of
+/// exp(M t) times the whole state.
+#[allow(clippy::too_many_arguments)]
 fn propagate(
     m: &DMatrix<f64>,
     scale: &[f64],
@@ -200,21 +233,34 @@ fn propagate(
     h: f64,
     samples: usize,
     onsets: &[Onset],
+    known: Option<(usize, &DMatrix<f64>)>,
 ) -> DMatrix<f64> {
     let d = m.nrows();
     let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
     let m = &m;
     let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
     let mut out = DMatrix::zeros(d, samples);
-    out.set_column(0, &x0.component_mul(&DVector::from_column_slice(scale)));
+    let computed = match known {
+        Some((first, states)) => {
+            for (column, known_column) in out.column_iter_mut().zip(states.column_iter()) {
+                for ((x, &k), &s) in column.into_iter().skip(first).zip(known_column.iter()).zip(&scale[first..]) {
+                    *x = k * s;
+                }
+            }
+            first
+        }
+        None => d,
+    };
+    out.view_mut((0, 0), (computed, 1)).copy_from(&x0.rows(0, computed).component_mul(&DVector::from_column_slice(&scale[..computed])));
     if samples >= 2 {
-        propagate_balanced(m, rotations, &mut out, h, &onsets);
+        propagate_balanced(m, rotations, &mut out, computed, h, &onsets);
     }
     out
 }
 
-/// [`propagate`] once the coordinates are balanced; column 0 of `out` holds x0.
-fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, h: f64, onsets: &[Onset]) {
+/// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
+/// x0, and rows from `computed` on hold the known states.
+fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset]) {
     let samples = out.ncols();
     let d = out.nrows();
     let exact_rotations = |mut e: DMatrix<f64>, t: f64| -> DMatrix<f64> {
@@ -239,6 +285,11 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         }
     }
     let doubling = powers.len() > 1;
+    // the rows that are propagated, and a scratch block of them when the
+    // rest is known
+    let partial = computed < d;
+    let top_powers: Vec<DMatrix<f64>> = if partial { powers.iter().map(|p| p.rows(0, computed).clone_owned()).collect() } else { Vec::new() };
+    let mut scratch = vec![0.0; if partial { computed * BLOCK } else { 0 }];
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
     let mut split: Vec<(usize, Onset)> = onsets
@@ -263,7 +314,16 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
             let width = level.min(segment_end - c);
             let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
             let source = &head[(c - level) * d..(c - level + width) * d];
-            multiply_columns(&powers[level.trailing_zeros() as usize], source, &mut tail[..width * d]);
+            let power = level.trailing_zeros() as usize;
+            if partial {
+                let block = &mut scratch[..computed * width];
+                multiply_columns(&top_powers[power], source, block);
+                for (column, part) in tail.chunks_exact_mut(d).zip(block.chunks_exact(computed)) {
+                    column[..computed].copy_from_slice(part);
+                }
+            } else {
+                multiply_columns(&powers[power], source, &mut tail[..width * d]);
+            }
             c += width;
         }
         if segment_end == samples {
@@ -280,24 +340,24 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
             next_split += 1;
         }
         x = exp(segment_end as f64 * h - now) * x;
-        out.set_column(segment_end, &x);
+        out.view_mut((0, segment_end), (computed, 1)).copy_from(&x.rows(0, computed));
         k = segment_end + 1;
     }
 }
 
-/// Y = Phi X for column-major X, Y (d x w), written in place: the tiled
-/// [`block_product`] in wasm (matrixmultiply has no SIMD kernel there, and
-/// its scalar fallback packs and masks every tile), matrixmultiply natively
-/// where a product pays, column sweeps below.
+/// Y = Phi X for column-major Phi (r x n), X (n x w), Y (r x w), written in
+/// place: the tiled [`block_product`] in wasm (matrixmultiply has no SIMD
+/// kernel there, and its scalar fallback packs and masks every tile),
+/// matrixmultiply natively where a product pays, column sweeps below.
 pub(crate) fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
-    let d = phi.nrows();
-    let width = x.len() / d;
+    let (rows, inner) = phi.shape();
+    let width = x.len() / inner;
     if cfg!(target_arch = "wasm32") {
-        block_product(phi.as_slice(), d, x, y);
-    } else if d >= GEMM_DIMENSION && width > 1 {
-        phi.mul_to(&DMatrixView::from_slice(x, d, width), &mut DMatrixViewMut::from_slice(y, d, width));
+        block_product(phi.as_slice(), rows, x, y);
+    } else if rows.max(inner) >= GEMM_DIMENSION && width > 1 {
+        phi.mul_to(&DMatrixView::from_slice(x, inner, width), &mut DMatrixViewMut::from_slice(y, rows, width));
     } else {
-        for (column_x, column_y) in x.chunks_exact(d).zip(y.chunks_exact_mut(d)) {
+        for (column_x, column_y) in x.chunks_exact(inner).zip(y.chunks_exact_mut(rows)) {
             apply(phi.as_slice(), column_x, column_y);
         }
     }
@@ -427,7 +487,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         x0.rows_mut(g, exo.dimension).copy_from_slice(&exo.initial);
         rotations.extend(exo.rotations_at(g));
         let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
-        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g));
+        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None);
         for r in 0..group.len() {
             // times 1/omega as the error's series are read (ErrorSeries), so
             // that equal q and Delta give q_hat = 0 exactly
@@ -482,7 +542,7 @@ pub fn simulate(
     let e0 = DVector::from_vec(initial_error(initial, n));
     let errors = if rest == 0 {
         let scale = oscillator_scale(&plant.lambda[..n], 0);
-        propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[])
+        propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None)
     } else {
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
@@ -507,7 +567,15 @@ pub fn simulate(
         let scale = oscillator_scale(&plant.lambda, exo.dimension);
         let mut rotations: Vec<(usize, f64)> = (0..rest).map(|r| (ne + 2 * r, plant.lambda[n + r].sqrt())).collect();
         rotations.extend(exo.rotations_at(ne + nr));
-        propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr))
+        // [z_rest; exosystem] is the plant's own response, already known:
+        // only the error's rows are propagated
+        let mut known = DMatrix::zeros(nr + exo.dimension, samples);
+        for r in 0..rest {
+            known.row_mut(2 * r).copy_from_slice(&q[n + r]);
+            known.row_mut(2 * r + 1).copy_from_slice(&p[n + r]);
+        }
+        known.rows_mut(nr, exo.dimension).copy_from(&exo.states(h, samples));
+        propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)))
     };
 
     let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =
