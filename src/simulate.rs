@@ -625,7 +625,6 @@ fn deflection_field(
     DeflectionField { x, t: frames.iter().map(|&k| t[k]).collect(), w: field(q), w_hat: field(q_hat) }
 }
 
-
 /// The series of the observer's n modes, from the error e = (Delta_j,
 /// delta_j) in balanced coordinates (omega_j Delta_j, delta_j) and the
 /// plant's q_j, p_j.
