@@ -164,28 +164,26 @@ impl Exosystem {
         self.rotations.iter().map(move |&(state, omega)| (state + offset, omega))
     }
 
-    /// The exosystem's state at t_k = k h, k < samples, in closed form
-    /// (dimension x samples): A sin(nu t + phi), A cos(nu t + phi) per sine
+    /// The exosystem's state at t_k = k h, k < samples, in closed form (one
+    /// series per state): A sin(nu t + phi), A cos(nu t + phi) per sine
     /// (its initial state rotated);
     /// a step's amplitude from the first sample at or after its onset, as
     /// [`propagate`] switches it on.
-    fn states(&self, h: f64, samples: usize) -> DMatrix<f64> {
-        let mut s = DMatrix::from_fn(self.dimension, samples, |i, _| self.initial[i]);
+    fn states(&self, h: f64, samples: usize) -> Vec<Vec<f64>> {
+        let mut s: Vec<Vec<f64>> = self.initial.iter().map(|&x0| vec![x0; samples]).collect();
         for &(state, omega) in &self.rotations {
             // the initial (A sin phi, A cos phi) rotated by nu t
             let (s0, c0) = (self.initial[state], self.initial[state + 1]);
             for k in 0..samples {
                 let (sin, cos) = (omega * (k as f64 * h)).sin_cos();
-                s[(state, k)] = s0 * cos + c0 * sin;
-                s[(state + 1, k)] = c0 * cos - s0 * sin;
+                s[state][k] = s0 * cos + c0 * sin;
+                s[state + 1][k] = c0 * cos - s0 * sin;
             }
         }
         let last = (samples - 1) as f64 * h;
         for o in self.onsets.iter().filter(|o| o.at > 0.0 && o.at <= last) {
             let first = ((o.at / h).ceil() as usize).clamp(1, samples - 1);
-            for k in first..samples {
-                s[(o.state, k)] = o.amplitude;
-            }
+            s[o.state][first..].fill(o.amplitude);
         }
         s
     }
@@ -219,8 +217,8 @@ const GEMM_DIMENSION: usize = 8;
 /// rotation, so that a free mode keeps its energy to rounding over any
 /// number of steps.
 ///
-/// `known` = (r, X): the states from row r on are already known at every
-/// sample (X, (d - r) x samples, unbalanced), as for a block upper
+/// `known` = (r, rows): the states from row r on are already known at every
+/// sample (one unbalanced series per state), as for a block upper
 /// triangular M whose lower block is the plant's cached response: only the
 /// first r rows are propagated, each product taking the first r rows of
 /// exp(M t) times the whole state.
@@ -233,7 +231,7 @@ fn propagate(
     h: f64,
     samples: usize,
     onsets: &[Onset],
-    known: Option<(usize, &DMatrix<f64>)>,
+    known: Option<(usize, &[&[f64]])>,
 ) -> DMatrix<f64> {
     let d = m.nrows();
     let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
@@ -241,10 +239,11 @@ fn propagate(
     let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
     let mut out = DMatrix::zeros(d, samples);
     let computed = match known {
-        Some((first, states)) => {
-            for (column, known_column) in out.column_iter_mut().zip(states.column_iter()) {
-                for ((x, &k), &s) in column.into_iter().skip(first).zip(known_column.iter()).zip(&scale[first..]) {
-                    *x = k * s;
+        Some((first, rows)) => {
+            for (i, row) in rows.iter().enumerate() {
+                let (state, s) = (first + i, scale[first + i]);
+                for (column, &x) in out.as_mut_slice().chunks_exact_mut(d).zip(row.iter()) {
+                    column[state] = x * s;
                 }
             }
             first
@@ -569,12 +568,9 @@ pub fn simulate(
         rotations.extend(exo.rotations_at(ne + nr));
         // [z_rest; exosystem] is the plant's own response, already known:
         // only the error's rows are propagated
-        let mut known = DMatrix::zeros(nr + exo.dimension, samples);
-        for r in 0..rest {
-            known.row_mut(2 * r).copy_from_slice(&q[n + r]);
-            known.row_mut(2 * r + 1).copy_from_slice(&p[n + r]);
-        }
-        known.rows_mut(nr, exo.dimension).copy_from(&exo.states(h, samples));
+        let exo_states = exo.states(h, samples);
+        let known: Vec<&[f64]> =
+            (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
         propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)))
     };
 

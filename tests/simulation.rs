@@ -56,10 +56,12 @@ fn closed_loop(json: &str, amplitude: f64, omega: f64) -> (Vec<Vec<f64>>, Vec<f6
     (m, x0, plant_modes, n)
 }
 
-fn compare_with_runge_kutta(json: &str, tolerance: f64) {
+/// `amplitude` is the scenario's force amplitude at omega = 4 (0 for a zero
+/// force).
+fn compare_with_runge_kutta(json: &str, amplitude: f64, tolerance: f64) {
     let a = run(json);
     let sim = a.simulation.as_ref().expect("simulation");
-    let (m, x0, plant_modes, n) = closed_loop(json, 1.0, 4.0);
+    let (m, x0, plant_modes, n) = closed_loop(json, amplitude, 4.0);
     let times: Vec<f64> = sim.t.iter().copied().step_by(10).collect();
     let reference = dopri(&m, &x0, &times, 1e-13);
     let kappa = 2630.0;
@@ -82,12 +84,14 @@ fn compare_with_runge_kutta(json: &str, tolerance: f64) {
 
 #[test]
 fn paper_preset_agrees_with_runge_kutta() {
-    compare_with_runge_kutta("{}", 1e-8);
+    compare_with_runge_kutta("{}", 1.0, 1e-8);
 }
 
 #[test]
 fn spillover_agrees_with_runge_kutta() {
-    compare_with_runge_kutta(r#"{"simulation": {"plant_modes": 12, "horizon": 5, "samples": 501}}"#, 1e-8);
+    compare_with_runge_kutta(r#"{"simulation": {"plant_modes": 12, "horizon": 5, "samples": 501}}"#, 1.0, 1e-8);
+    // no input: no exosystem states beside the known rest modes
+    compare_with_runge_kutta(r#"{"simulation": {"plant_modes": 12, "horizon": 5, "samples": 501}, "input": {"force": {"kind": "zero"}}}"#, 0.0, 1e-8);
 }
 
 #[test]
