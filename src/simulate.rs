@@ -174,10 +174,11 @@ impl Exosystem {
         for &(state, omega) in &self.rotations {
             // the initial (A sin phi, A cos phi) rotated by nu t
             let (s0, c0) = (self.initial[state], self.initial[state + 1]);
-            for k in 0..samples {
+            let (sines, cosines) = s[state..state + 2].split_at_mut(1);
+            for (k, (sine, cosine)) in sines[0].iter_mut().zip(cosines[0].iter_mut()).enumerate() {
                 let (sin, cos) = (omega * (k as f64 * h)).sin_cos();
-                s[state][k] = s0 * cos + c0 * sin;
-                s[state + 1][k] = c0 * cos - s0 * sin;
+                *sine = s0 * cos + c0 * sin;
+                *cosine = c0 * cos - s0 * sin;
             }
         }
         let last = (samples - 1) as f64 * h;
