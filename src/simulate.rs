@@ -165,10 +165,9 @@ impl Exosystem {
     }
 
     /// The exosystem's state at t_k = k h, k < samples, in closed form (one
-    /// series per state): A sin(nu t + phi), A cos(nu t + phi) per sine
-    /// (its initial state rotated);
-    /// a step's amplitude from the first sample at or after its onset, as
-    /// [`propagate`] switches it on.
+    /// series per state): A sin(nu t + phi), A cos(nu t + phi) per sine (its
+    /// initial state rotated); a step's amplitude from the first sample at
+    /// or after its onset, as [`propagate`] switches it on.
     fn states(&self, h: f64, samples: usize) -> Vec<Vec<f64>> {
         let mut s: Vec<Vec<f64>> = self.initial.iter().map(|&x0| vec![x0; samples]).collect();
         for &(state, omega) in &self.rotations {
@@ -207,10 +206,11 @@ const GEMM_DIMENSION: usize = 8;
 /// x(t_k) in balanced coordinates, scale_i x_i (omega_j q_j beside p_j),
 /// where an oscillator block is a rotation of norm omega_j instead of a
 /// matrix of norm lambda_j, so exp(M h) keeps full accuracy for high modes;
-/// the caller divides by the scale as it reads the states. Between onsets, from x_{k-1}: the next 1, 2, 4, ... samples
-/// as exp(M 2^i h) times as many before them, then BLOCK samples at a time,
-/// x_{k..k+B} = exp(M B h) x_{k-B..k} (one matrix product each, few
-/// roundings per sample); an interval holding onsets is split at them.
+/// the caller divides by the scale as it reads the states. Between onsets,
+/// from x_{k-1}: the next 1, 2, 4, ... samples as exp(M 2^i h) times as many
+/// before them, then BLOCK samples at a time, x_{k..k+B} = exp(M B h)
+/// x_{k-B..k} (one matrix product each, few roundings per sample); an
+/// interval holding onsets is split at them.
 ///
 /// `rotations` lists the diagonal 2 x 2 blocks (first index, omega) of a
 /// block upper triangular M that are free oscillators, [[0, omega],
@@ -222,7 +222,8 @@ const GEMM_DIMENSION: usize = 8;
 /// sample (one unbalanced series per state), as for a block upper
 /// triangular M whose lower block is the plant's cached response: only the
 /// first r rows are propagated, each product taking the first r rows of
-/// exp(M t) times the whole state.
+/// exp(M t) times the whole state, and x0 holds those r rows' initial state
+/// (all d rows without `known`).
 #[allow(clippy::too_many_arguments)]
 fn propagate(
     m: &DMatrix<f64>,
@@ -251,7 +252,8 @@ fn propagate(
         }
         None => d,
     };
-    out.view_mut((0, 0), (computed, 1)).copy_from(&x0.rows(0, computed).component_mul(&DVector::from_column_slice(&scale[..computed])));
+    debug_assert_eq!(x0.len(), computed);
+    out.view_mut((0, 0), (computed, 1)).copy_from(&x0.component_mul(&DVector::from_column_slice(&scale[..computed])));
     if samples >= 2 {
         propagate_balanced(m, rotations, &mut out, computed, h, &onsets);
     }
@@ -489,7 +491,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
         let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None);
         for r in 0..group.len() {
-            // times 1/omega as the error's series are read (ErrorSeries), so
+            // times 1/scale as the error's series are read (ErrorSeries), so
             // that equal q and Delta give q_hat = 0 exactly
             let inverse_omega = 1.0 / scale[2 * r];
             q.push(states.row(2 * r).iter().map(|x| x * inverse_omega).collect::<Vec<f64>>());
@@ -540,9 +542,10 @@ pub fn simulate(
     // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
-    let errors = if rest == 0 {
+    // the balanced states and their scale, the error's 2n first
+    let (errors, scale) = if rest == 0 {
         let scale = oscillator_scale(&plant.lambda[..n], 0);
-        propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None)
+        (propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None), scale)
     } else {
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
@@ -557,13 +560,6 @@ pub fn simulate(
             exo.write_mode(&mut mx, ne + 2 * r, plant, j, ne + nr);
         }
         exo.write(&mut mx, ne + nr);
-        let mut x0 = DVector::zeros(dimension);
-        x0.rows_mut(0, ne).copy_from(&e0);
-        for r in 0..rest {
-            x0[ne + 2 * r] = initial.q.value(n + r);
-            x0[ne + 2 * r + 1] = initial.p.value(n + r);
-        }
-        x0.rows_mut(ne + nr, exo.dimension).copy_from_slice(&exo.initial);
         let scale = oscillator_scale(&plant.lambda, exo.dimension);
         let mut rotations: Vec<(usize, f64)> = (0..rest).map(|r| (ne + 2 * r, plant.lambda[n + r].sqrt())).collect();
         rotations.extend(exo.rotations_at(ne + nr));
@@ -572,11 +568,11 @@ pub fn simulate(
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        propagate(&mx, &scale, &rotations, &x0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)))
+        (propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known))), scale)
     };
 
     let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =
-        ErrorSeries::new(errors.as_slice(), errors.nrows(), &plant.lambda[..n], &q, &p, kappa, m);
+        ErrorSeries::new(errors.as_slice(), errors.nrows(), &scale, &plant.lambda[..n], &q, &p, kappa, m);
     for row in &q[n..] {
         for (d, qk) in deflection_error2.iter_mut().zip(row) {
             *d += qk * qk;
@@ -641,8 +637,10 @@ const SERIES_CHUNK: usize = 256;
 
 impl ErrorSeries {
     /// `errors` holds one column of `d` balanced states per sample, the
-    /// error's 2n first; `lambda` the observer's n eigenvalues.
-    fn new(errors: &[f64], d: usize, lambda: &[f64], q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
+    /// error's 2n first, balanced by `scale`; `lambda` the observer's n
+    /// eigenvalues.
+    #[allow(clippy::too_many_arguments)]
+    fn new(errors: &[f64], d: usize, scale: &[f64], lambda: &[f64], q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
         let n = lambda.len();
         let samples = errors.len() / d;
         let mut s = ErrorSeries {
@@ -656,7 +654,7 @@ impl ErrorSeries {
         for (chunk, columns) in errors.chunks(SERIES_CHUNK * d).enumerate() {
             let range = chunk * SERIES_CHUNK..chunk * SERIES_CHUNK + columns.len() / d;
             for (j, &lambda) in lambda.iter().enumerate() {
-                let inverse_omega = 1.0 / lambda.sqrt();
+                let inverse_omega = 1.0 / scale[2 * j];
                 // zipped slices of one length: no bounds checks in the loop
                 let totals = s.error_norm2[range.clone()]
                     .iter_mut()
