@@ -8,6 +8,20 @@ use nalgebra::Complex;
 
 type C64 = Complex<f64>;
 
+/// Distance from the anchor `sorted[a]` of an ascending list to its
+/// neighbours, and at most `edge` (the distance to a pole beyond the list):
+/// how far root a may move before it meets another root's anchor.
+pub fn anchor_gap(sorted: &[f64], a: usize, edge: f64) -> f64 {
+    let mut gap = edge;
+    if a > 0 {
+        gap = gap.min(sorted[a] - sorted[a - 1]);
+    }
+    if a + 1 < sorted.len() {
+        gap = gap.min(sorted[a + 1] - sorted[a]);
+    }
+    gap
+}
+
 /// Refines `offsets` (root k = anchors[k] + offsets[k]) until every Newton
 /// correction is below rounding; `newton(k, offset)` returns p/p' at root k.
 /// False when a correction is not finite or `max_iterations` do not settle.

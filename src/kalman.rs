@@ -276,7 +276,7 @@ impl Balanced {
                 format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
             ));
         }
-        let d: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
+        let d = crate::simulate::oscillator_scale(&galerkin.lambda, 0);
         let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
             let (mi, mj) = (i / 2, j / 2);
             if mi != mj {
@@ -309,7 +309,9 @@ impl Balanced {
         let refuse = || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
         let p = filter_riccati(&self.a, &self.c, &self.r_inv, &self.w).ok_or_else(refuse)?;
         let gain = self.gain(&p);
-        let error_eigenvalues = spectrum(&error_matrix_full(galerkin, &gain))
+        let error = error_matrix_full(galerkin, &gain);
+        let dimension = error.nrows();
+        let error_eigenvalues = crate::observer::dense_eigenvalues(error, 100 * dimension.max(10))
             .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
         Ok(Filter { gain, residual: self.residual(&p), error_eigenvalues, method: "sign" })
     }
@@ -405,16 +407,9 @@ struct Anchored {
 }
 
 impl Secular<'_> {
-    /// Distance from -lambda_a to its nearest other pole.
+    /// Distance from -lambda_a to its nearest other pole (or to zero).
     fn gap(&self, a: usize) -> f64 {
-        let mut gap = self.lambda[a];
-        if a > 0 {
-            gap = gap.min(self.lambda[a] - self.lambda[a - 1]);
-        }
-        if a + 1 < self.lambda.len() {
-            gap = gap.min(self.lambda[a + 1] - self.lambda[a]);
-        }
-        gap
+        crate::aberth::anchor_gap(self.lambda, a, self.lambda[a])
     }
 
     /// R_a = R + q sum_{j != a} c_j c_j^T / (zeta + lambda_j)^2, its
@@ -458,13 +453,6 @@ impl Secular<'_> {
     }
 }
 
-/// Eigenvalues of a small dense matrix.
-fn spectrum(m: &DMatrix<f64>) -> Option<Vec<C64>> {
-    let n = m.nrows();
-    let schur = nalgebra::linalg::Schur::try_new(m.clone(), f64::EPSILON, 100 * n.max(10))?;
-    let values: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
-    values.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(values)
-}
 
 /// The error matrix A - LC for a full 2N x S gain.
 pub fn error_matrix_full(galerkin: &Galerkin, l: &DMatrix<f64>) -> DMatrix<f64> {

@@ -154,16 +154,18 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
 }
 
 /// Distance from omega_a to its nearest other pole (+-i omega_j or the
-/// conjugate of itself).
+/// conjugate of itself, 2 omega_a away).
 fn neighbour_gap(omega: &[f64], a: usize) -> f64 {
-    let mut gap = 2.0 * omega[a];
-    if a > 0 {
-        gap = gap.min(omega[a] - omega[a - 1]);
-    }
-    if a + 1 < omega.len() {
-        gap = gap.min(omega[a + 1] - omega[a]);
-    }
-    gap
+    crate::aberth::anchor_gap(omega, a, 2.0 * omega[a])
+}
+
+/// The eigenvalues of a small dense matrix by a Schur decomposition of at
+/// most `max_iterations` QR sweeps; None when it does not converge or gives
+/// a value that is not finite (the observer's and the filter's fallback).
+pub(crate) fn dense_eigenvalues(m: DMatrix<f64>, max_iterations: usize) -> Option<Vec<C64>> {
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, max_iterations)?;
+    let values: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
+    values.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(values)
 }
 
 /// Scratch S x S matrices of the secular equation.
@@ -271,12 +273,7 @@ fn dense_roots(galerkin: &Galerkin, f: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, Inp
     if 2 * n > DENSE_LIMIT {
         return Err(refuse());
     }
-    let matrix = error_matrix(galerkin, f);
-    let schur = nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, 100 * n.max(10)).ok_or_else(refuse)?;
-    let mut all: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
-    if all.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-        return Err(refuse());
-    }
+    let mut all = dense_eigenvalues(error_matrix(galerkin, f), 100 * n.max(10)).ok_or_else(refuse)?;
     all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)).then(x.re.total_cmp(&y.re)));
     // pair them up by |Im|: a conjugate pair, or two real roots of one mode
     Ok(all.chunks(2).map(|pair| [pair[0], pair[1]]).collect())

@@ -449,7 +449,7 @@ const SMALL_DIMENSION: usize = 16;
 
 /// The balancing scale of a state made of `lambda.len()` (q, p) pairs and
 /// `extra` other states: (sqrt(lambda_j), 1) per pair, 1 for the rest.
-fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
+pub(crate) fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
     lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
 }
 
