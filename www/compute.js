@@ -1,36 +1,59 @@
 // Runs analyses in a Web Worker, latest request first: while one runs, a
 // newer request replaces any waiting one; if the running one is slow, the
-// worker is restarted so the newest request starts at once.
+// worker is restarted so the newest request starts at once. The wasm core
+// is compiled once per page (platform.js) and handed to each worker.
+
+import { createWorker, wasmModule } from "./platform.js";
 
 const RESTART_AFTER_MS = 400;
 
+const NO_CORE =
+  "this browser cannot run the computation core (it needs WebAssembly with SIMD: Chrome or Edge 91+, Firefox 89+, Safari 16.4+)";
+
 export class Computer {
-  constructor(workerUrl = new URL("./worker.js", import.meta.url)) {
-    this.workerUrl = workerUrl;
+  constructor() {
     this.nextId = 1;
     this.running = null; // { id, resolve, started, scenario }
     this.waiting = null;
+    this.destroyed = false;
     this.spawn();
   }
 
   spawn() {
-    this.worker = new Worker(this.workerUrl, { type: "module" });
-    this.worker.onmessage = (event) => this.finish(event.data);
-    this.worker.onerror = (event) => {
+    let worker;
+    try {
+      worker = createWorker();
+    } catch (e) {
+      this.worker = null;
+      this.ready = Promise.reject(new Error(`cannot start a Web Worker here (${e.message})`));
+      this.ready.catch(() => {});
+      return;
+    }
+    this.worker = worker;
+    worker.onmessage = (event) => this.finish(event.data);
+    worker.onerror = (event) => {
       event.preventDefault();
       this.finish({ id: this.running && this.running.id, ok: false, message: `the computation failed: ${event.message || "worker error"}` });
     };
+    this.ready = wasmModule().then(
+      (module) => worker.postMessage({ module }),
+      (e) => {
+        throw new Error(`${NO_CORE}: ${e instanceof Error ? e.message : e}`);
+      },
+    );
+    this.ready.catch(() => {});
   }
 
   /** Resolves with {ok, analysis, ms} or {ok: false, message}, or {stale: true} if overtaken. */
   request(scenario) {
     return new Promise((resolve) => {
       const job = { id: this.nextId++, resolve, scenario };
+      if (this.destroyed) return resolve({ stale: true });
       if (!this.running) return this.start(job);
       if (this.waiting) this.waiting.resolve({ stale: true });
       this.waiting = job;
       if (performance.now() - this.running.started > RESTART_AFTER_MS) {
-        this.worker.terminate();
+        if (this.worker) this.worker.terminate();
         this.running.resolve({ stale: true });
         this.running = null;
         this.spawn();
@@ -53,7 +76,13 @@ export class Computer {
   start(job) {
     job.started = performance.now();
     this.running = job;
-    this.worker.postMessage({ id: job.id, scenario: job.scenario });
+    const worker = this.worker;
+    this.ready.then(
+      () => {
+        if (this.running === job && this.worker === worker) worker.postMessage({ id: job.id, scenario: job.scenario });
+      },
+      (e) => this.finish({ id: job.id, ok: false, message: e.message }),
+    );
   }
 
   finish(message) {
@@ -66,5 +95,15 @@ export class Computer {
       this.waiting = null;
       this.start(next);
     }
+  }
+
+  /** Ends the worker; pending requests resolve as stale. */
+  destroy() {
+    this.destroyed = true;
+    if (this.worker) this.worker.terminate();
+    this.worker = null;
+    for (const job of [this.running, this.waiting]) if (job) job.resolve({ stale: true });
+    this.running = null;
+    this.waiting = null;
   }
 }

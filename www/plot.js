@@ -50,6 +50,11 @@ export class Plot {
     this.draw();
   }
 
+  /** Stops watching the canvas's size. */
+  destroy() {
+    this.resizer.disconnect();
+  }
+
   layout() {
     const dpr = window.devicePixelRatio || 1;
     const width = Math.max(200, this.canvas.clientWidth || 400);

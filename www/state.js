@@ -107,20 +107,47 @@ export function fieldOfError(message, controlPaths) {
   }
 }
 
-/** Encodes a scenario for the URL hash: "#scenario=<JSON, URI-encoded>". */
-export function encodeHash(scenario) {
-  return "#scenario=" + encodeURIComponent(JSON.stringify(scenario));
+/**
+ * The URL hash as `key=value` entries (`#scenario=...&left=...`): one entry
+ * per widget that keeps its scenario in the hash, each under its own key,
+ * so that two widgets on one page do not overwrite each other.
+ */
+function hashEntries(hash) {
+  const text = String(hash || "").replace(/^#/, "");
+  if (!text) return [];
+  return text.split("&").map((part) => {
+    const at = part.indexOf("=");
+    return at < 0 ? [part, ""] : [part.slice(0, at), part.slice(at + 1)];
+  });
 }
 
 /**
- * The scenario of a URL hash, or null when the hash carries none. A hash
- * that is not valid JSON gives { error } so the page can say so.
+ * The hash with `scenario` stored under `key` ("#scenario=<JSON,
+ * URI-encoded>" for the default key), the other entries kept as they are.
  */
-export function decodeHash(hash) {
-  const match = /^#?scenario=(.*)$/s.exec(hash || "");
-  if (!match) return null;
+export function encodeHash(scenario, key = "scenario", hash = "") {
+  const value = encodeURIComponent(JSON.stringify(scenario));
+  const entries = hashEntries(hash).filter(([k]) => k !== key);
+  entries.push([key, value]);
+  return "#" + entries.map(([k, v]) => `${k}=${v}`).join("&");
+}
+
+/**
+ * The scenario stored under `key` in a URL hash, or null when the hash
+ * carries none. A value that is not a JSON object gives { error } so the
+ * page can say so.
+ */
+export function decodeHash(hash, key = "scenario") {
+  const entry = hashEntries(hash).find(([k]) => k === key);
+  if (!entry) return null;
+  let text;
   try {
-    const value = JSON.parse(decodeURIComponent(match[1]));
+    text = decodeURIComponent(entry[1]);
+  } catch (e) {
+    return { error: `the link's scenario is not valid (${e.message})` };
+  }
+  try {
+    const value = JSON.parse(text);
     if (typeof value !== "object" || value === null || Array.isArray(value)) {
       return { error: "the link's scenario is not a JSON object" };
     }
@@ -128,6 +155,24 @@ export function decodeHash(hash) {
   } catch (e) {
     return { error: `the link's scenario is not valid JSON (${e.message})` };
   }
+}
+
+/**
+ * The small, fixed summary a notebook host reads back (contract.md,
+ * "Notebook hosts"): the same numbers as the analysis. For a refused
+ * scenario only `error` is set; the numbers are null, so that nothing old
+ * passes for the current scenario.
+ */
+export function summaryOf(analysis, ms, error = "") {
+  if (!analysis) return { eigenvalues: null, observability: null, observer: null, compute_ms: null, error };
+  const o = analysis.observability;
+  return {
+    eigenvalues: [...analysis.eigenvalues],
+    observability: { observable: o.observable, rank: o.rank, unobservable_modes: [...o.unobservable_modes] },
+    observer: { slowest_decay_rate: analysis.observer.slowest_decay_rate, slowest_mode: analysis.observer.slowest_mode },
+    compute_ms: ms,
+    error,
+  };
 }
 
 /**

@@ -181,6 +181,13 @@ export class BeamAnimation {
     });
   }
 
+  /** Ends the animation loop. */
+  stop() {
+    this.playing = false;
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = null;
+  }
+
   tick() {
     this.raf = requestAnimationFrame((now) => {
       this.raf = null;

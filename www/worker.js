@@ -1,15 +1,13 @@
 // The Web Worker that runs the wasm core, so that heavy requests (hundreds
-// of modes, 10^5 samples) never block the page. One Analyzer per worker keeps
-// the spectrum while only gains, inputs or the horizon change.
+// of modes, 10^5 samples) never block the page. The page compiles the core
+// once and sends it as the first message ({module}); one Analyzer per
+// worker keeps the spectrum while only gains, inputs or the horizon change.
+// The same source runs as a module worker on the page and, bundled, as a
+// classic worker inside dist/beam-observer.js.
 
-import init, { Analyzer } from "../pkg/beam_observer.js";
+import { Analyzer, initSync } from "../pkg/beam_observer.js";
 
-// a browser without WebAssembly SIMD cannot compile the core: say so
-const ready = init().catch((e) => {
-  throw new Error(
-    `this browser cannot run the computation core (it needs WebAssembly with SIMD: Chrome or Edge 91+, Firefox 89+, Safari 16.4+): ${e instanceof Error ? e.message : e}`,
-  );
-});
+let failure = null;
 let analyzer = null;
 
 /**
@@ -23,10 +21,21 @@ function buffers(value, out = new Set()) {
   return out;
 }
 
-self.onmessage = async (event) => {
-  const { id, scenario } = event.data;
+self.onmessage = (event) => {
+  const { id, scenario, module } = event.data;
+  if (module) {
+    try {
+      initSync({ module });
+    } catch (e) {
+      failure = `the computation core cannot start: ${e instanceof Error ? e.message : e}`;
+    }
+    return;
+  }
+  if (failure) {
+    self.postMessage({ id, ok: false, message: failure });
+    return;
+  }
   try {
-    await ready;
     analyzer = analyzer || new Analyzer();
     const start = performance.now();
     const analysis = analyzer.analyze(scenario);

@@ -2,39 +2,18 @@
 // with playwright-core, check what a user sees, save screenshots to
 // tests/e2e/artifacts/. Fails on any console error or failed request.
 
-import { chromium } from "playwright-core";
-import { spawn } from "node:child_process";
-import { mkdirSync } from "node:fs";
-import { setTimeout as sleep } from "node:timers/promises";
+import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
 import assert from "node:assert/strict";
 
-const root = new URL("../../", import.meta.url).pathname;
-const artifacts = new URL("./artifacts/", import.meta.url).pathname;
-mkdirSync(artifacts, { recursive: true });
-const port = 18000 + Math.floor(Math.random() * 1000);
+const suite = new Suite("e2e");
+const artifacts = suite.artifacts;
+const port = pickPort(18000);
 const base = `http://127.0.0.1:${port}/`;
+const server = await serve(port);
+const browser = await launch();
 
-const PAPER = [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
-
-const server = spawn("python3", ["scripts/serve.py", String(port), "-q"], { cwd: root, stdio: ["ignore", "pipe", "inherit"] });
-await new Promise((resolve, reject) => {
-  server.stdout.once("data", resolve);
-  server.once("exit", (code) => reject(new Error(`server exited ${code}`)));
-});
-
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic"],
-});
-const problems = [];
-const results = [];
-
-async function newPage(url = base) {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 1700 }, deviceScaleFactor: 2 });
-  page.on("console", (m) => { if (m.type() === "error") problems.push(`console error: ${m.text()}`); });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure() && r.failure().errorText}`));
-  page.on("response", (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+async function newPage(url = base, viewport = { width: 1400, height: 1700 }) {
+  const page = suite.watch(await browser.newPage({ viewport, deviceScaleFactor: 2 }));
   await page.goto(url);
   await ready(page);
   return page;
@@ -71,14 +50,7 @@ async function fill(page, path, value) {
   await input.fill(String(value));
 }
 
-async function test(name, body) {
-  try {
-    await body();
-    results.push(`ok   ${name}`);
-  } catch (e) {
-    results.push(`FAIL ${name}\n     ${e.stack}`);
-  }
-}
+const test = (name, body) => suite.test(name, body);
 
 await test("the mode table shows the paper preset's eigenvalues", async () => {
   const page = await newPage();
@@ -257,8 +229,4 @@ await test("two widgets embed on one page", async () => {
 
 await browser.close();
 server.kill();
-for (const r of results) console.log(r);
-if (problems.length) console.log("console errors or failed requests:\n  " + problems.join("\n  "));
-const failed = results.filter((r) => r.startsWith("FAIL")).length;
-console.log(`${results.length - failed} passed, ${failed} failed, ${problems.length} page problems; screenshots in tests/e2e/artifacts/`);
-process.exit(failed || problems.length || results.length === 0 ? 1 : 0);
+process.exit(suite.finish());

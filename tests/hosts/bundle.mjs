@@ -1,0 +1,191 @@
+// dist/beam-observer.js in chromium as the notebook hosts load it: imported
+// from a blob: and a data: URL into a page that answers no request at all,
+// rendered inside a shadow root (marimo), driven through the anywidget
+// protocol with a model like Jupyter's, as an Observable view, and as the
+// custom element whose attribute changes and removal matter.
+
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { PAPER, root } from "../browser.mjs";
+
+/** Runs the bundle's tests in `suite` with `browser`. */
+export async function bundleTests(suite, browser) {
+  const bundle = readFileSync(`${root}dist/beam-observer.js`, "utf8");
+
+  /** A page on about:blank where every http(s) request is refused and recorded. */
+  async function isolatedPage() {
+    const page = suite.watch(await browser.newPage({ viewport: { width: 1200, height: 1400 } }));
+    const requests = [];
+    await page.route("**/*", (route) => {
+      requests.push(route.request().url());
+      return route.abort();
+    });
+    await page.setContent("<!doctype html><html><body><div id='host'></div></body></html>");
+    await page.evaluate((text) => {
+      window.bundleUrl = URL.createObjectURL(new Blob([text], { type: "text/javascript" }));
+    }, bundle);
+    return { page, requests };
+  }
+
+  /** The lambdas in the mode table of the widget under `selector` (shadow roots pierced). */
+  const lambdas = (page, selector = "") =>
+    page.locator(`${selector} [data-role="mode-table"] td[data-col="lambda"]`.trim()).allTextContents().then((cells) => cells.map(Number));
+
+  await suite.test("the bundle imported from a blob: URL renders in a shadow root, styled, with no request", async () => {
+    const { page, requests } = await isolatedPage();
+    await page.evaluate(async () => {
+      const { mount } = await import(window.bundleUrl);
+      const host = document.getElementById("host");
+      const shadow = host.attachShadow({ mode: "open" });
+      const el = document.createElement("div");
+      shadow.append(el);
+      window.widget = mount(el, {});
+    });
+    await page.waitForFunction(() => document.getElementById("host").shadowRoot.querySelector(".bo-widget").dataset.state === "ready", null, { timeout: 30000 });
+    const found = await lambdas(page, "#host");
+    assert.equal(found.length, 6);
+    found.forEach((l, j) => assert.ok(Math.abs(l - PAPER[j]) / PAPER[j] < 1e-5, `lambda_${j + 1} = ${l}`));
+    // the stylesheet reached the shadow root: the layout is a grid
+    const display = await page.evaluate(() => getComputedStyle(document.getElementById("host").shadowRoot.querySelector(".bo-layout")).display);
+    assert.equal(display, "grid");
+    const colours = await page.evaluate(() => [...document.getElementById("host").shadowRoot.querySelectorAll("canvas")].slice(0, 3).map((c) => {
+      const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      const set = new Set();
+      for (let i = 0; i < data.length; i += 4 * 97) set.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+      return set.size;
+    }));
+    colours.forEach((n, i) => assert.ok(n > 3, `canvas ${i} drawn`));
+    assert.deepEqual(requests, [], "no request leaves the page");
+    await page.screenshot({ path: `${suite.artifacts}bundle-shadow-root.png`, fullPage: true });
+    await page.close();
+  });
+
+  await suite.test("the bundle imported from a data: URL renders too", async () => {
+    const { page, requests } = await isolatedPage();
+    await page.evaluate(async (text) => {
+      const url = "data:text/javascript;base64," + btoa(unescape(encodeURIComponent(text)));
+      const { mount } = await import(url);
+      mount(document.getElementById("host"), { modes: 4 });
+    }, bundle);
+    await page.waitForFunction(() => document.querySelector(".bo-widget").dataset.state === "ready", null, { timeout: 30000 });
+    assert.equal((await lambdas(page)).length, 4);
+    assert.deepEqual(requests, []);
+    await page.close();
+  });
+
+  await suite.test("the anywidget protocol: summary and error written, scenario both ways, cleanup ends the worker", async () => {
+    const { page, requests } = await isolatedPage();
+    const workers = [];
+    page.on("worker", (w) => workers.push(w));
+    await page.evaluate(async () => {
+      const widget = (await import(window.bundleUrl)).default;
+      // a model as Jupyter's widget manager gives one: get/set/on/off/save_changes
+      const listeners = {};
+      const state = { scenario: { modes: 6 }, summary: {}, error: "" };
+      window.saved = [];
+      window.model = {
+        get: (k) => state[k],
+        set: (k, v) => {
+          state[k] = v;
+          for (const f of listeners[`change:${k}`] || []) f();
+        },
+        on: (e, f) => (listeners[e] = [...(listeners[e] || []), f]),
+        off: (e, f) => (listeners[e] = (listeners[e] || []).filter((g) => g !== f)),
+        save_changes: () => window.saved.push(JSON.parse(JSON.stringify(state))),
+        state,
+      };
+      const el = document.getElementById("host");
+      widget.initialize({ model: window.model });
+      window.cleanup = await widget.render({ model: window.model, el });
+    });
+    await page.waitForFunction(() => window.model.state.summary.eigenvalues, null, { timeout: 30000 });
+    let summary = await page.evaluate(() => window.model.state.summary);
+    assert.deepEqual(Object.keys(summary).sort(), ["compute_ms", "eigenvalues", "error", "observability", "observer"]);
+    summary.eigenvalues.forEach((l, j) => assert.ok(Math.abs(l - PAPER[j]) / PAPER[j] < 1e-12, `lambda_${j + 1} = ${l}`));
+    assert.deepEqual(summary.observability, { observable: true, rank: 12, unobservable_modes: [] });
+    assert.equal(summary.observer.slowest_mode, 4);
+    assert.equal(summary.error, "");
+    // the kernel sets a refused scenario: the message, the figures kept
+    await page.evaluate(() => window.model.set("scenario", { beam: { l0: 2.5 } }));
+    await page.waitForFunction(() => window.model.state.error !== "", null, { timeout: 30000 });
+    assert.match(await page.evaluate(() => window.model.state.error), /^beam\.l0: must lie strictly between 0 and l/);
+    assert.equal((await page.evaluate(() => window.model.state.summary)).eigenvalues, null, "no old numbers pass for the refused scenario");
+    assert.match(await page.locator('[data-error-for="beam.l0"]').textContent(), /^beam\.l0:/);
+    assert.equal((await lambdas(page)).length, 6, "the last good table stays");
+    // then a good one: the figures follow
+    await page.evaluate(() => window.model.set("scenario", { modes: 3 }));
+    await page.waitForFunction(() => window.model.state.summary.eigenvalues && window.model.state.summary.eigenvalues.length === 3, null, { timeout: 30000 });
+    assert.equal(await page.evaluate(() => window.model.state.error), "");
+    assert.equal((await lambdas(page)).length, 3);
+    // an edit in the widget comes back to the kernel, debounced
+    const before = await page.evaluate(() => window.saved.filter((s) => s.scenario.modes === 5).length);
+    assert.equal(before, 0);
+    await page.locator('[data-path="modes"]').fill("5");
+    await page.waitForFunction(() => window.model.state.scenario.modes === 5, null, { timeout: 5000 });
+    assert.equal(await page.evaluate(() => window.model.state.scenario.beam.l), 1.875, "the full scenario comes back");
+    await page.waitForFunction(() => window.model.state.summary.eigenvalues.length === 5, null, { timeout: 30000 });
+    // cleanup ends the worker and empties the element
+    assert.ok(workers.length >= 1);
+    const closed = Promise.all(workers.map((w) => new Promise((r) => w.on("close", r))));
+    await page.evaluate(() => window.cleanup());
+    await Promise.race([closed, new Promise((_, reject) => setTimeout(() => reject(new Error("a worker outlived the cleanup")), 5000))]);
+    assert.equal(await page.evaluate(() => document.getElementById("host").childElementCount), 0);
+    assert.deepEqual(requests, []);
+    await page.close();
+  });
+
+  await suite.test("view(): an Observable value {scenario, summary} with input events, ended by invalidation", async () => {
+    const { page, requests } = await isolatedPage();
+    const workers = [];
+    page.on("worker", (w) => workers.push(w));
+    await page.evaluate(async () => {
+      const { view } = await import(window.bundleUrl);
+      let invalidate;
+      const invalidation = new Promise((r) => (invalidate = r));
+      window.invalidate = invalidate;
+      window.inputs = 0;
+      const el = view({ modes: 5 }, { invalidation });
+      el.addEventListener("input", () => window.inputs++);
+      document.getElementById("host").append(el);
+      window.viewElement = el;
+    });
+    await page.waitForFunction(() => window.viewElement.value.summary && window.viewElement.value.summary.eigenvalues, null, { timeout: 30000 });
+    const value = await page.evaluate(() => window.viewElement.value);
+    assert.equal(value.scenario.modes, 5);
+    assert.equal(value.summary.eigenvalues.length, 5);
+    const inputs = await page.evaluate(() => window.inputs);
+    assert.ok(inputs >= 1, "an input event per computation");
+    // an edit inside: its own input events stay inside, one input event when the result is there
+    await page.locator('[data-path="modes"]').fill("7");
+    await page.waitForFunction(() => window.viewElement.value.summary.eigenvalues.length === 7, null, { timeout: 30000 });
+    assert.equal(await page.evaluate(() => window.viewElement.value.scenario.modes), 7);
+    assert.equal(await page.evaluate(() => window.inputs), inputs + 1, "the field's own input event did not escape");
+    const closed = Promise.all(workers.map((w) => new Promise((r) => w.on("close", r))));
+    await page.evaluate(() => window.invalidate());
+    await Promise.race([closed, new Promise((_, reject) => setTimeout(() => reject(new Error("a worker outlived the invalidation")), 5000))]);
+    assert.deepEqual(requests, []);
+    await page.close();
+  });
+
+  await suite.test("the custom element recomputes when its scenario attribute changes and ends its worker when removed", async () => {
+    const { page, requests } = await isolatedPage();
+    const workers = [];
+    page.on("worker", (w) => workers.push(w));
+    await page.evaluate(async () => {
+      await import(window.bundleUrl);
+      document.getElementById("host").innerHTML = `<beam-observer-widget id="one" scenario='{"modes": 3}'></beam-observer-widget>`;
+    });
+    await page.waitForFunction(() => document.querySelectorAll('#one [data-role="mode-table"] tbody tr').length === 3, null, { timeout: 30000 });
+    await page.evaluate(() => document.getElementById("one").setAttribute("scenario", '{"modes": 5}'));
+    await page.waitForFunction(() => document.querySelectorAll('#one [data-role="mode-table"] tbody tr').length === 5, null, { timeout: 30000 });
+    // a move within the page keeps the widget
+    await page.evaluate(() => document.body.append(document.getElementById("one")));
+    await page.waitForTimeout(100);
+    assert.equal(await page.evaluate(() => document.querySelectorAll('#one [data-role="mode-table"] tbody tr').length), 5);
+    const closed = Promise.all(workers.map((w) => new Promise((r) => w.on("close", r))));
+    await page.evaluate(() => document.getElementById("one").remove());
+    await Promise.race([closed, new Promise((_, reject) => setTimeout(() => reject(new Error("the removed element's worker lives on")), 5000))]);
+    assert.deepEqual(requests, []);
+    await page.close();
+  });
+}

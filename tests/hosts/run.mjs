@@ -1,0 +1,17 @@
+// The notebook hosts' browser tests: the self-contained bundle from blob:
+// and data: URLs (bundle.mjs), real JupyterLab (jupyterlab.mjs), marimo
+// (marimo.mjs) and the built Observable notebook (observable.mjs).
+// Usage: node tests/hosts/run.mjs [bundle|jupyterlab|marimo|observable ...]
+import { Suite, launch } from "../browser.mjs";
+import { bundleTests } from "./bundle.mjs";
+
+const suites = { bundle: bundleTests };
+const wanted = process.argv.slice(2).length ? process.argv.slice(2) : Object.keys(suites);
+const suite = new Suite("hosts");
+const browser = await launch();
+for (const name of wanted) {
+  if (!suites[name]) throw new Error(`no host suite ${name}`);
+  await suites[name](suite, browser);
+}
+await browser.close();
+process.exit(suite.finish());
