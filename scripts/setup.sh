@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what a fresh machine lacks to build and test beam-observer.
-# Idempotent: every step checks first. Needs crates.io, npm and Debian's
-# package archive; nothing else is downloaded.
+# Idempotent: every step checks first. Needs crates.io, npm, PyPI and
+# Debian's package archive; nothing else is downloaded.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -41,6 +41,23 @@ if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] 
    || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   say "installing npm packages from package-lock.json"
   npm ci --no-audit --no-fund
+fi
+
+# The notebook hosts (JupyterLab, Notebook 7, marimo), the kernel, nbclient,
+# hatchling and pytest in a virtual environment of the project's own
+# (.venv, ignored by git), at the versions of python/requirements-dev.txt.
+if [ ! -x .venv/bin/python ]; then
+  say "creating the Python virtual environment .venv"
+  python3 -m venv .venv
+fi
+# node resolves .js files under .venv as ES modules otherwise (package.json
+# above it says "type": "module"), which breaks jupyterlab's bundled yarn
+[ -f .venv/package.json ] || echo '{"type": "commonjs"}' > .venv/package.json
+if [ python/requirements-dev.txt -nt .venv/.requirements-installed ]; then
+  say "installing the notebook hosts into .venv (python/requirements-dev.txt)"
+  .venv/bin/python -m pip install --quiet --upgrade pip
+  .venv/bin/python -m pip install --quiet -r python/requirements-dev.txt
+  touch .venv/.requirements-installed
 fi
 
 say "done"

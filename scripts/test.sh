@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Runs every test of the project and fails if any fails or if a suite runs
-# nothing: Rust unit and integration tests, the wasm API under node
-# (wasm-bindgen-test), the front end's logic under node, and the browser
-# tests in headless Chromium against the built page.
+# Runs every test of the project and fails if any fails, is skipped, or if a
+# suite runs nothing: Rust unit and integration tests, the wasm API under
+# node (wasm-bindgen-test), the front end's logic under node, the browser
+# tests in headless Chromium against the built page, the notebook package
+# (pytest, the example notebook under nbclient) and the notebook hosts
+# (the bundle from blob: and data: URLs, JupyterLab, marimo, Observable).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$PWD/node_modules/.bin:$PATH"
@@ -35,5 +37,18 @@ step "browser tests (playwright-core, chromium)"
 scripts/build.sh
 node tests/e2e/run.mjs 2>&1 | tee "$log/e2e.txt"
 require_tests "browser tests" "$log/e2e.txt" "^[1-9][0-9]* passed, 0 failed, 0 page problems"
+
+step "the notebook package (pytest: traits, the wheel, the example notebook under nbclient)"
+.venv/bin/python -m pip install --quiet --no-deps --no-build-isolation --force-reinstall dist/beam_observer-*.whl
+.venv/bin/python -m pytest -q -rs python/tests 2>&1 | tee "$log/pytest.txt"
+require_tests "pytest" "$log/pytest.txt" "^[1-9][0-9]* passed in"
+if grep -q "skipped" "$log/pytest.txt"; then
+  echo "[test] pytest skipped a test" >&2
+  exit 1
+fi
+
+step "notebook hosts (the bundle from blob: and data: URLs, JupyterLab, marimo, Observable)"
+node tests/hosts/run.mjs 2>&1 | tee "$log/hosts.txt"
+require_tests "host tests" "$log/hosts.txt" "^[1-9][0-9]* passed, 0 failed, 0 page problems"
 
 step "all suites passed"

@@ -24,9 +24,10 @@ export function port(base) {
   return base + Math.floor(Math.random() * 1000);
 }
 
-/** Serves the project root on 127.0.0.1:port (scripts/serve.py); resolves when it listens. */
-export async function serve(port) {
-  const server = spawn("python3", ["scripts/serve.py", String(port), "-q"], { cwd: root, stdio: ["ignore", "pipe", "inherit"] });
+/** Serves the project root (or `directory`) on 127.0.0.1:port (scripts/serve.py); resolves when it listens. */
+export async function serve(port, directory) {
+  const args = ["scripts/serve.py", String(port), "-q", ...(directory ? ["--root", directory] : [])];
+  const server = spawn("python3", args, { cwd: root, stdio: ["ignore", "pipe", "inherit"] });
   await new Promise((resolve, reject) => {
     server.stdout.once("data", resolve);
     server.once("exit", (code) => reject(new Error(`server exited ${code}`)));

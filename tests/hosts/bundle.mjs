@@ -5,8 +5,10 @@
 // custom element whose attribute changes and removal matter.
 
 import assert from "node:assert/strict";
-import { readFileSync } from "node:fs";
-import { PAPER, root } from "../browser.mjs";
+import { copyFileSync, mkdtempSync, readFileSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { PAPER, port as pickPort, root, serve } from "../browser.mjs";
 
 /** Runs the bundle's tests in `suite` with `browser`. */
 export async function bundleTests(suite, browser) {
@@ -187,5 +189,51 @@ export async function bundleTests(suite, browser) {
     await Promise.race([closed, new Promise((_, reject) => setTimeout(() => reject(new Error("the removed element's worker lives on")), 5000))]);
     assert.deepEqual(requests, []);
     await page.close();
+  });
+
+  await suite.test("a course page with the bundle beside it: two widgets keep their own hash keys, a widget without `hash` leaves the URL alone", async () => {
+    const dir = mkdtempSync(join(tmpdir(), "beam-observer-course-"));
+    copyFileSync(`${root}dist/beam-observer.js`, join(dir, "beam-observer.js"));
+    writeFileSync(join(dir, "index.html"), `<!doctype html><html><head><meta charset="utf-8"><title>Course</title><link rel="icon" href="data:,">
+<script type="module" src="beam-observer.js"></script></head><body>
+<beam-observer-widget id="left" hash scenario='{"modes": 3, "simulation": false}'></beam-observer-widget>
+<beam-observer-widget id="right" hash scenario='{"modes": 4, "simulation": false}'></beam-observer-widget>
+<beam-observer-widget id="plain" scenario='{"modes": 2, "simulation": false}'></beam-observer-widget>
+</body></html>`);
+    const port = pickPort(22000);
+    const origin = `http://127.0.0.1:${port}`;
+    const server = await serve(port, dir);
+    try {
+      const page = suite.watch(await browser.newPage({ viewport: { width: 1200, height: 1400 } }));
+      const outside = [];
+      page.on("request", (r) => {
+        if (!r.url().startsWith(origin) && !/^(blob|data):/.test(r.url())) outside.push(r.url());
+      });
+      const rows = (id) => page.locator(`#${id} [data-role="mode-table"] tbody tr`).count();
+      const allReady = () => page.waitForFunction(() => {
+        const widgets = [...document.querySelectorAll(".bo-widget")];
+        return widgets.length === 3 && widgets.every((w) => w.dataset.state === "ready");
+      }, null, { timeout: 30000 });
+      await page.goto(`${origin}/index.html`);
+      await allReady();
+      assert.deepEqual([await rows("left"), await rows("right"), await rows("plain")], [3, 4, 2]);
+      await page.locator('#left [data-path="modes"]').fill("5");
+      await page.waitForFunction(() => document.querySelectorAll('#left [data-role="mode-table"] tbody tr').length === 5, null, { timeout: 30000 });
+      await page.locator('#right [data-path="modes"]').fill("7");
+      await page.waitForFunction(() => document.querySelectorAll('#right [data-role="mode-table"] tbody tr').length === 7, null, { timeout: 30000 });
+      await page.locator('#plain [data-path="modes"]').fill("1");
+      await page.waitForFunction(() => document.querySelectorAll('#plain [data-role="mode-table"] tbody tr').length === 1, null, { timeout: 30000 });
+      const hash = await page.evaluate(() => location.hash);
+      const keys = hash.slice(1).split("&").map((e) => e.split("=")[0]);
+      assert.deepEqual(keys.sort(), ["left", "right"], "one key per widget with `hash`, none for the plain one");
+      // the link restores both
+      await page.reload();
+      await allReady();
+      assert.deepEqual([await rows("left"), await rows("right"), await rows("plain")], [5, 7, 2]);
+      assert.deepEqual(outside, []);
+      await page.close();
+    } finally {
+      server.kill();
+    }
   });
 }

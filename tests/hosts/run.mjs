@@ -4,8 +4,11 @@
 // Usage: node tests/hosts/run.mjs [bundle|jupyterlab|marimo|observable ...]
 import { Suite, launch } from "../browser.mjs";
 import { bundleTests } from "./bundle.mjs";
+import { jupyterlabTests } from "./jupyterlab.mjs";
+import { marimoTests } from "./marimo.mjs";
+import { observableTests } from "./observable.mjs";
 
-const suites = { bundle: bundleTests };
+const suites = { bundle: bundleTests, jupyterlab: jupyterlabTests, marimo: marimoTests, observable: observableTests };
 const wanted = process.argv.slice(2).length ? process.argv.slice(2) : Object.keys(suites);
 const suite = new Suite("hosts");
 const browser = await launch();

@@ -32,6 +32,44 @@ test("the URL hash round-trips a scenario and reports bad JSON", () => {
   assert.match(decodeHash("#scenario=%5B1%5D").error, /not a JSON object/);
 });
 
+test("each widget keeps its scenario under its own key of the hash", async () => {
+  const { encodeHash, decodeHash } = await import("../../www/state.js");
+  const left = { modes: 3 };
+  const right = { modes: 4, beam: { l0: 0.9 } };
+  let hash = encodeHash(left, "left", "");
+  hash = encodeHash(right, "right", hash);
+  assert.deepEqual(decodeHash(hash, "left").scenario, left);
+  assert.deepEqual(decodeHash(hash, "right").scenario, right);
+  hash = encodeHash({ modes: 5 }, "left", hash);
+  assert.deepEqual(decodeHash(hash, "left").scenario, { modes: 5 }, "rewriting one key");
+  assert.deepEqual(decodeHash(hash, "right").scenario, right, "keeps the other");
+  assert.equal(decodeHash(hash, "scenario"), null);
+  assert.equal(hash.split("&").length, 2);
+  // an unencoded hand-written link reads too
+  assert.deepEqual(decodeHash('#scenario={"modes":2}').scenario, { modes: 2 });
+  assert.match(decodeHash("#scenario=%E0%A4%A").error, /not valid/);
+});
+
+test("the summary a host reads back: small, fixed, null numbers for a refused scenario", async () => {
+  const { summaryOf } = await import("../../www/state.js");
+  const analysis = {
+    eigenvalues: [767.1, 6532.8],
+    observability: { observable: true, rank: 4, dimension: 4, unobservable_modes: [], margin: [1, 1] },
+    observer: { slowest_decay_rate: 1e-7, slowest_mode: 2, F: [[1]] },
+    modes: [],
+  };
+  const s = summaryOf(analysis, 1.5);
+  assert.deepEqual(s, {
+    eigenvalues: [767.1, 6532.8],
+    observability: { observable: true, rank: 4, unobservable_modes: [] },
+    observer: { slowest_decay_rate: 1e-7, slowest_mode: 2 },
+    compute_ms: 1.5,
+    error: "",
+  });
+  assert.notEqual(s.eigenvalues, analysis.eigenvalues, "a copy, not the analysis's array");
+  assert.deepEqual(summaryOf(null, null, "beam.l0: must lie"), { eigenvalues: null, observability: null, observer: null, compute_ms: null, error: "beam.l0: must lie" });
+});
+
 test("an error message lands on the control it names, or the nearest enclosing one", () => {
   const controls = ["beam.l0", "sensors[0].at", "sensors[0]", "sensors", "observer.gamma[0]", "initial.q", "modes"];
   assert.equal(fieldOfError("beam.l0: must lie strictly between 0 and l (got 2.1; l = 1.875)", controls), "beam.l0");
