@@ -276,7 +276,7 @@ impl Balanced {
                 format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
             ));
         }
-        let d = crate::simulate::oscillator_scale(&galerkin.lambda, 0);
+        let d = crate::kernel::oscillator_scale(&galerkin.lambda, 0);
         let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
             let (mi, mj) = (i / 2, j / 2);
             if mi != mj {

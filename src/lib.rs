@@ -20,6 +20,7 @@ pub mod expm;
 pub mod galerkin;
 pub mod json;
 pub mod kalman;
+pub mod kernel;
 pub mod modes;
 pub mod observability;
 pub mod observer;

@@ -13,6 +13,15 @@
 //!
 //! and ||G||_H^2 = dD/dlambda gives C = sqrt(2 / (rho l theta^3 dD/dtheta)).
 //! Node, coincident and bare-beam modes are sin(n pi x / l) times a constant.
+//!
+//! The trigonometric part is evaluated in the eigenvalue's own coordinates
+//! theta = n pi + delta ([`crate::spectrum`]): sin(theta xi) = sin(n pi xi)
+//! cos(delta xi) + cos(n pi xi) sin(delta xi) with sin, cos(n pi xi) exactly
+//! reduced, and sin(theta alpha') / sin(theta) = -P_b / sin(delta),
+//! sin(theta alpha) / sin(theta) = (-1)^n P_a / sin(delta) with P_a, P_b of the
+//! spectrum's module doc. Next to a node of mode n both the numerator and
+//! sin(delta) are tiny, and both are known to full relative accuracy: the
+//! shape does not depend on digits theta cannot hold.
 
 use crate::beam::{Beam, cos_n_pi, sin_n_pi};
 use crate::spectrum::{Eigenvalue, ModeKind};
@@ -51,10 +60,13 @@ struct Green {
     l: f64,
     l0: f64,
     theta: f64,
-    sin_theta: f64,
-    /// sin(theta alpha), sin(theta alpha')
-    sin_a: f64,
-    sin_b: f64,
+    /// theta = n pi + delta
+    n: usize,
+    delta: f64,
+    /// sin(theta alpha') / sin(theta) and sin(theta alpha) / sin(theta) times
+    /// (-1)^n (module doc)
+    ratio_b: f64,
+    ratio_a: f64,
     /// 1 - e^(-2 theta alpha), 1 - e^(-2 theta alpha'), 2 (1 - e^(-2 theta))
     one_a: f64,
     one_b: f64,
@@ -65,21 +77,28 @@ impl Green {
     /// (s, s1, t, t1): s1 = ds/dxi / theta, t1 = dt/dxi / theta.
     fn parts(&self, x: f64) -> (f64, f64, f64, f64) {
         let th = self.theta;
+        let (sx, cx) = (sin_n_pi(self.n, x, self.l), cos_n_pi(self.n, x, self.l));
         if x <= self.l0 {
+            // sin, cos(theta x / l) from n pi x / l (reduced) and delta x / l
+            let (sd, cd) = (self.delta * (x / self.l)).sin_cos();
+            let (sin_u, cos_u) = (sx * cd + cx * sd, cx * cd - sx * sd);
             let u = th * x / self.l;
             let decay = (-th * (self.l0 - x) / self.l).exp();
             let e2u = (-2.0 * u).exp();
-            let s = u.sin() * self.sin_b / self.sin_theta;
-            let s1 = u.cos() * self.sin_b / self.sin_theta;
+            let s = sin_u * self.ratio_b;
+            let s1 = cos_u * self.ratio_b;
             let t = decay * (-(-2.0 * u).exp_m1()) * self.one_b / self.two_one_l;
             let t1 = decay * (1.0 + e2u) * self.one_b / self.two_one_l;
             (s, s1, t, t1)
         } else {
+            // sin, cos(theta (l - x) / l) = (-1)^n (cos(n pi xi) sin(delta xi')
+            // - sin(n pi xi) cos(delta xi')), (-1)^n (cos cos + sin sin)
             let v = th * (self.l - x) / self.l;
+            let (sd, cd) = (self.delta * ((self.l - x) / self.l)).sin_cos();
             let decay = (-th * (x - self.l0) / self.l).exp();
             let e2v = (-2.0 * v).exp();
-            let s = self.sin_a * v.sin() / self.sin_theta;
-            let s1 = -self.sin_a * v.cos() / self.sin_theta;
+            let s = self.ratio_a * (cx * sd - sx * cd);
+            let s1 = -self.ratio_a * (cx * cd + sx * sd);
             let t = decay * self.one_a * (-(-2.0 * v).exp_m1()) / self.two_one_l;
             let t1 = -decay * self.one_a * (1.0 + e2v) / self.two_one_l;
             (s, s1, t, t1)
@@ -95,21 +114,26 @@ impl Mode {
                 Form::Sine { n, amplitude: (2.0 / (beam.rho * beam.l)).sqrt(), l: beam.l }
             }
             ModeKind::Coincident(n) => {
-                let s = sin_n_pi(n, beam.alpha());
+                let s = beam.sin_n_pi_l0(n);
                 let norm2 = 0.5 * beam.rho * beam.l + beam.m * s * s;
                 Form::Sine { n, amplitude: 1.0 / norm2.sqrt(), l: beam.l }
             }
             ModeKind::Coupled => {
                 let th = eig.theta;
                 let (alpha, alpha_bar) = (beam.alpha(), beam.alpha_bar());
+                let (sa, ca) = (beam.sin_n_pi_l0(eig.n), cos_n_pi(eig.n, beam.l0, beam.l));
+                let (s_alpha, c_alpha) = (eig.delta * alpha).sin_cos();
+                let (s_bar, c_bar) = (eig.delta * alpha_bar).sin_cos();
+                let sin_delta = eig.delta.sin();
                 let mut green = Green {
                     scale: (2.0 / (beam.rho * beam.l * th.powi(3) * eig.d_prime)).sqrt(),
                     l: beam.l,
                     l0: beam.l0,
                     theta: th,
-                    sin_theta: th.sin(),
-                    sin_a: (th * alpha).sin(),
-                    sin_b: (th * alpha_bar).sin(),
+                    n: eig.n,
+                    delta: eig.delta,
+                    ratio_b: -(sa * c_bar - ca * s_bar) / sin_delta,
+                    ratio_a: (sa * c_alpha + ca * s_alpha) / sin_delta,
                     one_a: -(-2.0 * th * alpha).exp_m1(),
                     one_b: -(-2.0 * th * alpha_bar).exp_m1(),
                     two_one_l: -2.0 * (-2.0 * th).exp_m1(),
@@ -134,7 +158,7 @@ impl Mode {
         match &self.form {
             Form::Sine { n, amplitude, l } => {
                 let k = *n as f64 * std::f64::consts::PI / l;
-                let (s, c) = (sin_n_pi(*n, x / l), cos_n_pi(*n, x / l));
+                let (s, c) = (sin_n_pi(*n, x, *l), cos_n_pi(*n, x, *l));
                 Shape { w: amplitude * s, dw: amplitude * k * c, ddw: -amplitude * k * k * s }
             }
             Form::Green(g) => {

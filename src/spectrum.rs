@@ -25,9 +25,44 @@
 //! pole-free function (theta - lo)(hi - theta) D(theta), which cannot leave
 //! its bracket. Node modes (sin(n pi alpha) = 0) and a body tuned to a beam
 //! frequency (theta_b = n pi) add lambda_n^0 itself as an eigenvalue.
+//!
+//! ## The root as an offset from n pi
+//!
+//! Next to a node of mode n (l0 a hair off k l / n) the pole n pi has the
+//! tiny residue sin^2(n pi alpha) / (n pi)^3, and the root sits closer to n
+//! pi than theta can resolve (1e-23 for l0 = 1.4 + 100 ulps, N = 75); a
+//! body tuned near lambda_n^0 squeezes a root between two poles 1e-12
+//! apart. So every root is refined, and then kept, as theta = n pi + delta
+//! with n pi exact and delta a double of its own, D evaluated from the
+//! exactly reduced sin(n pi alpha) ([`crate::beam::sin_n_pi`]), small-angle
+//! functions of delta, and the body pole's offset theta_b - n pi
+//! ([`Beam::body_pole_offset`]): with S = sin(theta alpha) sin(theta
+//! alpha') / sin theta,
+//!
+//! ```text
+//! sin(delta) S = -P_a P_b,  P_a = s cos(delta alpha) + c sin(delta alpha),
+//!                           P_b = s cos(delta alpha') - c sin(delta alpha'),
+//! 1 / (K - M theta^4) = 1 / (M (delta_b - delta)(theta_b + theta)(theta_b^2 + theta^2)),
+//! ```
+//!
+//! s, c = sin, cos(n pi alpha). Newton's iteration runs on sin(delta) (delta_b
+//! - delta) D, without the poles at the interval's ends, so delta comes out
+//! to full relative accuracy; [`crate::modes`] builds the shape from the same
+//! (n, delta).
 
-use crate::beam::{Beam, sin_n_pi};
+use crate::beam::{Beam, cos_n_pi};
 use std::f64::consts::PI;
+
+/// pi's rounding: PI + PI_LO is pi to about 32 digits.
+const PI_LO: f64 = 1.2246467991473532e-16;
+
+/// theta - n pi for a double theta, n pi taken exactly (n PI + n PI_LO).
+pub fn offset_from_multiple(theta: f64, n: usize) -> f64 {
+    let nf = n as f64;
+    let p = nf * PI;
+    let e = nf.mul_add(PI, -p);
+    ((theta - p) - e) - nf * PI_LO
+}
 
 /// How an eigenvalue arises; it decides the closed form of its mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,6 +87,10 @@ pub struct Eigenvalue {
     pub kind: ModeKind,
     /// dD/dtheta at the root (Coupled only; it gives the mode's H-norm)
     pub d_prime: f64,
+    /// theta = n pi + delta, n pi exact: the representation the mode's shape
+    /// is built from (delta = 0 for node, coincident and bare modes)
+    pub n: usize,
+    pub delta: f64,
 }
 
 /// D(theta) and dD/dtheta of the scaled interface equation (`spectral`).
@@ -80,15 +119,7 @@ fn green_term(beam: &Beam, theta: f64) -> (f64, f64) {
     let (sa, sb, sl) = ((theta * alpha).sin(), (theta * alpha_bar).sin(), theta.sin());
     let s = sa * sb / sl;
     let ds = (alpha * sb * sb + alpha_bar * sa * sa) / (sl * sl);
-    // 1 - e^(-2x), and e^(-2x)
-    let (ea, eb) = ((-2.0 * theta * alpha).exp(), (-2.0 * theta * alpha_bar).exp());
-    let (one_a, one_b, one_l) = (
-        -(-2.0 * theta * alpha).exp_m1(),
-        -(-2.0 * theta * alpha_bar).exp_m1(),
-        -(-2.0 * theta).exp_m1(),
-    );
-    let t = one_a * one_b / (2.0 * one_l);
-    let dt = (alpha * ea * one_b * one_b + alpha_bar * eb * one_a * one_a) / (one_l * one_l);
+    let (t, dt) = sinh_part(alpha, alpha_bar, theta);
     let t3 = theta * theta * theta;
     ((s - t) / t3, (ds - dt) / t3 - 3.0 * (s - t) / (t3 * theta))
 }
@@ -100,6 +131,8 @@ struct Pole {
     /// residue r in D ~ r / (theta_pole - theta); for the body pole at
     /// theta = 0 (kappa = 0) the pole has order 4 and `residue` is 1/M
     residue: f64,
+    /// n for the bare beam's pole n pi, None for the body's
+    pinned: Option<usize>,
 }
 
 /// The N lowest eigenvalues of the `spectral` problem, ascending.
@@ -110,6 +143,8 @@ pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
         lambda: beam.pinned_eigenvalue(n),
         kind,
         d_prime: 0.0,
+        n,
+        delta: 0.0,
     };
     if beam.is_bare() {
         found.extend((1..=count).map(|n| pinned(n, ModeKind::Bare(n))));
@@ -123,10 +158,13 @@ pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
     let mut body = beam
         .body_pole_theta()
         .filter(|_| coincident_n.is_none())
-        .map(|tb| Pole { theta: tb, residue: body_residue(tb, m_body) });
+        .map(|tb| Pole { theta: tb, residue: body_residue(tb, m_body), pinned: None });
     let mut previous: Option<Pole> = None;
     let mut n = 1;
-    loop {
+    // each pinned pole that is not a node closes an interval holding one
+    // eigenvalue, and each node adds one: count + 2 pinned poles always
+    // suffice (the bound only guards the loop)
+    while n <= count + 2 {
         let next_pinned = n as f64 * PI;
         let pole = match body {
             Some(b) if b.theta <= next_pinned => {
@@ -140,13 +178,13 @@ pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
                     found.push(pinned(k, ModeKind::Node(k)));
                     continue;
                 }
-                let a = sin_n_pi(k, beam.alpha());
+                let a = beam.sin_n_pi_l0(k);
                 let mut residue = a * a / (next_pinned * next_pinned * next_pinned);
                 if coincident_n == Some(k) {
                     found.push(pinned(k, ModeKind::Coincident(k)));
                     residue += body_residue(next_pinned, m_body);
                 }
-                Pole { theta: next_pinned, residue }
+                Pole { theta: next_pinned, residue, pinned: Some(k) }
             }
         };
         if let Some(lo) = previous {
@@ -167,7 +205,8 @@ fn body_residue(theta_b: f64, m_body: f64) -> f64 {
     if theta_b == 0.0 { 1.0 / m_body } else { 1.0 / (4.0 * m_body * theta_b.powi(3)) }
 }
 
-/// The one root of D in (lo.theta, hi.theta).
+/// The one root of D in (lo.theta, hi.theta): located in theta, then
+/// refined as n pi + delta ([`refine`]).
 fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
     let (a0, b0) = (lo.theta, hi.theta);
     let width = b0 - a0;
@@ -176,24 +215,20 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
     // same sign as D inside, with these end values
     let f_lo = if order == 4 { -lo.residue * b0 } else { -lo.residue * width };
     let f_hi = hi.residue * if order == 4 { b0.powi(4) } else { width };
-    let eval = |theta: f64| -> (f64, f64, f64) {
+    let eval = |theta: f64| -> (f64, f64) {
         let (d, dd) = characteristic(beam, theta);
         let left = (theta - a0).powi(order);
         let d_left = order as f64 * (theta - a0).powi(order - 1);
         let right = b0 - theta;
-        let f = left * right * d;
-        let df = (d_left * right - left) * d + left * right * dd;
-        (f, df, dd)
+        (left * right * d, (d_left * right - left) * d + left * right * dd)
     };
     let mut a = a0;
     let mut b = b0;
     let guess = a0 + width * (-f_lo / (f_hi - f_lo));
     let mut x = if guess > a0 && guess < b0 { guess } else { 0.5 * (a0 + b0) };
     let mut last_step = width;
-    let mut d_prime = 0.0;
     for _ in 0..200 {
-        let (f, df, dd) = eval(x);
-        d_prime = dd;
+        let (f, df) = eval(x);
         if f == 0.0 {
             break;
         }
@@ -207,7 +242,6 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
             // converged: the Newton step is below rounding
             if newton > a && newton < b {
                 x = newton;
-                d_prime = characteristic(beam, x).1;
             }
             break;
         }
@@ -220,11 +254,165 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
         let done = last_step <= 2.0 * f64::EPSILON * x || b - a <= 4.0 * f64::EPSILON * b;
         x = next;
         if done {
-            d_prime = characteristic(beam, x).1;
             break;
         }
     }
-    Eigenvalue { theta: x, lambda: beam.lambda_of_theta(x), kind: ModeKind::Coupled, d_prime }
+    refine(beam, x, lo, hi)
+}
+
+/// The root found near `theta` in (lo, hi), refined as n pi + delta (module
+/// doc): Newton's iteration on w(delta) D, w = sin(delta) when n pi is an end
+/// of the interval, times (delta_b - delta) when the body's pole is a near end.
+fn refine(beam: &Beam, theta: f64, lo: Pole, hi: Pole) -> Eigenvalue {
+    let n = (theta / PI).round() as usize;
+    let reduced = Reduced::new(beam, n, [lo, hi].iter().any(|p| p.pinned == Some(n)), [lo, hi].iter().any(|p| p.pinned.is_none()));
+    let ends = [lo, hi].map(|p| match p.pinned {
+        Some(k) if k == n => 0.0,
+        Some(k) => offset_from_multiple(k as f64 * PI, n) + (k as f64 - n as f64) * PI_LO,
+        None => reduced.body_offset.unwrap_or(offset_from_multiple(p.theta, n)),
+    });
+    let (mut a, mut b) = (ends[0], ends[1]);
+    let mut delta = offset_from_multiple(theta, n).clamp(a, b);
+    let (mut f, mut df) = reduced.regularised(delta);
+    for _ in 0..60 {
+        if f == 0.0 {
+            break;
+        }
+        // keep a bracket: F has the sign of D inside (w > 0 on the side of
+        // n pi the root is on, or both signs agree for the interval)
+        let step = f / df;
+        let mut next = delta - step;
+        if !(next > a && next < b) || !step.is_finite() {
+            next = 0.5 * (delta + if next <= a { a } else { b });
+        }
+        if (next - delta).abs() <= 2.0 * f64::EPSILON * delta.abs() || next == delta {
+            delta = next;
+            break;
+        }
+        let (f_next, df_next) = reduced.regularised(next);
+        if f_next.signum() != f.signum() {
+            // the root lies between delta and next
+            if delta < next {
+                a = a.max(delta);
+                b = b.min(next);
+            } else {
+                a = a.max(next);
+                b = b.min(delta);
+            }
+        }
+        delta = next;
+        f = f_next;
+        df = df_next;
+    }
+    let (_, df) = reduced.regularised(delta);
+    let theta = n as f64 * PI + delta;
+    Eigenvalue { theta, lambda: beam.lambda_of_theta(theta), kind: ModeKind::Coupled, d_prime: df / reduced.weight(delta), n, delta }
+}
+
+/// D(theta) in the coordinates theta = n pi + delta (module doc).
+struct Reduced<'a> {
+    beam: &'a Beam,
+    n: usize,
+    /// sin, cos(n pi alpha), exactly reduced
+    s: f64,
+    c: f64,
+    alpha: f64,
+    alpha_bar: f64,
+    /// multiply by sin(delta): n pi is a pole at an end of the interval
+    pinned_end: bool,
+    /// theta_b - n pi, when the body has mass
+    body_offset: Option<f64>,
+    /// multiply by (delta_b - delta): the body's pole is a near end
+    body_end: bool,
+    m_body: f64,
+    k_body: f64,
+}
+
+impl<'a> Reduced<'a> {
+    fn new(beam: &'a Beam, n: usize, pinned_end: bool, body_end: bool) -> Reduced<'a> {
+        let (k_body, m_body) = beam.body_coefficients();
+        let body_offset = beam.body_pole_offset(n);
+        Reduced {
+            beam,
+            n,
+            s: beam.sin_n_pi_l0(n),
+            c: cos_n_pi(n, beam.l0, beam.l),
+            alpha: beam.alpha(),
+            alpha_bar: beam.alpha_bar(),
+            pinned_end: pinned_end && beam.sin_n_pi_l0(n) != 0.0,
+            body_end: body_end && body_offset.is_some_and(|d| d.abs() < 0.5),
+            body_offset,
+            m_body,
+            k_body,
+        }
+    }
+
+    /// The factor that removes the interval's near poles.
+    fn weight(&self, delta: f64) -> f64 {
+        let w = if self.pinned_end { delta.sin() } else { 1.0 };
+        match (self.body_end, self.body_offset) {
+            (true, Some(db)) => w * (db - delta),
+            _ => w,
+        }
+    }
+
+    /// F = weight D and dF/ddelta, without cancellation next to the poles.
+    fn regularised(&self, delta: f64) -> (f64, f64) {
+        let theta = self.n as f64 * PI + delta;
+        let (a, ab) = (self.alpha, self.alpha_bar);
+        let (sa, ca) = (delta * a).sin_cos();
+        let (sb, cb) = (delta * ab).sin_cos();
+        let pa = self.s * ca + self.c * sa;
+        let dpa = a * (self.c * ca - self.s * sa);
+        let pb = self.s * cb - self.c * sb;
+        let dpb = -ab * (self.s * sb + self.c * cb);
+        let n = pa * pb;
+        let dn = dpa * pb + pa * dpb;
+        let (t, dt) = sinh_part(self.alpha, self.alpha_bar, theta);
+        let t3 = theta * theta * theta;
+        let (sd, cd) = delta.sin_cos();
+        // the Green part (S - T) / theta^3, times sin(delta) when n pi is an end
+        let (g, dg) = if self.pinned_end {
+            let g = (-n - sd * t) / t3;
+            (g, (-dn - cd * t - sd * dt) / t3 - 3.0 * g / theta)
+        } else {
+            let s = -n / sd;
+            let ds = -dn / sd + n * cd / (sd * sd);
+            let g = (s - t) / t3;
+            (g, (ds - dt) / t3 - 3.0 * g / theta)
+        };
+        let w = if self.pinned_end { sd } else { 1.0 };
+        let dw = if self.pinned_end { cd } else { 0.0 };
+        // the body part 1 / (K - M theta^4) = 1 / (M (delta_b - delta) q)
+        let Some(db) = self.body_offset.filter(|_| self.m_body > 0.0) else {
+            let body = if self.beam.m == 0.0 { 1.0 / self.k_body } else { 0.0 };
+            return (w * body + g, dw * body + dg);
+        };
+        let tb = theta - delta + db;
+        let q = (tb + theta) * (tb * tb + theta * theta);
+        let dq = (tb * tb + theta * theta) + 2.0 * theta * (tb + theta);
+        let e = 1.0 / (self.m_body * q);
+        let de = -dq / (self.m_body * q * q);
+        if self.body_end {
+            // (delta_b - delta) [w body + g] = w e + (delta_b - delta) g
+            let r = db - delta;
+            (w * e + r * g, dw * e + w * de - g + r * dg)
+        } else {
+            let body = e / (db - delta);
+            let dbody = de / (db - delta) + e / ((db - delta) * (db - delta));
+            (w * body + g, dw * body + w * dbody + dg)
+        }
+    }
+}
+
+/// T = sinh(theta alpha) sinh(theta alpha') / sinh(theta) and dT/dtheta,
+/// written with decaying exponentials (no overflow).
+fn sinh_part(alpha: f64, alpha_bar: f64, theta: f64) -> (f64, f64) {
+    let (ea, eb) = ((-2.0 * theta * alpha).exp(), (-2.0 * theta * alpha_bar).exp());
+    let (one_a, one_b, one_l) = (-(-2.0 * theta * alpha).exp_m1(), -(-2.0 * theta * alpha_bar).exp_m1(), -(-2.0 * theta).exp_m1());
+    let t = one_a * one_b / (2.0 * one_l);
+    let dt = (alpha * ea * one_b * one_b + alpha_bar * eb * one_a * one_a) / (one_l * one_l);
+    (t, dt)
 }
 
 /// The poles of D in ascending order up to `theta_max`: the body's kappa/m

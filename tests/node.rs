@@ -106,7 +106,7 @@ fn analyzer_keeps_the_spectrum_while_only_gains_change() {
 /// simulation, the largest plant state |q|, |p| (libm's sin and cos differ in
 /// the last bit between the two targets, and q_hat = q - e cancels digits).
 /// The parity scenario has 101 samples, so that the wasm build's own block
-/// product (blocks of 32 samples, `simulate::block_product`) is exercised.
+/// product (blocks of 32 samples, `kernel::block_product`) is exercised.
 fn compare(path: &str, wasm: &JsValue, native: &JsValue) {
     compare_scaled(path, wasm, native, 0.0)
 }
