@@ -56,8 +56,6 @@ use crate::simulate::error_energy;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 
-/// Largest model the Riccati solver takes.
-pub const MAX_KALMAN_MODES: usize = 60;
 
 /// The Kalman-Bucy filter and its comparison with Theorem 1's observer.
 #[derive(Clone, Debug, PartialEq, Serialize)]

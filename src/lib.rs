@@ -21,6 +21,8 @@ pub mod galerkin;
 pub mod json;
 pub mod kalman;
 pub mod kernel;
+pub mod limits;
+pub mod modal;
 pub mod modes;
 pub mod observability;
 pub mod observer;
@@ -35,7 +37,8 @@ use beam::Beam;
 use error::InputError;
 use galerkin::Galerkin;
 use modes::Mode;
-use scenario::{MAX_SIMULATED_MODES, Scenario};
+use limits::MAX_SIMULATED_MODES;
+use scenario::Scenario;
 use simulate::PlantResponse;
 use std::cell::RefCell;
 
@@ -104,7 +107,7 @@ impl Model {
         }
         let simulation = scenario.simulation.as_ref().map(|spec| {
             let response = self.plant_response(&plant, scenario, spec);
-            let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer.f, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
+            let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
             if !scenario.output.modal_series {
                 s.q = Default::default();
                 s.p = Default::default();

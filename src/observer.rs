@@ -31,12 +31,11 @@
 
 use crate::galerkin::Galerkin;
 use crate::error::InputError;
+use crate::limits::DENSE_LIMIT;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
 
-/// Largest error matrix (2N) for the dense Schur fallback.
-pub const DENSE_LIMIT: usize = 1200;
 const MAX_ITERATIONS: usize = 200;
 
 /// The observer gain and the error spectrum.
@@ -53,6 +52,32 @@ pub struct Observer {
     pub slowest_decay_rate: f64,
     /// "secular" (Aberth on the secular equation) or "dense" (Schur)
     pub method: &'static str,
+    /// what the eigenvectors of A - FC are built from ([`crate::modal`])
+    pub spectrum: ErrorSpectrum,
+}
+
+/// The error matrix in balanced coordinates, J - G G^T, and its roots with
+/// what gives their eigenvectors in closed form ([`crate::modal`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ErrorSpectrum {
+    /// omega_j of every mode
+    pub omega: Vec<f64>,
+    /// g_j (one row per mode, min(S, N) columns; zero for an unseen mode)
+    pub g: Vec<Vec<f64>>,
+    /// the 2N roots
+    pub roots: Vec<Root>,
+}
+
+/// One root s of the error's secular equation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Root {
+    pub s: C64,
+    /// (mode j, sign, tau) with s = sign i omega_j + tau, tau carried on its
+    /// own (the anchored iteration; an unseen mode's root has tau = 0)
+    pub anchor: Option<(usize, f64, C64)>,
+    /// the null vector u of M(s) (G^T v = u for the eigenvector v); empty
+    /// for an unseen mode, whose eigenvectors are its own block
+    pub u: Vec<C64>,
 }
 
 /// F of Theorem 1: f_js = gamma_s c_sj / lambda_j.
@@ -92,23 +117,80 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
         .zip(&omega)
         .map(|(cj, &w)| cj.iter().zip(gamma).map(|(&c, &gs)| gs.sqrt() * c / w).collect())
         .collect();
+    let g = fewer_sensors(g);
     let seen: Vec<usize> = (0..n).filter(|&j| g[j].iter().any(|&x| x != 0.0)).collect();
 
-    let secular = secular_roots(&seen.iter().map(|&j| omega[j]).collect::<Vec<_>>(), &seen.iter().map(|&j| g[j].clone()).collect::<Vec<_>>());
-    let (pairs, method) = match secular {
-        Some(roots) => {
-            let mut pairs: Vec<[C64; 2]> = omega.iter().map(|&w| [C64::new(0.0, w), C64::new(0.0, -w)]).collect();
-            for (&j, root) in seen.iter().zip(roots) {
-                pairs[j] = [root, root.conj()];
-            }
-            (pairs, "secular")
+    let seen_omega: Vec<f64> = seen.iter().map(|&j| omega[j]).collect();
+    let seen_g: Vec<Vec<f64>> = seen.iter().map(|&j| g[j].clone()).collect();
+    let mut roots: Vec<Root> = Vec::with_capacity(2 * n);
+    for j in (0..n).filter(|j| !seen.contains(j)) {
+        for sign in [1.0, -1.0] {
+            roots.push(Root { s: C64::new(0.0, sign * omega[j]), anchor: Some((j, sign, C64::new(0.0, 0.0))), u: Vec::new() });
         }
-        None => (dense_roots(galerkin, &f)?, "dense"),
+    }
+    let mut pairs: Vec<[C64; 2]> = omega.iter().map(|&w| [C64::new(0.0, w), C64::new(0.0, -w)]).collect();
+    let method = match secular_roots(&seen_omega, &seen_g) {
+        Some(tau) => {
+            let mut work = Work::new(seen_g.first().map_or(0, Vec::len));
+            for (k, (&j, &t)) in seen.iter().zip(&tau).enumerate() {
+                let root = C64::new(t.re, omega[j] + t.im);
+                pairs[j] = [root, root.conj()];
+                let u = work.anchored_null_vector(&seen_omega, &seen_g, k, t);
+                let conj: Vec<C64> = u.iter().map(|x| x.conj()).collect();
+                roots.push(Root { s: root, anchor: Some((j, 1.0, t)), u });
+                roots.push(Root { s: root.conj(), anchor: Some((j, -1.0, t.conj())), u: conj });
+            }
+            "secular"
+        }
+        None => {
+            let mut work = Work::new(seen_g.first().map_or(0, Vec::len));
+            let found = dense_roots(&seen_omega, &seen_g)?;
+            for (&j, pair) in seen.iter().zip(&found) {
+                pairs[j] = *pair;
+            }
+            for z in found.iter().flatten() {
+                roots.push(Root { s: *z, anchor: None, u: work.null_vector(&seen_omega, &seen_g, *z) });
+            }
+            "dense"
+        }
     };
+    let spectrum = ErrorSpectrum { omega: omega.clone(), g, roots };
     let error_eigenvalues: Vec<C64> = pairs.iter().flatten().copied().collect();
     let decay_rate: Vec<f64> = pairs.iter().map(|[x, y]| -x.re.max(y.re)).collect();
     let slowest_decay_rate = slowest_decay_rate(&error_eigenvalues);
-    Ok(Observer { f, error_eigenvalues, decay_rate, slowest_decay_rate, method })
+    Ok(Observer { f, error_eigenvalues, decay_rate, slowest_decay_rate, method, spectrum })
+}
+
+/// B = J - G G^T, the error matrix A - FC in balanced coordinates (omega_j
+/// Delta_j, delta_j): J skew with blocks [[0, omega_j], [-omega_j, 0]], G in
+/// the q rows.
+pub fn balanced_error_matrix(omega: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
+    let n = omega.len();
+    let mut b = DMatrix::zeros(2 * n, 2 * n);
+    for j in 0..n {
+        b[(2 * j, 2 * j + 1)] = omega[j];
+        b[(2 * j + 1, 2 * j)] = -omega[j];
+        for k in 0..n {
+            b[(2 * j, 2 * k)] -= g[j].iter().zip(&g[k]).map(|(x, y)| x * y).sum::<f64>();
+        }
+    }
+    b
+}
+
+/// The error matrix depends on the sensors only through G G^T (N x N): with
+/// more sensors than modes, G (N x S) is replaced by R^T of the QR
+/// decomposition G^T = Q R (N x N), which has the same G G^T, so that the
+/// secular equation's matrices are min(S, N) square and the cost does not
+/// grow with the cube of the sensor count. A mode no sensor sees keeps a
+/// zero row (Householder reflections leave a zero column zero).
+fn fewer_sensors(g: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let (n, sensors) = (g.len(), g.first().map_or(0, Vec::len));
+    if sensors <= n {
+        return g;
+    }
+    let gt = DMatrix::from_fn(sensors, n, |s, j| g[j][s]);
+    let r = gt.qr().r();
+    (0..n).map(|j| (0..r.nrows()).map(|i| r[(i, j)]).collect()).collect()
 }
 
 /// -max Re over the eigenvalues of an error matrix: the decay rate of its
@@ -118,7 +200,8 @@ pub fn slowest_decay_rate(eigenvalues: &[C64]) -> f64 {
 }
 
 /// The roots near +i omega_a of p(s) (module doc), by Aberth's iteration in
-/// anchored coordinates; None when it does not converge cleanly.
+/// anchored coordinates, as their offsets tau_a; None when it does not
+/// converge cleanly.
 fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
     let n = omega.len();
     if n == 0 {
@@ -150,7 +233,7 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
     // each root stays in the upper half plane, near its own anchor,
     // and (Theorem 1) in the closed left half plane
     let sane = roots.iter().enumerate().all(|(k, z)| z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * gaps[k]);
-    sane.then_some(roots)
+    sane.then_some(tau)
 }
 
 /// Distance from omega_a to its nearest other pole (+-i omega_j or the
@@ -166,6 +249,106 @@ pub(crate) fn dense_eigenvalues(m: DMatrix<f64>, max_iterations: usize) -> Optio
     let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, max_iterations)?;
     let values: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
     values.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(values)
+}
+
+/// All 2N roots of the secular equation from the Schur values `located`:
+/// together by Aberth's iteration, unanchored, from the Schur values spread
+/// apart (Schur may place several slow roots on one point of its noise), or
+/// where that does not settle, each by Newton's iteration from its Schur
+/// value; then real roots made exactly real and complex ones exact conjugate
+/// pairs. None when neither gives distinct roots that pair up.
+fn polish(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64) -> Option<Vec<C64>> {
+    let omega_max = omega.iter().copied().fold(0.0, f64::max);
+    let together = aberth_all(work, omega, g, located, scale, omega_max).and_then(|z| paired(&z, omega_max));
+    together.or_else(|| {
+        let each: Option<Vec<C64>> = located.iter().map(|&x| newton_from(work, omega, g, x, omega_max)).collect();
+        paired(&each?, omega_max)
+    })
+}
+
+/// Aberth's iteration on all roots at once (see [`polish`]).
+fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64, omega_max: f64) -> Option<Vec<C64>> {
+    let count = located.len();
+    let mut z: Vec<C64> = located
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| {
+            let angle = 0.4 + 2.0 * std::f64::consts::PI * k as f64 / count as f64;
+            // apart by more than the Schur values' own uncertainty, eps ||B||
+            x + C64::from_polar(1e-8 * x.norm() + 64.0 * f64::EPSILON * scale, angle)
+        })
+        .collect();
+    let mut done = vec![false; count];
+    for iteration in 0..300 {
+        let mut all = true;
+        for k in 0..count {
+            if done[k] {
+                continue;
+            }
+            let newton = work.unanchored_step(omega, g, z[k])?;
+            let repulsion: C64 = (0..count).filter(|&j| j != k).map(|j| (z[k] - z[j]).inv()).sum();
+            let step = newton / (C64::new(1.0, 0.0) - newton * repulsion);
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            z[k] -= step;
+            if step.norm() <= settled(z[k], iteration, omega_max) {
+                done[k] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all {
+            return Some(z);
+        }
+    }
+    None
+}
+
+/// Newton's iteration on the secular equation from one Schur value; a real
+/// value stays real.
+fn newton_from(work: &mut Work, omega: &[f64], g: &[Vec<f64>], x: C64, omega_max: f64) -> Option<C64> {
+    let mut z = x;
+    for iteration in 0..300 {
+        let mut step = work.unanchored_step(omega, g, z)?;
+        if x.im == 0.0 {
+            step.im = 0.0;
+        }
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        z -= step;
+        if step.norm() <= settled(z, iteration, omega_max) {
+            return Some(z);
+        }
+    }
+    None
+}
+
+/// When a step is small enough to stop: rounding, or after 100 steps about
+/// sqrt(eps), as a (nearly) double root at critical damping converges only
+/// linearly and only that far.
+fn settled(z: C64, iteration: usize, omega_max: f64) -> f64 {
+    if iteration < 100 { 4.0 * f64::EPSILON * z.norm() } else { 1e-9 * (z.norm() + omega_max) }
+}
+
+/// The roots with real ones made exactly real (their imaginary part is
+/// rounding noise of the size eps omega_max) and each upper one with its
+/// exact conjugate; None when they do not pair up or two coincide.
+fn paired(z: &[C64], omega_max: f64) -> Option<Vec<C64>> {
+    let tiny = |x: &C64| x.im.abs() <= 1e-9 * (x.norm() + omega_max);
+    let mut roots: Vec<C64> = z.iter().filter(|x| tiny(x)).map(|x| C64::new(x.re, 0.0)).collect();
+    let upper: Vec<C64> = z.iter().copied().filter(|x| !tiny(x) && x.im > 0.0).collect();
+    let lower: Vec<C64> = z.iter().copied().filter(|x| !tiny(x) && x.im < 0.0).collect();
+    if upper.len() != lower.len() || !upper.iter().all(|u| lower.iter().any(|l| (u.conj() - l).norm() <= 1e-8 * u.norm())) {
+        return None;
+    }
+    for u in upper {
+        roots.push(u);
+        roots.push(u.conj());
+    }
+    let distinct = roots.iter().enumerate().all(|(i, a)| roots[..i].iter().all(|b| (a - b).norm() > 1e-12 * a.norm().max(b.norm())));
+    distinct.then_some(roots)
 }
 
 /// Scratch S x S matrices of the secular equation.
@@ -209,6 +392,80 @@ impl Work {
             }
         }
         poles
+    }
+
+    /// u = R(tau)^-1 g_a, the null vector of M at the anchored root s = i
+    /// omega_a + tau (the determinant lemma's), [1] for one sensor.
+    fn anchored_null_vector(&mut self, omega: &[f64], g: &[Vec<f64>], a: usize, tau: C64) -> Vec<C64> {
+        if self.sensors == 1 {
+            return vec![C64::new(1.0, 0.0)];
+        }
+        self.fill(omega, g, a, tau);
+        let ga = DMatrix::from_fn(self.sensors, 1, |p, _| C64::new(g[a][p], 0.0));
+        match self.r.clone().lu().solve(&ga) {
+            Some(x) => x.iter().copied().collect(),
+            None => g[a].iter().map(|&x| C64::new(x, 0.0)).collect(),
+        }
+    }
+
+    /// The null vector of M(s) at an unanchored root, by two steps of
+    /// inverse iteration; [1] for one sensor.
+    fn null_vector(&mut self, omega: &[f64], g: &[Vec<f64>], s: C64) -> Vec<C64> {
+        if self.sensors == 1 {
+            return vec![C64::new(1.0, 0.0)];
+        }
+        self.unanchored_step(omega, g, s);
+        let lu = self.r.clone().lu();
+        let mut u = DMatrix::from_element(self.sensors, 1, C64::new(1.0, 0.0));
+        for _ in 0..2 {
+            let Some(next) = lu.solve(&u) else { break };
+            let norm = next.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                break;
+            }
+            u = next / C64::new(norm, 0.0);
+        }
+        u.iter().copied().collect()
+    }
+
+    /// Newton's correction p(s) / p'(s) of the secular equation, unanchored:
+    /// p'/p = sum_j 2 s / (s^2 + omega_j^2) + tr(M^-1 M'); 0 where M(s) is
+    /// exactly singular (s is a root to rounding). Also leaves M(s) in `r`.
+    fn unanchored_step(&mut self, omega: &[f64], g: &[Vec<f64>], s: C64) -> Option<C64> {
+        let one = C64::new(1.0, 0.0);
+        let zero = C64::new(0.0, 0.0);
+        self.r.fill(zero);
+        self.r_prime.fill(zero);
+        for i in 0..self.sensors {
+            self.r[(i, i)] = one;
+        }
+        let mut poles = zero;
+        for (gj, &w) in g.iter().zip(omega) {
+            let (minus, plus) = ((s - C64::new(0.0, w)).inv(), (s + C64::new(0.0, w)).inv());
+            poles += minus + plus;
+            let value = 0.5 * (minus + plus);
+            let slope = -0.5 * (minus * minus + plus * plus);
+            for p in 0..self.sensors {
+                for q in 0..self.sensors {
+                    let gg = gj[p] * gj[q];
+                    self.r[(p, q)] += value * gg;
+                    self.r_prime[(p, q)] += slope * gg;
+                }
+            }
+        }
+        let trace = if self.sensors == 1 {
+            if self.r[(0, 0)] == zero {
+                return Some(zero);
+            }
+            self.r_prime[(0, 0)] / self.r[(0, 0)]
+        } else {
+            match self.r.clone().lu().solve(&self.r_prime) {
+                Some(x) => x.trace(),
+                None => return Some(zero),
+            }
+        };
+        let total = poles + trace;
+        (total != zero).then(|| total.inv())
     }
 
     /// -g_a^T R(0)^-1 g_a / 2, the first-order shift of the root near i omega_a.
@@ -257,24 +514,45 @@ impl Work {
     }
 }
 
-/// The error eigenvalues by a dense Schur decomposition, two per mode (modes
-/// in ascending order of |Im|; the one with Im >= 0 first).
-fn dense_roots(galerkin: &Galerkin, f: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, InputError> {
-    let n = galerkin.modes();
-    let refuse = || {
+/// The error eigenvalues where the anchored iteration gives up (gains so
+/// large that modes are overdamped, near-repeated eigenvalues): a dense
+/// Schur decomposition of the balanced J - G G^T locates them, to an
+/// absolute accuracy of eps ||J - G G^T||, which is no accuracy at all for a
+/// decay rate of 1e-8 beside gains of 1e10. So all of them are then refined
+/// together by Aberth's iteration on the secular equation p(s) = prod_j (s^2
+/// + omega_j^2) det M(s) itself ([`polish`]), whose slow overdamped roots (s
+/// ~ -omega^2 / g^2) are well-conditioned: the decay rates come out to full
+/// relative accuracy.
+/// Theorem 1 (Re s <= 0) and the trace (sum of the roots = -sum |g_j|^2) are
+/// checked; where double precision cannot resolve the spectrum the gain is
+/// refused. Two per mode, modes in ascending order of |Im|, the one with Im
+/// >= 0 first.
+fn dense_roots(omega: &[f64], g: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, InputError> {
+    let n = omega.len();
+    let refuse = |why: &str| {
         InputError::new(
             "observer.gamma",
-            format!(
-                "the error eigenvalues of A - FC could not be computed reliably for {n} modes with this gain \
-                 (repeated eigenvalues or overdamped modes); lower gamma or the number of modes"
-            ),
+            format!("the error eigenvalues of A - FC cannot be resolved in double precision for {n} observed modes at this gain ({why}); lower gamma or the number of modes"),
         )
     };
-    if 2 * n > DENSE_LIMIT {
-        return Err(refuse());
+    if n == 0 {
+        return Ok(Vec::new());
     }
-    let mut all = dense_eigenvalues(error_matrix(galerkin, f), 100 * n.max(10)).ok_or_else(refuse)?;
-    all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)).then(x.re.total_cmp(&y.re)));
+    if 2 * n > DENSE_LIMIT {
+        return Err(refuse("too many modes for the dense fallback"));
+    }
+    let sensors = g[0].len();
+    let b = balanced_error_matrix(omega, g);
+    let trace = b.trace();
+    let scale = b.norm();
+    let located = dense_eigenvalues(b, 10 * 2 * n.max(10)).ok_or_else(|| refuse("the Schur iteration did not converge"))?;
+    let mut work = Work::new(sensors);
+    let mut roots = polish(&mut work, omega, g, &located, scale).ok_or_else(|| refuse("the secular iteration from the Schur values did not settle"))?;
+    let sum: f64 = roots.iter().map(|z| z.re).sum();
+    if roots.iter().any(|z| z.re > 0.0 || !z.re.is_finite() || !z.im.is_finite()) || (sum - trace).abs() > 1e-8 * trace.abs().max(scale) {
+        return Err(refuse("the refined roots contradict Theorem 1 or the trace"));
+    }
+    roots.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)).then(x.re.total_cmp(&y.re)));
     // pair them up by |Im|: a conjugate pair, or two real roots of one mode
-    Ok(all.chunks(2).map(|pair| [pair[0], pair[1]]).collect())
+    Ok(roots.chunks(2).map(|pair| [pair[0], pair[1]]).collect())
 }

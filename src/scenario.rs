@@ -6,22 +6,8 @@
 use crate::beam::{Beam, non_negative, positive};
 use crate::error::InputError;
 use crate::json::{Field, Json, get, index, join};
+use crate::limits::{self, DENSE_GALERKIN_MODES, MAX_ACTUATORS, MAX_DESIGN_POINTS, MAX_FIELD_POINTS, MAX_KALMAN_MODES, MAX_MODES, MAX_SAMPLES, MAX_SENSORS, MAX_SIMULATED_MODES, MAX_STEPS};
 use serde::Serialize;
-
-/// Largest number of modes the spectrum is computed for.
-pub const MAX_MODES: usize = 2000;
-/// Largest number of plant modes a simulation propagates.
-pub const MAX_SIMULATED_MODES: usize = 400;
-/// Largest number of time samples.
-pub const MAX_SAMPLES: usize = 200_001;
-/// Largest number of (mode, sample) values a simulation may return.
-pub const MAX_SIMULATION_VALUES: usize = 20_000_000;
-/// Up to this many modes the analysis includes the dense A, B, C by default.
-pub const DENSE_GALERKIN_MODES: usize = 100;
-/// Largest (2 plant_modes)^2 samples: the flops of propagating the error.
-pub const MAX_PROPAGATION_WORK: f64 = 2e9;
-/// Largest number of x points of the deflection field.
-pub const MAX_FIELD_POINTS: usize = 1001;
 
 /// A sensor of `outp`: what the output row c_s measures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -265,12 +251,34 @@ impl Scenario {
         let initial = read_initial(field("initial"), modes, plant_modes)?;
         let output = read_output(field("output"), modes)?;
         let design = read_design(field("design"), modes, sensors.len())?;
-        Ok(Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design })
+        let scenario = Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design };
+        scenario.demand().check()?;
+        Ok(scenario)
+    }
+
+    /// The sizes of what this scenario asks for, for the work model.
+    pub fn demand(&self) -> limits::Demand {
+        let signals = || self.input.signals();
+        limits::Demand {
+            modes: self.modes,
+            sensors: self.sensors.len(),
+            actuators: self.actuators.len(),
+            sines: signals().filter(|s| matches!(s, Signal::Sine { .. })).count(),
+            steps: signals().filter(|s| matches!(s, Signal::Step { .. })).count(),
+            galerkin: self.output.galerkin,
+            shapes: self.output.shapes,
+            simulation: self.simulation.as_ref().map(|sim| limits::SimulationDemand {
+                plant_modes: sim.plant_modes,
+                samples: sim.samples,
+                modal_series: self.output.modal_series,
+                field: sim.field.as_ref().map(|f| (sim.samples.div_ceil(f.every), f.points)),
+            }),
+            tuning_points: self.design.tuning.as_ref().map(|t| t.points),
+            placement_points: self.design.placement.as_ref().map(|p| p.points),
+            kalman: self.design.kalman.is_some(),
+        }
     }
 }
-
-/// Largest number of points of a gain sweep or a placement map.
-pub const MAX_DESIGN_POINTS: usize = 2000;
 
 /// `design.tuning` / `design.placement`: `true` or an object of settings.
 fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Result<Design, InputError> {
@@ -302,9 +310,6 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Re
             let p = join(&tp, "points");
             spec.points = Field { path: &p, value: v }.integer(2, MAX_DESIGN_POINTS)?;
         }
-        if modes > 200 {
-            return Err(InputError::new(tp, format!("sweeps the gain for at most 200 modes (got {modes})")));
-        }
         design.tuning = Some(spec);
     }
     if let Some(entries) = settings("placement", &["points"])? {
@@ -313,9 +318,6 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Re
         if let Some(v) = get(&entries, "points") {
             let p = join(&pp, "points");
             spec.points = Field { path: &p, value: v }.integer(2, MAX_DESIGN_POINTS)?;
-        }
-        if spec.points * modes > MAX_SIMULATION_VALUES / 2 {
-            return Err(InputError::new(pp, format!("{} points of {modes} modes are too many", spec.points)));
         }
         design.placement = Some(spec);
     }
@@ -334,8 +336,8 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Re
             let p = join(&kp, "seed");
             spec.seed = Field { path: &p, value: v }.integer(0, u32::MAX as usize)? as u64;
         }
-        if modes > crate::kalman::MAX_KALMAN_MODES {
-            return Err(InputError::new(kp, format!("solves the Riccati equation for at most {} modes (got {modes})", crate::kalman::MAX_KALMAN_MODES)));
+        if modes > MAX_KALMAN_MODES {
+            return Err(InputError::new(kp, format!("solves the Riccati equation for at most {MAX_KALMAN_MODES} modes (got {modes})")));
         }
         design.kalman = Some(spec);
     }
@@ -424,6 +426,9 @@ fn read_sensors(value: Option<(&str, &Json)>, beam: &Beam) -> Result<Vec<Sensor>
     if items.is_empty() {
         return Err(InputError::new(path, "needs at least one sensor for an observer"));
     }
+    if items.len() > MAX_SENSORS {
+        return Err(InputError::new(path, format!("takes at most {MAX_SENSORS} sensors (got {})", items.len())));
+    }
     let mut sensors = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let p = index(path, i);
@@ -475,6 +480,9 @@ fn only(path: &str, entries: &[(String, Json)], allowed: &[&str], kind: &str) ->
 fn read_actuators(value: Option<(&str, &Json)>, beam: &Beam) -> Result<Vec<Actuator>, InputError> {
     let Some((path, v)) = value else { return Ok(Vec::new()) };
     let items = Field { path, value: v }.array()?;
+    if items.len() > MAX_ACTUATORS {
+        return Err(InputError::new(path, format!("takes at most {MAX_ACTUATORS} piezo actuators (got {})", items.len())));
+    }
     let mut actuators = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let p = index(path, i);
@@ -577,7 +585,12 @@ fn read_input(value: Option<(&str, &Json)>, actuators: usize) -> Result<Input, I
         }
     }
     torques.resize(actuators, Signal::Zero);
-    Ok(Input { force, torques })
+    let input = Input { force, torques };
+    let steps = input.signals().filter(|s| matches!(s, Signal::Step { .. })).count();
+    if steps > MAX_STEPS {
+        return Err(InputError::new(path, format!("takes at most {MAX_STEPS} step inputs (got {steps})")));
+    }
+    Ok(input)
 }
 
 fn read_per_mode(path: &str, v: &Json, lengths: &[usize]) -> Result<PerMode, InputError> {
@@ -661,25 +674,6 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
             ),
         ));
     }
-    if spec.plant_modes * spec.samples > MAX_SIMULATION_VALUES {
-        return Err(InputError::new(
-            join(path, "samples"),
-            format!(
-                "{} samples of {} modes exceed the {MAX_SIMULATION_VALUES} values a simulation returns",
-                spec.samples, spec.plant_modes
-            ),
-        ));
-    }
-    let dimension = 2 * spec.plant_modes;
-    if (dimension * dimension) as f64 * spec.samples as f64 > MAX_PROPAGATION_WORK {
-        return Err(InputError::new(
-            join(path, "samples"),
-            format!(
-                "{} samples of a {}-mode plant are too much work for one simulation; lower samples or plant_modes",
-                spec.samples, spec.plant_modes
-            ),
-        ));
-    }
     if let Some(v) = get(entries, "field") {
         let p = join(path, "field");
         let fe = Field { path: &p, value: v }.object(&["points", "every"])?;
@@ -691,16 +685,6 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
         if let Some(v) = get(fe, "every") {
             let pp = join(&p, "every");
             field.every = Field { path: &pp, value: v }.integer(1, spec.samples)?;
-        }
-        let frames = spec.samples.div_ceil(field.every);
-        if frames * field.points > MAX_SIMULATION_VALUES / 2 {
-            return Err(InputError::new(
-                p,
-                format!(
-                    "{frames} frames of {} points are too many; raise \"every\" or lower \"points\"",
-                    field.points
-                ),
-            ));
         }
         spec.field = Some(field);
     }
@@ -723,11 +707,7 @@ fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, Inp
     }
     if let Some(v) = get(entries, "shapes") {
         let p = join(path, "shapes");
-        let points = Field { path: &p, value: v }.integer(2, MAX_FIELD_POINTS)?;
-        if points * modes > MAX_SIMULATION_VALUES / 2 {
-            return Err(InputError::new(p, format!("{points} points of {modes} modes are too many")));
-        }
-        output.shapes = Some(points);
+        output.shapes = Some(Field { path: &p, value: v }.integer(2, MAX_FIELD_POINTS)?);
     }
     Ok(output)
 }

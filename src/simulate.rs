@@ -15,7 +15,8 @@
 use crate::galerkin::Galerkin;
 use crate::kernel::{block_product, multiply_columns, oscillator_scale};
 use crate::modes::Mode;
-use crate::observer::error_matrix;
+use crate::modal::Modal;
+use crate::observer::{Observer, error_matrix};
 use crate::scenario::{Initial, Input, Signal, SimulationSpec};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -233,6 +234,7 @@ fn propagate(
     samples: usize,
     onsets: &[Onset],
     known: Option<(usize, &[&[f64]])>,
+    exact: Option<&Modal>,
 ) -> DMatrix<f64> {
     let d = m.nrows();
     let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
@@ -254,14 +256,14 @@ fn propagate(
     debug_assert_eq!(x0.len(), computed);
     out.view_mut((0, 0), (computed, 1)).copy_from(&x0.component_mul(&DVector::from_column_slice(&scale[..computed])));
     if samples >= 2 {
-        propagate_balanced(m, rotations, &mut out, computed, h, &onsets);
+        propagate_balanced(m, rotations, &mut out, computed, h, &onsets, exact);
     }
     out
 }
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
 /// x0, and rows from `computed` on hold the known states.
-fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset]) {
+fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&Modal>) {
     let samples = out.ncols();
     let d = out.nrows();
     let exact_rotations = |mut e: DMatrix<f64>, t: f64| -> DMatrix<f64> {
@@ -274,15 +276,24 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         }
         e
     };
-    let exp = |t: f64| exact_rotations(crate::expm::expm(&(m * t)), t);
-    // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring, when there are blocks
+    let exp = |t: f64| match exact {
+        Some(modal) => modal.propagator(t),
+        None => exact_rotations(crate::expm::expm(&(m * t)), t),
+    };
+    // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring (or directly in closed
+    // form), when there are blocks
     let mut powers = vec![exp(h)];
     if samples > 2 * BLOCK {
         for i in 1..=BLOCK.trailing_zeros() {
+            let t = (1usize << i) as f64 * h;
+            if exact.is_some() {
+                powers.push(exp(t));
+                continue;
+            }
             let previous = &powers[powers.len() - 1];
             let mut square = DMatrix::zeros(d, d);
             multiply_columns(previous, previous.as_slice(), square.as_mut_slice());
-            powers.push(exact_rotations(square, (1usize << i) as f64 * h));
+            powers.push(exact_rotations(square, t));
         }
     }
     let doubling = powers.len() > 1;
@@ -382,7 +393,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         x0.rows_mut(g, exo.dimension).copy_from_slice(&exo.initial);
         rotations.extend(exo.rotations_at(g));
         let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
-        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None);
+        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None, None);
         for r in 0..group.len() {
             // times 1/scale as the error's series are read (ErrorSeries), so
             // that equal q and Delta give q_hat = 0 exactly
@@ -414,7 +425,7 @@ pub fn simulate(
     plant_response: PlantResponse,
     modes: &[Mode],
     observer_model: &Galerkin,
-    f: &[Vec<f64>],
+    observer: &Observer,
     input: &Input,
     initial: &Initial,
     spec: &SimulationSpec,
@@ -422,6 +433,7 @@ pub fn simulate(
     m: f64,
 ) -> Simulation {
     let n = observer_model.modes();
+    let f = &observer.f;
     let plant_modes = plant.modes();
     let rest = plant_modes - n;
     let sensors = plant.sensors();
@@ -438,7 +450,11 @@ pub fn simulate(
     // the balanced states and their scale, the error's 2n first
     let (errors, scale) = if rest == 0 {
         let scale = oscillator_scale(&plant.lambda[..n], 0);
-        (propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None), scale)
+        // the error's own modes give its propagator in closed form, exact
+        // for every gain and sample spacing; the matrix exponential where
+        // they are too close to parallel (near critical damping)
+        let modal = Modal::new(&observer.spectrum);
+        (propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None, modal.as_ref()), scale)
     } else {
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
@@ -461,7 +477,7 @@ pub fn simulate(
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        (propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known))), scale)
+        (propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None), scale)
     };
 
     let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =

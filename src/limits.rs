@@ -1,0 +1,299 @@
+//! What one analysis may cost, decided before anything is computed: the
+//! sizes every field is bounded by, and one work model that bounds the time
+//! and memory of every accepted scenario together (docs/scenario.md, "What
+//! a scenario may cost"). A scenario over a limit is refused, naming the
+//! field whose share of the work is largest and the limit.
+//!
+//! The model counts, for each stage, the operations (multiply-adds and their
+//! like) its algorithm performs at worst, and the numbers the analysis
+//! holds. [`MAX_OPERATIONS`] keeps every accepted scenario under 10 s natively
+//! on the project's 2-core machine (measured at the limits: BENCHMARKS.md),
+//! [`MAX_VALUES`] keeps the analysis under 320 MB of doubles (its JSON text
+//! under 1 GB; the wasm heap and its JS copy under 2 GB).
+
+use crate::error::InputError;
+
+/// Largest number of modes the spectrum is computed for.
+pub const MAX_MODES: usize = 2000;
+/// Largest number of plant modes a simulation propagates.
+pub const MAX_SIMULATED_MODES: usize = 400;
+/// Largest number of time samples.
+pub const MAX_SAMPLES: usize = 200_001;
+/// Largest number of x points of the deflection field or the mode shapes.
+pub const MAX_FIELD_POINTS: usize = 1001;
+/// Largest number of points of a gain sweep or a placement map.
+pub const MAX_DESIGN_POINTS: usize = 2000;
+/// Largest number of sensors, and of piezo actuators.
+pub const MAX_SENSORS: usize = 2000;
+pub const MAX_ACTUATORS: usize = 200;
+/// Largest number of step inputs (each splits the propagation at its onset).
+pub const MAX_STEPS: usize = 200;
+/// Up to this many modes the analysis includes the dense A, B, C by default.
+pub const DENSE_GALERKIN_MODES: usize = 100;
+/// Largest error matrix (2N) for the observer's dense Schur fallback: the
+/// secular iteration handles every size; beyond this a scenario it cannot
+/// handle is refused at once instead of after minutes of QR sweeps.
+pub const DENSE_LIMIT: usize = 400;
+/// Largest model the Riccati solver takes.
+pub const MAX_KALMAN_MODES: usize = 60;
+
+/// The work budget: estimated operations of one analysis.
+pub const MAX_OPERATIONS: f64 = 2.0e10;
+/// The memory budget: numbers one analysis holds.
+pub const MAX_VALUES: f64 = 4.0e7;
+
+/// What a scenario asks for, in the sizes the work model needs.
+#[derive(Clone, Debug, Default)]
+pub struct Demand {
+    pub modes: usize,
+    pub sensors: usize,
+    pub actuators: usize,
+    /// sinusoidal inputs and step inputs (the exosystem's states: 2 per sine, 1 per step)
+    pub sines: usize,
+    pub steps: usize,
+    /// the dense A, B, C in the analysis
+    pub galerkin: bool,
+    pub shapes: Option<usize>,
+    pub simulation: Option<SimulationDemand>,
+    pub tuning_points: Option<usize>,
+    pub placement_points: Option<usize>,
+    pub kalman: bool,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct SimulationDemand {
+    pub plant_modes: usize,
+    pub samples: usize,
+    pub modal_series: bool,
+    /// (frames, points) of the deflection field
+    pub field: Option<(usize, usize)>,
+}
+
+/// One stage's share: the field that drives it, what it costs, and a
+/// sentence for the refusal.
+struct Share {
+    field: &'static str,
+    operations: f64,
+    values: f64,
+    what: String,
+}
+
+/// Operations of Aberth's iteration on a secular equation of `roots` roots
+/// near as many anchors, with an r x r matrix per evaluation.
+fn secular(roots: f64, anchors: f64, r: f64) -> f64 {
+    const ITERATIONS: f64 = 30.0;
+    ITERATIONS * roots * (anchors * (r * r + 4.0) + r * r * r)
+}
+
+/// Operations of a dense real Schur decomposition of an n x n matrix.
+fn schur(n: f64) -> f64 {
+    30.0 * n * n * n
+}
+
+/// Operations of Pade scaling and squaring for exp of a d x d matrix.
+fn expm(d: f64) -> f64 {
+    30.0 * d * d * d
+}
+
+impl Demand {
+    /// The shares of every stage asked for.
+    fn shares(&self) -> Vec<Share> {
+        let n = self.modes as f64;
+        let s = self.sensors as f64;
+        let inputs = 1.0 + self.actuators as f64;
+        // the observer only sees C through C C^T: min(S, N) effective sensors
+        let r = s.min(n);
+        let dense = if 2 * self.modes <= DENSE_LIMIT { schur(2.0 * n) } else { 0.0 };
+        let observer = secular(n, n, r) + s * n * r + dense;
+        let mut shares = vec![
+            Share {
+                field: "modes",
+                operations: 2e3 * n + observer,
+                values: n * (12.0 + s + inputs),
+                what: format!("the spectrum, {} modes and the observer's error spectrum", self.modes),
+            },
+            Share {
+                field: "sensors",
+                operations: 200.0 * s * n,
+                values: s * n,
+                what: format!("{} sensors read on {} modes", self.sensors, self.modes),
+            },
+        ];
+        if self.galerkin {
+            shares.push(Share { field: "output.galerkin", operations: 4.0 * n * n, values: 4.0 * n * n + 2.0 * n * (s + inputs), what: format!("the dense A, B, C of {} modes", self.modes) });
+        }
+        if let Some(points) = self.shapes {
+            let p = points as f64;
+            shares.push(Share { field: "output.shapes", operations: 200.0 * p * n, values: 2.0 * p * n, what: format!("{points} points of {} mode shapes", self.modes) });
+        }
+        if let Some(points) = self.tuning_points {
+            let p = points as f64 + 40.0;
+            shares.push(Share {
+                field: "design.tuning.points",
+                operations: p * observer,
+                values: 2.0 * p,
+                what: format!("a gain sweep of {points} points over a {}-mode observer", self.modes),
+            });
+        }
+        if let Some(points) = self.placement_points {
+            let p = points as f64;
+            shares.push(Share { field: "design.placement.points", operations: 400.0 * p * n, values: 2.0 * p * n, what: format!("a placement map of {points} positions for {} modes", self.modes) });
+        }
+        if self.kalman {
+            let d = 2.0 * n;
+            shares.push(Share {
+                field: "design.kalman",
+                operations: secular(d, n, s) + 100.0 * (2.0 * d).powi(3),
+                values: d * s + d,
+                what: format!("the Kalman filter of {} modes and {} sensors", self.modes, self.sensors),
+            });
+        }
+        if let Some(sim) = &self.simulation {
+            shares.extend(self.simulation_shares(sim, r));
+        }
+        shares
+    }
+
+    fn simulation_shares(&self, sim: &SimulationDemand, _r: f64) -> Vec<Share> {
+        let (n, s) = (self.modes as f64, self.sensors as f64);
+        let p = sim.plant_modes as f64;
+        let k = sim.samples as f64;
+        let exo = 2.0 * self.sines as f64 + self.steps as f64;
+        let onsets = self.steps as f64;
+        // the plant in groups of 8 modes sharing the exosystem
+        let groups = (p / 8.0).ceil();
+        let dg = 2.0 * p.min(8.0) + exo;
+        let plant = groups * ((1.0 + onsets) * expm(dg) + k * dg * dg);
+        // the error: [e] alone, or [e; z_rest; exosystem] with 2N rows propagated
+        let d = if sim.plant_modes > self.modes { 2.0 * p + exo } else { 2.0 * n };
+        let error = (1.0 + onsets) * expm(d) + k * 2.0 * n * d;
+        let series = k * (12.0 * n + 2.0 * s * (p + n));
+        let modal = if sim.modal_series { 2.0 * p + 2.0 * n } else { 0.0 };
+        let kept = k * (5.0 + n + modal + 2.0 * s);
+        let mut shares = vec![
+            Share {
+                field: "simulation.samples",
+                operations: plant + error + series,
+                values: kept + k * d,
+                what: format!(
+                    "{} samples of a {}-mode plant and a {}-mode observer with {} sensors",
+                    sim.samples, sim.plant_modes, self.modes, self.sensors
+                ),
+            },
+        ];
+        if onsets > 0.0 {
+            shares.push(Share {
+                field: "input",
+                operations: onsets * (groups * expm(dg) + expm(d)),
+                values: 0.0,
+                what: format!("{} step inputs, each splitting the propagation of a {}-mode plant", self.steps, sim.plant_modes),
+            });
+        }
+        if let Some((frames, points)) = sim.field {
+            let (f, x) = (frames as f64, points as f64);
+            shares.push(Share {
+                field: "simulation.field",
+                operations: f * x * (p + n) * 2.0 + x * p * 200.0,
+                values: 2.0 * f * x,
+                what: format!("a deflection field of {frames} frames on {points} points"),
+            });
+        }
+        if self.kalman {
+            let d = 2.0 * n;
+            shares.push(Share {
+                field: "design.kalman",
+                operations: 2.0 * (expm(d) + k * d * (d + s)),
+                values: k * (2.0 + s),
+                what: format!("the noisy simulation of two {}-mode observers over {} samples", self.modes, sim.samples),
+            });
+        }
+        shares
+    }
+
+    /// Refuses a scenario whose estimated work or memory is over budget,
+    /// naming the field of the largest share.
+    pub fn check(&self) -> Result<(), InputError> {
+        let shares = self.shares();
+        let operations: f64 = shares.iter().map(|s| s.operations).sum();
+        let values: f64 = shares.iter().map(|s| s.values).sum();
+        if operations > MAX_OPERATIONS {
+            let top = shares.iter().max_by(|a, b| a.operations.total_cmp(&b.operations)).expect("shares");
+            return Err(InputError::new(
+                top.field,
+                format!(
+                    "{} is too much work for one analysis (about {operations:.1e} operations; the limit is {MAX_OPERATIONS:.0e}, about 10 s): lower {}",
+                    top.what,
+                    lower(top.field)
+                ),
+            ));
+        }
+        if values > MAX_VALUES {
+            let top = shares.iter().max_by(|a, b| a.values.total_cmp(&b.values)).expect("shares");
+            return Err(InputError::new(
+                top.field,
+                format!(
+                    "{} give too many numbers for one analysis (about {values:.1e}; the limit is {MAX_VALUES:.0e}, 320 MB): lower {}",
+                    top.what,
+                    lower(top.field)
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What a user can lower, for a share's field.
+fn lower(field: &str) -> &'static str {
+    match field {
+        "modes" => "modes",
+        "sensors" => "the number of sensors or modes",
+        "output.galerkin" => "modes, or set output.galerkin to false",
+        "output.shapes" => "output.shapes or modes",
+        "design.tuning.points" => "design.tuning.points or modes",
+        "design.placement.points" => "design.placement.points or modes",
+        "design.kalman" => "modes, the number of sensors or simulation.samples",
+        "input" => "the number of step inputs or simulation.plant_modes",
+        "simulation.field" => "simulation.field.points or raise simulation.field.every",
+        _ => "simulation.samples, simulation.plant_modes or the number of sensors, or set \"simulation\": false",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> Demand {
+        Demand {
+            modes: 6,
+            sensors: 1,
+            sines: 1,
+            galerkin: true,
+            simulation: Some(SimulationDemand { plant_modes: 6, samples: 2001, modal_series: true, field: None }),
+            ..Demand::default()
+        }
+    }
+
+    #[test]
+    fn the_paper_preset_is_far_inside_the_budget() {
+        let shares = paper().shares();
+        let operations: f64 = shares.iter().map(|s| s.operations).sum();
+        assert!(operations < 1e-3 * MAX_OPERATIONS, "{operations:e}");
+        paper().check().unwrap();
+    }
+
+    #[test]
+    fn a_refusal_names_the_largest_share() {
+        let mut d = paper();
+        d.modes = 200;
+        d.simulation = None;
+        d.tuning_points = Some(2000);
+        let e = d.check().unwrap_err();
+        assert_eq!(e.field, "design.tuning.points", "{e}");
+        assert!(e.message.contains("limit"), "{e}");
+        let mut d = paper();
+        d.sensors = 400;
+        d.simulation = Some(SimulationDemand { plant_modes: 400, samples: 200_001, modal_series: true, field: None });
+        let e = d.check().unwrap_err();
+        assert_eq!(e.field, "simulation.samples", "{e}");
+    }
+}
