@@ -1,14 +1,21 @@
 //! Design aids beyond the paper: the slowest error decay of Theorem 1's
-//! observer as a function of a common gain scale (tuning), and the
+//! observer as a function of a common gain scale (tuning), the
 //! observability margin of a sensor as a function of its position
-//! (placement).
+//! (placement), and the Kalman-Bucy filter beside the observer on the same
+//! noisy measurement (kalman).
 
 use crate::error::InputError;
 use crate::galerkin::{Galerkin, sensor_coefficient};
 use crate::modes::Mode;
 use crate::observability::sensor_margin;
-use crate::observer::observer;
-use crate::scenario::{PlacementSpec, Sensor, TuningSpec};
+use crate::kalman;
+use crate::observer::{error_matrix, observer, slowest_decay_rate};
+use crate::scenario::{KalmanSpec, PlacementSpec, Scenario, Sensor, TuningSpec};
+use crate::simulate;
+use nalgebra::DMatrix;
+
+/// A Riccati residual beyond this means no filter at all: refused.
+pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
 use serde::Serialize;
 
 /// The gain sweep gamma = sigma gamma^0 and its best point.
@@ -231,4 +238,56 @@ pub fn placement(modes: &[Mode], amplitude: f64, spec: &PlacementSpec) -> Placem
         strain: map(|at| Sensor::Strain { at }),
         x,
     }
+}
+
+/// The Kalman-Bucy filter beside Theorem 1's observer (`design.kalman`),
+/// both simulated on the same noisy measurement when the scenario simulates.
+pub fn kalman(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec: &KalmanSpec) -> Result<kalman::Kalman, InputError> {
+    let filter = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
+    let refuse = |why: String| {
+        InputError::new(
+            "design.kalman",
+            format!("{why}: noise intensities this far apart are beyond double precision; bring design.kalman.process and design.kalman.measurement closer"),
+        )
+    };
+    if !(filter.residual <= MEANINGFUL_RESIDUAL) {
+        return Err(refuse(format!("the filter Riccati equation has no solution to better than a residual of {:.1e} (at most {MEANINGFUL_RESIDUAL:.0e})", filter.residual)));
+    }
+    if filter.error_eigenvalues.iter().any(|z| !(z.re < 0.0 && z.im.is_finite())) {
+        return Err(refuse("the computed filter is not stable (an error eigenvalue with Re >= 0)".into()));
+    }
+    let l = &filter.gain;
+    let simulation = scenario.simulation.as_ref().map(|sim| {
+        let h = sim.horizon / (sim.samples - 1) as f64;
+        let mut gaussian = kalman::Gaussian::new(spec.seed);
+        // white noise of intensity R sampled every h: variance R / h
+        let noise: Vec<Vec<f64>> = spec
+            .measurement
+            .iter()
+            .map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect())
+            .collect();
+        let n = galerkin.modes();
+        let e0 = simulate::initial_error(&scenario.initial, n);
+        let paper_gain = DMatrix::from_fn(2 * n, f.first().map_or(0, Vec::len), |i, s| if i % 2 == 0 { f[i / 2][s] } else { 0.0 });
+        let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
+        kalman::NoisySimulation {
+            seed: spec.seed,
+            error_norm2: kalman::noisy_error(&kalman::error_matrix_full(galerkin, l), l, &e0, &noise, h, kappa, m),
+            paper_error_norm2: kalman::noisy_error(&error_matrix(galerkin, f), &paper_gain, &e0, &noise, h, kappa, m),
+            noise,
+        }
+    });
+    if let Some(s) = &simulation
+        && !s.error_norm2.iter().chain(&s.paper_error_norm2).all(|x| x.is_finite())
+    {
+        return Err(refuse("the noisy simulation overflowed".into()));
+    }
+    Ok(kalman::Kalman {
+        L: (0..l.nrows()).map(|i| l.row(i).iter().copied().collect()).collect(),
+        error_eigenvalues: filter.error_eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+        slowest_decay_rate: slowest_decay_rate(&filter.error_eigenvalues),
+        residual: filter.residual,
+        method: filter.method,
+        simulation,
+    })
 }

@@ -26,6 +26,7 @@ pub mod modal;
 pub mod modes;
 pub mod observability;
 pub mod observer;
+pub mod propagate;
 pub mod scenario;
 pub mod simulate;
 pub mod spectrum;
@@ -105,28 +106,23 @@ impl Model {
                 "no simulation: {n} modes exceed the {MAX_SIMULATED_MODES} a simulation propagates"
             ));
         }
-        let simulation = scenario.simulation.as_ref().map(|spec| {
-            let response = self.plant_response(&plant, scenario, spec);
-            let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m);
-            if !scenario.output.modal_series {
-                s.q = Default::default();
-                s.p = Default::default();
-                s.q_hat.clear();
-                s.p_hat.clear();
+        let simulation = match scenario.simulation.as_ref() {
+            Some(spec) => {
+                let response = self.plant_response(&plant, scenario, spec);
+                let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?;
+                if !scenario.output.modal_series {
+                    s.q = Default::default();
+                    s.p = Default::default();
+                    s.q_hat.clear();
+                    s.p_hat.clear();
+                }
+                Some(s)
             }
-            s
-        });
-        if let Some(s) = &simulation
-            && !s.is_finite()
-        {
-            return Err(InputError::new(
-                "simulation",
-                "the simulation overflowed (values beyond 1e308); lower simulation.horizon or the input amplitudes and frequencies",
-            ));
-        }
+            None => None,
+        };
 
         let kalman = match &scenario.design.kalman {
-            Some(spec) => Some(kalman_report(&galerkin, &observer.f, scenario, spec)?),
+            Some(spec) => Some(design::kalman(&galerkin, &observer.f, scenario, spec)?),
             None => None,
         };
         if let Some(k) = &kalman
@@ -206,41 +202,6 @@ impl Model {
         *cache = Some((key, response.clone()));
         response
     }
-}
-
-/// The Kalman-Bucy filter beside Theorem 1's observer (`design.kalman`),
-/// both simulated on the same noisy measurement when the scenario simulates.
-fn kalman_report(galerkin: &Galerkin, f: &[Vec<f64>], scenario: &Scenario, spec: &scenario::KalmanSpec) -> Result<kalman::Kalman, InputError> {
-    let filter = kalman::lqe(galerkin, spec.process, &spec.measurement)?;
-    let l = &filter.gain;
-    let simulation = scenario.simulation.as_ref().map(|sim| {
-        let h = sim.horizon / (sim.samples - 1) as f64;
-        let mut gaussian = kalman::Gaussian::new(spec.seed);
-        // white noise of intensity R sampled every h: variance R / h
-        let noise: Vec<Vec<f64>> = spec
-            .measurement
-            .iter()
-            .map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect())
-            .collect();
-        let n = galerkin.modes();
-        let e0 = simulate::initial_error(&scenario.initial, n);
-        let paper_gain = nalgebra::DMatrix::from_fn(2 * n, f.first().map_or(0, Vec::len), |i, s| if i % 2 == 0 { f[i / 2][s] } else { 0.0 });
-        let (kappa, m) = (scenario.beam.kappa, scenario.beam.m);
-        kalman::NoisySimulation {
-            seed: spec.seed,
-            error_norm2: kalman::noisy_error(&kalman::error_matrix_full(galerkin, l), l, &e0, &noise, h, kappa, m),
-            paper_error_norm2: kalman::noisy_error(&observer::error_matrix(galerkin, f), &paper_gain, &e0, &noise, h, kappa, m),
-            noise,
-        }
-    });
-    Ok(kalman::Kalman {
-        L: (0..l.nrows()).map(|i| l.row(i).iter().copied().collect()).collect(),
-        error_eigenvalues: filter.error_eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
-        slowest_decay_rate: observer::slowest_decay_rate(&filter.error_eigenvalues),
-        residual: filter.residual,
-        method: filter.method,
-        simulation,
-    })
 }
 
 /// The whole pipeline: scenario -> analysis.

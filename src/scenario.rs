@@ -41,6 +41,14 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// The largest |u(t)| can be (sine and step: their amplitude).
+    pub fn amplitude(&self) -> f64 {
+        match *self {
+            Signal::Zero => 0.0,
+            Signal::Sine { amplitude, .. } | Signal::Step { amplitude, .. } => amplitude,
+        }
+    }
+
     /// u(t).
     pub fn value(&self, t: f64) -> f64 {
         match *self {
@@ -247,6 +255,9 @@ impl Scenario {
         let gamma = read_gamma(field("observer"), sensors.len())?;
         let input = read_input(field("input"), actuators.len())?;
         let simulation = read_simulation(field("simulation"), modes)?;
+        if let Some(spec) = &simulation {
+            resolvable_phases(&beam, spec, &input)?;
+        }
         let plant_modes = simulation.as_ref().map_or(modes, |s| s.plant_modes);
         let initial = read_initial(field("initial"), modes, plant_modes)?;
         let output = read_output(field("output"), modes)?;
@@ -689,6 +700,54 @@ fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<
         spec.field = Some(field);
     }
     Ok(Some(spec))
+}
+
+/// Largest phase the fastest simulated mode may turn over the horizon: a
+/// double places omega t to 1e-4 rad there (beyond it the samples' phases
+/// mean nothing).
+pub const MAX_PHASE: f64 = 1e12;
+/// Largest phase it may turn between samples: the exact propagation's
+/// roundings grow with omega h (to 2e-10 of the state per sample here).
+pub const MAX_PHASE_STEP: f64 = 1e6;
+
+/// Refuses a simulation whose fastest mode turns more than double
+/// precision can follow, over the horizon or between samples. Its frequency
+/// is bounded by the poles of D (interlacing): omega_P <= sqrt(max(lambda_(P+1)^0, kappa/m)).
+fn resolvable_phases(beam: &Beam, spec: &SimulationSpec, input: &Input) -> Result<(), InputError> {
+    let body = if beam.m > 0.0 { beam.kappa / beam.m } else { 0.0 };
+    let modes = beam.pinned_eigenvalue(spec.plant_modes + 1).max(body).sqrt();
+    // the fastest of the plant's modes and the inputs' sines, with the field
+    // to lower for it
+    let paths = std::iter::once("input.force".to_string()).chain((0..input.torques.len()).map(|i| format!("input.torques[{i}]")));
+    let (omega, what, field) = input.signals().zip(paths).fold(
+        (modes, "the fastest simulated mode".to_string(), "simulation.horizon".to_string()),
+        |fastest, (signal, path)| match *signal {
+            Signal::Sine { omega, .. } if omega > fastest.0 => (omega, format!("the sine of {path}"), format!("{path}.omega")),
+            _ => fastest,
+        },
+    );
+    let h = spec.horizon / (spec.samples - 1) as f64;
+    if omega * spec.horizon > MAX_PHASE {
+        return Err(InputError::new(
+            field,
+            format!(
+                "over {:e} s {what} (omega up to {omega:.3e} rad/s) turns {:.1e} rad, beyond the {MAX_PHASE:.0e} rad a double can place to 1e-4 rad; lower simulation.horizon, or the frequency",
+                spec.horizon,
+                omega * spec.horizon
+            ),
+        ));
+    }
+    if omega * h > MAX_PHASE_STEP {
+        return Err(InputError::new(
+            "simulation.samples",
+            format!(
+                "with {} samples {what} (omega up to {omega:.3e} rad/s) turns {:.1e} rad between samples, beyond the {MAX_PHASE_STEP:.0e} rad the propagation keeps exact; raise simulation.samples or lower simulation.horizon or the frequency",
+                spec.samples,
+                omega * h
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, InputError> {

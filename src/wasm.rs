@@ -40,15 +40,87 @@ fn input_error(e: InputError) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// Deepest nesting a scenario value may have (a scenario itself is four
+/// levels deep): deeper, or circular, values are refused by name instead of
+/// exhausting the stack (which left the module unusable).
+const MAX_DEPTH: usize = 32;
+
 /// The scenario of a JS value, or the message naming the bad field.
 fn parse_scenario(value: JsValue) -> Result<Scenario, String> {
-    let json: Json = if value.is_undefined() || value.is_null() {
-        Json::Object(Vec::new())
-    } else {
-        serde_wasm_bindgen::from_value(value)
-            .map_err(|e| format!("scenario: must be a plain object of numbers, strings, arrays and objects ({e})"))?
-    };
+    let json = if value.is_undefined() || value.is_null() { Json::Object(Vec::new()) } else { json_of(&value, "scenario", 0)? };
     Scenario::from_json(&json).map_err(|e| e.to_string())
+}
+
+/// A JS value as [`Json`], iteratively bounded ([`MAX_DEPTH`]): numbers
+/// (NaN and infinities kept, for the scenario reader to refuse by name),
+/// strings, booleans, null and undefined (both mean "absent": the
+/// default), arrays and typed arrays (as arrays of numbers), plain objects
+/// (a Proxy is read through its traps, like the object it presents). A
+/// BigInt, a Map, a Set, a function, a symbol or a class instance is
+/// refused, naming the path.
+fn json_of(value: &JsValue, path: &str, depth: usize) -> Result<Json, String> {
+    if depth > MAX_DEPTH {
+        return Err(format!("{path}: is nested deeper than {MAX_DEPTH} levels (a circular or runaway value?)"));
+    }
+    if value.is_undefined() || value.is_null() {
+        return Ok(Json::Null);
+    }
+    if let Some(b) = value.as_bool() {
+        return Ok(Json::Bool(b));
+    }
+    if let Some(x) = value.as_f64() {
+        return Ok(Json::Number(x));
+    }
+    if let Some(text) = value.as_string() {
+        return Ok(Json::String(text));
+    }
+    if value.is_bigint() {
+        return Err(format!("{path}: must be a number, not a BigInt (write 8, not 8n)"));
+    }
+    if value.is_function() || value.is_symbol() {
+        return Err(format!("{path}: must be a number, string, boolean, array or object (got a {})", if value.is_function() { "function" } else { "symbol" }));
+    }
+    // every read goes through Reflect (it reports a throwing getter or Proxy
+    // trap as an error instead of unwinding through the wasm frames)
+    let read = |key: &JsValue| Reflect::get(value, key).map_err(|e| format!("{path}: cannot be read ({})", describe(&e)));
+    if Array::is_array(value) || js_sys::ArrayBuffer::is_view(value) {
+        let length = read(&JsValue::from_str("length"))?.as_f64().unwrap_or(0.0) as u32;
+        let mut out = Vec::with_capacity(length.min(1 << 20) as usize);
+        for i in 0..length {
+            let item = read(&JsValue::from(i))?;
+            out.push(json_of(&item, &format!("{path}[{i}]"), depth + 1)?);
+        }
+        return Ok(Json::Array(out));
+    }
+    let object: &Object = value.unchecked_ref();
+    let prototype = Reflect::get_prototype_of(value).map_err(|e| format!("{path}: cannot be read ({})", describe(&e)))?;
+    if !(prototype.is_null() || prototype == Object::get_prototype_of(&Object::new())) {
+        let name = Reflect::get(&prototype, &JsValue::from_str("constructor"))
+            .and_then(|c| Reflect::get(&c, &JsValue::from_str("name")))
+            .ok()
+            .and_then(|n| n.as_string())
+            .unwrap_or_else(|| "object".into());
+        return Err(format!("{path}: must be a plain object (got a {name}: write an object literal {{...}})"));
+    }
+    let keys = Reflect::own_keys(object).map_err(|e| format!("{path}: cannot be read ({})", describe(&e)))?;
+    let mut entries = Vec::with_capacity(keys.length() as usize);
+    for key in keys.iter() {
+        // symbol keys are not fields
+        let Some(name) = key.as_string() else { continue };
+        let child = if path == "scenario" { name.clone() } else { format!("{path}.{name}") };
+        let item = read(&key)?;
+        // undefined members count as absent, as JSON.stringify drops them
+        if item.is_undefined() {
+            continue;
+        }
+        entries.push((name, json_of(&item, &child, depth + 1)?));
+    }
+    Ok(Json::Object(entries))
+}
+
+/// A thrown JS value's message.
+fn describe(e: &JsValue) -> String {
+    e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())).or_else(|| e.as_string()).unwrap_or_else(|| "an exception".into())
 }
 
 fn read_scenario(value: JsValue) -> Result<Scenario, JsError> {

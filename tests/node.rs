@@ -164,3 +164,63 @@ fn parity_with_the_native_build() {
     Reflect::delete_property(native.unchecked_ref::<js_sys::Object>(), &"simulation".into()).expect("delete");
     compare("analysis", &wasm, &native);
 }
+
+/// Runs a JS snippet that builds a value (`return ...`).
+fn build(body: &str) -> JsValue {
+    js_sys::Function::new_no_args(body).call0(&JsValue::NULL).expect("the snippet runs")
+}
+
+fn refusal(value: JsValue) -> String {
+    let error = analyze(value).map(|_| ()).map_err(JsValue::from).expect_err("refused");
+    String::from(error.dyn_into::<js_sys::Error>().expect("a JS Error").message())
+}
+
+#[wasm_bindgen_test]
+fn deep_circular_and_exotic_values_are_refused_by_name_and_leave_the_module_working() {
+    let deep = build("let v = {}; let o = v; for (let i = 0; i < 10000; i++) { o.beam = {}; o = o.beam; } return v;");
+    assert!(refusal(deep).contains("nested deeper than"), "deep");
+    let circular = build("const s = {beam: {}}; s.beam.self = s; return s;");
+    assert!(refusal(circular).starts_with("beam.self"), "circular");
+    // twice more: the module is as it was (a valid call still works)
+    for _ in 0..2 {
+        refusal(build("let v = {}; let o = v; for (let i = 0; i < 10000; i++) { o.design = {}; o = o.design; } return v;"));
+    }
+    for (body, start, words) in [
+        ("return {modes: 8n};", "modes", "BigInt"),
+        ("return {beam: new Map([['l', 2]])};", "beam", "Map"),
+        ("class B { constructor() { this.l = 2; } } return {beam: new B()};", "beam", "B"),
+        ("return {sensors: [{kind: 'strain', at: () => 1}]};", "sensors[0].at", "function"),
+        ("return {beam: {get l() { throw new Error('boom'); }}};", "beam", "boom"),
+    ] {
+        let message = refusal(build(body));
+        assert!(message.starts_with(start) && message.contains(words), "{body}: {message}");
+    }
+    let analysis = analyze(js("{}")).map_err(JsValue::from).expect("the module still works");
+    assert_eq!(numbers(&get(&analysis, "eigenvalues")).len(), 6);
+}
+
+#[wasm_bindgen_test]
+fn null_undefined_proxies_and_typed_arrays_read_as_documented() {
+    // null and undefined both mean the default, as in the CLI's JSON
+    let with_null = analyze(build("return {modes: null, beam: {l0: undefined}, simulation: false};")).map_err(JsValue::from).expect("analysis");
+    assert_eq!(numbers(&get(&with_null, "eigenvalues")).len(), 6);
+    // a Proxy is read through its traps, like the object it presents
+    let proxied = analyze(build("return new Proxy({modes: 3, simulation: false}, {});")).map_err(JsValue::from).expect("analysis");
+    assert_eq!(numbers(&get(&proxied, "eigenvalues")).len(), 3);
+    // a typed array is an array of numbers
+    let typed = analyze(build("return {modes: 2, initial: {q: new Float64Array([0.1, 0.2])}, simulation: {samples: 11}};")).map_err(JsValue::from).expect("analysis");
+    assert_eq!(numbers(&get(&typed, "eigenvalues")).len(), 2);
+}
+
+#[wasm_bindgen_test]
+fn degenerate_beams_are_refused_or_computed_never_a_trap() {
+    for body in ["return {beam: {l: 1e40}};", "return {beam: {l0: 1.874999999999997}, modes: 2};", "return {beam: {m: 1e-300, kappa: 1e300}};"] {
+        match analyze(build(body)) {
+            Ok(a) => assert!(numbers(&get(&a, "eigenvalues")).iter().all(|x| *x > 0.0), "{body}"),
+            Err(e) => {
+                let message = String::from(JsValue::from(e).dyn_into::<js_sys::Error>().expect("a JS Error").message());
+                assert!(message.starts_with("beam") || message.starts_with("observer"), "{body}: {message}");
+            }
+        }
+    }
+}

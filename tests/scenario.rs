@@ -144,8 +144,14 @@ fn cli_flags_add_the_design_aids() {
 
 #[test]
 fn an_overflowing_simulation_is_refused_not_returned_as_nan() {
-    for json in [r#"{"simulation": {"horizon": 1e300}}"#, r#"{"input": {"force": {"kind": "sine", "amplitude": 1e300, "omega": 1e300}}}"#] {
+    // each refusal names its cause: phases beyond double precision, or a
+    // response that really overflows
+    for (json, start) in [
+        (r#"{"simulation": {"horizon": 1e300}}"#, "simulation.horizon: "),
+        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e300, "omega": 1e300}}}"#, "input.force.omega: "),
+        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e308, "omega": 27.697158224616203}}, "simulation": {"horizon": 1e6, "samples": 200001}, "output": {"modal_series": false}}"#, "input: the response exceeds double precision"),
+    ] {
         let message = beam_observer::analyze_text(json).map(|_| ()).expect_err(json).to_string();
-        assert!(message.starts_with("simulation: the simulation overflowed"), "{message}");
+        assert!(message.starts_with(start), "{json}: {message}");
     }
 }
