@@ -174,6 +174,9 @@ impl Beam {
     /// double-double arithmetic, then a^4 - b^4 = (a - b)(a^3 + a^2 b + a b^2 + b^3).
     pub fn body_pole_offset(&self, n: usize) -> Option<f64> {
         let tb = self.body_pole_theta()?;
+        if n == 0 {
+            return Some(tb);
+        }
         let l2 = Dd::product(self.l, self.l);
         let numerator = Dd::from(self.kappa).mul(l2).mul(l2).mul_f64(self.rho);
         let denominator = Dd::product(self.m, self.e).mul_f64(self.i);

@@ -380,7 +380,7 @@ fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[
     p.iter().all(|v| v.is_finite()).then_some((p, eigenvalues))
 }
 
-const MAX_SECULAR_ITERATIONS: usize = 200;
+const MAX_SECULAR_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
 
 /// The secular matrix M(zeta) of the filter (module doc), anchored at a
 /// pole -lambda_a.

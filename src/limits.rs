@@ -37,6 +37,11 @@ pub const DENSE_LIMIT: usize = 400;
 /// Largest model the Riccati solver takes.
 pub const MAX_KALMAN_MODES: usize = 60;
 
+/// Iteration caps of the observer's secular iterations (anchored, and the
+/// dense fallback's unanchored refinement, which runs up to twice).
+pub const SECULAR_ITERATIONS: usize = 100;
+pub const POLISH_ITERATIONS: usize = 60;
+
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
 /// The memory budget: numbers one analysis holds.
@@ -78,16 +83,24 @@ struct Share {
     what: String,
 }
 
-/// Operations of Aberth's iteration on a secular equation of `roots` roots
-/// near as many anchors, with an r x r matrix per evaluation.
-fn secular(roots: f64, anchors: f64, r: f64) -> f64 {
-    const ITERATIONS: f64 = 30.0;
-    ITERATIONS * roots * (anchors * (r * r + 4.0) + r * r * r)
+/// Operations of `iterations` sweeps of a secular iteration over `roots`
+/// roots with `anchors` poles and an r x r complex matrix per evaluation.
+fn secular(iterations: usize, roots: f64, anchors: f64, r: f64) -> f64 {
+    2.0 * iterations as f64 * roots * (anchors * (r * r + 4.0) + r * r * r)
 }
 
-/// Operations of a dense real Schur decomposition of an n x n matrix.
+/// Operations of a dense real Schur decomposition of an n x n matrix
+/// (measured: about 4 ns (2N)^3 for the error matrices, BENCHMARKS.md).
 fn schur(n: f64) -> f64 {
-    30.0 * n * n * n
+    12.0 * n * n * n
+}
+
+/// The observer's error spectrum at worst: the anchored secular iteration
+/// to its cap, then the dense fallback (Schur, and the unanchored
+/// refinement twice to its cap) where it applies.
+fn observer(n: f64, r: f64, dense: bool) -> f64 {
+    let fallback = if dense { schur(2.0 * n) + 2.0 * secular(POLISH_ITERATIONS, 2.0 * n, n, r) } else { 0.0 };
+    secular(SECULAR_ITERATIONS, n, n, r) + fallback
 }
 
 /// Operations of Pade scaling and squaring for exp of a d x d matrix.
@@ -103,8 +116,7 @@ impl Demand {
         let inputs = 1.0 + self.actuators as f64;
         // the observer only sees C through C C^T: min(S, N) effective sensors
         let r = s.min(n);
-        let dense = if 2 * self.modes <= DENSE_LIMIT { schur(2.0 * n) } else { 0.0 };
-        let observer = secular(n, n, r) + s * n * r + dense;
+        let observer = observer(n, r, 2 * self.modes <= DENSE_LIMIT) + s * n * r;
         let mut shares = vec![
             Share {
                 field: "modes",
@@ -143,7 +155,7 @@ impl Demand {
             let d = 2.0 * n;
             shares.push(Share {
                 field: "design.kalman",
-                operations: secular(d, n, s) + 100.0 * (2.0 * d).powi(3),
+                operations: secular(SECULAR_ITERATIONS, d, n, s) + 100.0 * (2.0 * d).powi(3),
                 values: d * s + d,
                 what: format!("the Kalman filter of {} modes and {} sensors", self.modes, self.sensors),
             });
@@ -163,10 +175,10 @@ impl Demand {
         // the plant in groups of 8 modes sharing the exosystem
         let groups = (p / 8.0).ceil();
         let dg = 2.0 * p.min(8.0) + exo;
-        let plant = groups * ((1.0 + onsets) * expm(dg) + k * dg * dg);
+        let plant = groups * (expm(dg) + k * dg * dg);
         // the error: [e] alone, or [e; z_rest; exosystem] with 2N rows propagated
         let d = if sim.plant_modes > self.modes { 2.0 * p + exo } else { 2.0 * n };
-        let error = (1.0 + onsets) * expm(d) + k * 2.0 * n * d;
+        let error = expm(d) + k * 2.0 * n * d;
         let series = k * (12.0 * n + 2.0 * s * (p + n));
         let modal = if sim.modal_series { 2.0 * p + 2.0 * n } else { 0.0 };
         let kept = k * (5.0 + n + modal + 2.0 * s);

@@ -36,7 +36,10 @@ use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
 
-const MAX_ITERATIONS: usize = 200;
+/// Iteration caps of the anchored and the unanchored (dense fallback)
+/// secular iterations: the work model (limits.rs) counts them.
+pub const MAX_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
+const POLISH_ITERATIONS: usize = crate::limits::POLISH_ITERATIONS;
 
 /// The observer gain and the error spectrum.
 #[derive(Clone, Debug, PartialEq)]
@@ -279,7 +282,7 @@ fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], s
         })
         .collect();
     let mut done = vec![false; count];
-    for iteration in 0..300 {
+    for iteration in 0..POLISH_ITERATIONS {
         let mut all = true;
         for k in 0..count {
             if done[k] {
@@ -309,7 +312,7 @@ fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], s
 /// value stays real.
 fn newton_from(work: &mut Work, omega: &[f64], g: &[Vec<f64>], x: C64, omega_max: f64) -> Option<C64> {
     let mut z = x;
-    for iteration in 0..300 {
+    for iteration in 0..POLISH_ITERATIONS {
         let mut step = work.unanchored_step(omega, g, z)?;
         if x.im == 0.0 {
             step.im = 0.0;
@@ -325,11 +328,11 @@ fn newton_from(work: &mut Work, omega: &[f64], g: &[Vec<f64>], x: C64, omega_max
     None
 }
 
-/// When a step is small enough to stop: rounding, or after 100 steps about
-/// sqrt(eps), as a (nearly) double root at critical damping converges only
-/// linearly and only that far.
+/// When a step is small enough to stop: rounding, or after half the allowed
+/// steps about sqrt(eps), as a (nearly) double root at critical damping
+/// converges only linearly and only that far.
 fn settled(z: C64, iteration: usize, omega_max: f64) -> f64 {
-    if iteration < 100 { 4.0 * f64::EPSILON * z.norm() } else { 1e-9 * (z.norm() + omega_max) }
+    if iteration < POLISH_ITERATIONS / 2 { 4.0 * f64::EPSILON * z.norm() } else { 1e-9 * (z.norm() + omega_max) }
 }
 
 /// The roots with real ones made exactly real (their imaginary part is

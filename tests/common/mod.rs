@@ -90,3 +90,6 @@ pub fn dopri(m: &[Vec<f64>], x0: &[f64], times: &[f64], tolerance: f64) -> Vec<V
     }
     out
 }
+
+pub mod generator;
+pub mod invariants;

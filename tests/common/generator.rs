@@ -1,0 +1,212 @@
+//! Scenarios drawn from the whole documented space (docs/scenario.md) by a
+//! seeded generator of our own (a PCG32 stream, the same on every
+//! platform): legal values across their ranges, biased toward the edges
+//! users reach (a sensor a hair off a node, l0 next to a hinge, a body tuned
+//! to a beam frequency, huge and tiny gains, many modes and sensors), and a
+//! share of mutated, invalid ones (wrong types, out-of-range values,
+//! unknown fields). Each is JSON text for `Scenario::from_text`.
+#![allow(dead_code)]
+
+use serde_json::{Map, Value, json};
+
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        let mut r = Rng(seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407));
+        r.next();
+        r
+    }
+
+    pub fn next(&mut self) -> u32 {
+        let old = self.0;
+        self.0 = old.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let x = (((old >> 18) ^ old) >> 27) as u32;
+        x.rotate_right((old >> 59) as u32)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        ((u64::from(self.next()) << 21) ^ u64::from(self.next() >> 11)) as f64 / (1u64 << 53) as f64
+    }
+
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    /// log-uniform in [lo, hi] (lo, hi > 0)
+    pub fn log(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
+    }
+
+    pub fn int(&mut self, lo: usize, hi: usize) -> usize {
+        lo + (self.unit() * (hi - lo + 1) as f64) as usize
+    }
+
+    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
+        &items[self.int(0, items.len() - 1)]
+    }
+}
+
+/// `x` moved by k ulps (k may be negative).
+pub fn ulps(x: f64, k: i64) -> f64 {
+    f64::from_bits((x.to_bits() as i64 + k) as u64)
+}
+
+/// A position on [0, l]: uniform, or a hair (1 ulp to 1e-6) off a node k l / n.
+fn position(r: &mut Rng, l: f64, interior: bool) -> f64 {
+    let x = if r.chance(0.3) {
+        let n = r.int(2, 80);
+        let k = r.int(1, n - 1);
+        let node = l * k as f64 / n as f64;
+        if r.chance(0.5) { ulps(node, r.int(0, 200) as i64 - 100) } else { node * (1.0 + r.log(1e-15, 1e-6) * if r.chance(0.5) { 1.0 } else { -1.0 }) }
+    } else if r.chance(0.1) {
+        // next to a hinge
+        if r.chance(0.5) { l * r.log(1e-16, 1e-3) } else { l * (1.0 - r.log(1e-16, 1e-3)) }
+    } else {
+        r.uniform(0.0, l)
+    };
+    if interior { x.clamp(f64::MIN_POSITIVE, ulps(l, -1)) } else { x.clamp(0.0, l) }
+}
+
+fn signal(r: &mut Rng) -> Value {
+    match r.int(0, 2) {
+        0 => json!({"kind": "zero"}),
+        1 => json!({"kind": "sine", "amplitude": r.log(1e-6, 1e6) * if r.chance(0.2) { -1.0 } else { 1.0 }, "omega": if r.chance(0.1) { 0.0 } else { r.log(1e-3, 1e5) }, "phase": r.uniform(-7.0, 7.0)}),
+        _ => json!({"kind": "step", "amplitude": r.log(1e-6, 1e6), "at": r.uniform(0.0, 30.0)}),
+    }
+}
+
+/// A legal scenario.
+pub fn legal(r: &mut Rng) -> Value {
+    let l = if r.chance(0.6) { 1.875 } else { r.log(1e-2, 1e2) };
+    let mut beam = Map::new();
+    beam.insert("l".into(), json!(l));
+    beam.insert("l0".into(), json!(if r.chance(0.2) { 1.4 * l / 1.875 } else { position(r, l, true) }));
+    if r.chance(0.3) {
+        beam.insert("E".into(), json!(r.log(1e6, 1e12)));
+        beam.insert("I".into(), json!(r.log(1e-14, 1e-6)));
+        beam.insert("rho".into(), json!(r.log(1e-2, 1e2)));
+    }
+    let m = if r.chance(0.15) { 0.0 } else { r.log(1e-6, 1e3) };
+    beam.insert("m".into(), json!(m));
+    let kappa = if r.chance(0.15) {
+        0.0
+    } else if r.chance(0.15) && m > 0.0 {
+        // the body tuned to a bare-beam frequency, exactly or nearly
+        let (e, i, rho) = (beam.get("E").and_then(Value::as_f64).unwrap_or(7.1e10), beam.get("I").and_then(Value::as_f64).unwrap_or(1.6875e-10), beam.get("rho").and_then(Value::as_f64).unwrap_or(0.5985));
+        let n = r.int(1, 8) as f64;
+        m * e * i / rho * (n * std::f64::consts::PI / l).powi(4) * (1.0 + if r.chance(0.5) { 0.0 } else { r.log(1e-15, 1e-6) })
+    } else {
+        r.log(1e-3, 1e7)
+    };
+    beam.insert("kappa".into(), json!(kappa));
+    let modes = if r.chance(0.7) { r.int(1, 12) } else if r.chance(0.7) { r.int(13, 100) } else if r.chance(0.8) { r.int(101, 600) } else { r.int(601, 2000) };
+    let mut s = Map::new();
+    s.insert("beam".into(), Value::Object(beam));
+    s.insert("modes".into(), json!(modes));
+    let sensor_count = if r.chance(0.05) { r.int(6, 300) } else { r.int(1, 4) };
+    if sensor_count > 1 || r.chance(0.5) {
+        let sensors: Vec<Value> = (0..sensor_count)
+            .map(|_| match r.int(0, 2) {
+                0 => if r.chance(0.3) { json!({"kind": "displacement"}) } else { json!({"kind": "displacement", "at": position(r, l, false)}) },
+                1 => json!({"kind": "strain", "at": position(r, l, false)}),
+                _ => {
+                    let (a, b) = (position(r, l, false), position(r, l, false));
+                    let (from, to) = if a < b { (a, b) } else if a > b { (b, a) } else { (0.0, l) };
+                    json!({"kind": "strain_patch", "from": from, "to": to})
+                }
+            })
+            .collect();
+        s.insert("sensors".into(), Value::Array(sensors));
+    }
+    let g: Vec<f64> = (0..sensor_count).map(|_| r.log(1e-12, 1e14)).collect();
+    s.insert("observer".into(), if r.chance(0.5) { json!({"gamma": g[0]}) } else { json!({"gamma": g}) });
+    let actuators = r.int(0, 3);
+    if actuators > 0 {
+        let patches: Vec<Value> = (0..actuators)
+            .map(|_| {
+                let (a, b) = (position(r, l, false), position(r, l, false));
+                let (from, to) = if a < b { (a, b) } else if a > b { (b, a) } else { (0.0, l) };
+                json!({"kind": "piezo_patch", "from": from, "to": to})
+            })
+            .collect();
+        s.insert("actuators".into(), Value::Array(patches));
+    }
+    let torques: Vec<Value> = (0..r.int(0, actuators)).map(|_| signal(r)).collect();
+    s.insert("input".into(), json!({"force": signal(r), "torques": torques}));
+    s.insert("initial".into(), json!({"q": r.uniform(-1.0, 1.0), "p": r.uniform(-1.0, 1.0), "q_hat": if r.chance(0.5) { 0.0 } else { r.uniform(-1.0, 1.0) }, "p_hat": 0.0}));
+    if modes > 400 || r.chance(0.25) {
+        s.insert("simulation".into(), json!(false));
+    } else {
+        let samples = if r.chance(0.9) { r.int(2, 5001) } else { r.int(5002, 200_001) };
+        let plant = if r.chance(0.3) { r.int(modes, (modes * 4).min(400)) } else { modes };
+        let mut sim = json!({"horizon": r.log(1e-3, 1e4), "samples": samples, "plant_modes": plant});
+        if r.chance(0.2) {
+            sim["field"] = json!({"points": r.int(2, 101), "every": r.int(1, 50)});
+        }
+        s.insert("simulation".into(), sim);
+    }
+    let mut design = Map::new();
+    if r.chance(0.1) {
+        design.insert("tuning".into(), json!({"points": r.int(2, 300)}));
+    }
+    if r.chance(0.1) {
+        design.insert("placement".into(), json!({"points": r.int(2, 300)}));
+    }
+    if r.chance(0.1) {
+        design.insert("kalman".into(), json!({"process": r.log(1e-6, 1e12), "measurement": r.log(1e-14, 1e2)}));
+    }
+    if !design.is_empty() {
+        s.insert("design".into(), Value::Object(design));
+    }
+    if r.chance(0.2) {
+        s.insert("output".into(), json!({"galerkin": r.chance(0.5), "shapes": r.int(2, 200)}));
+    }
+    Value::Object(s)
+}
+
+/// A legal scenario with one thing broken: a wrong type, a value out of
+/// range, an unknown field.
+pub fn mutated(r: &mut Rng) -> Value {
+    let mut s = legal(r);
+    let object = s.as_object_mut().expect("an object");
+    match r.int(0, 7) {
+        0 => {
+            object.insert("modes".into(), json!(*r.pick(&[0.0, -1.0, 2.5, 2001.0, 1e300])));
+        }
+        1 => {
+            object["beam"]["l0"] = json!(*r.pick(&[0.0, -1.0, 1e9]));
+        }
+        2 => {
+            object.insert("sensors".into(), r.pick(&[json!(5), json!([null]), json!([]), json!([{"kind": "laser"}]), json!([{"kind": "strain"}])]).clone());
+        }
+        3 => {
+            object.insert(r.pick(&["beams", "mode", "extra"]).to_string(), json!(1));
+        }
+        4 => {
+            object["beam"]["length"] = json!(3);
+        }
+        5 => {
+            object.insert("observer".into(), json!({"gamma": *r.pick(&[0.0, -3.0])}));
+        }
+        6 => {
+            object.insert("simulation".into(), r.pick(&[json!({"samples": 1}), json!({"horizon": -1}), json!({"plant_modes": 0}), json!("yes")]).clone());
+        }
+        _ => {
+            object.insert("actuators".into(), r.pick(&[json!(5), json!([{"kind": "piezo_patch", "from": 0.5, "to": 0.5}])]).clone());
+        }
+    }
+    s
+}
+
+/// The i-th scenario of the stream of `seed`: one in five mutated.
+pub fn scenario(seed: u64, i: u64) -> String {
+    let mut r = Rng::new(seed ^ i.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let value = if r.chance(0.2) { mutated(&mut r) } else { legal(&mut r) };
+    value.to_string()
+}

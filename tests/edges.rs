@@ -1,0 +1,131 @@
+//! The reproducers of the audit of the core's edges, each a regression test:
+//! degenerate beams that looped or crashed, accepted scenarios that ran for
+//! minutes, numbers against the theory, refusals that were not true, and
+//! inputs read inexactly.
+
+mod common;
+use beam_observer::analyze_text;
+use common::invariants;
+
+/// The outcome of a scenario, checked against the theory.
+fn outcome(text: &str) -> Result<beam_observer::analysis::Analysis, beam_observer::error::InputError> {
+    let outcome = analyze_text(text);
+    if let Err(why) = invariants::check(text, &outcome) {
+        panic!("{text}: {why}");
+    }
+    outcome
+}
+
+fn refused(text: &str) -> beam_observer::error::InputError {
+    outcome(text).map(|_| ()).expect_err(text)
+}
+
+#[test]
+fn l0_next_to_a_hinge_gives_its_modes_at_once() {
+    for l0 in ["1.874999999999997", "1e-25", "1e-300", "1.8749999999999998"] {
+        let a = outcome(&format!(r#"{{"beam": {{"l0": {l0}}}, "modes": 2}}"#)).expect(l0);
+        assert_eq!(a.eigenvalues.len(), 2, "{l0}");
+    }
+    // a beam so long that l0 = 1.4 sits next to its end
+    let text = r#"{"beam": {"l": 1e40}}"#;
+    if let Err(e) = outcome(text) {
+        assert!(e.field.starts_with("beam") || e.field == "observer.gamma", "{e}");
+    }
+}
+
+#[test]
+fn work_beyond_the_budget_is_refused_naming_its_field() {
+    let sensors = |count: usize| (0..count).map(|i| format!(r#"{{"kind": "strain", "at": {}}}"#, 0.01 + 1.8 * i as f64 / count as f64)).collect::<Vec<_>>().join(",");
+    for (text, field) in [
+        (r#"{"modes": 200, "design": {"tuning": {"points": 2000, "from": 1e3, "to": 1e12}}, "simulation": false}"#.to_string(), "design.tuning.points"),
+        (format!(r#"{{"sensors": [{}], "simulation": {{"samples": 200001, "plant_modes": 400}}}}"#, sensors(400)), "simulation.samples"),
+    ] {
+        let e = refused(&text);
+        assert_eq!(e.field, field, "{e}");
+        assert!(e.message.contains("limit"), "{e}");
+    }
+    // 100 step torques on a 400-mode plant: each step splits every group's propagation
+    let patches = (0..100).map(|i| format!(r#"{{"kind": "piezo_patch", "from": {}, "to": {}}}"#, 0.01 * i as f64, 0.01 * i as f64 + 0.005)).collect::<Vec<_>>().join(",");
+    let steps = (0..100).map(|i| format!(r#"{{"kind": "step", "amplitude": 1, "at": {}}}"#, 0.1 * i as f64)).collect::<Vec<_>>().join(",");
+    let e = refused(&format!(r#"{{"actuators": [{patches}], "input": {{"torques": [{steps}]}}, "simulation": {{"plant_modes": 400}}}}"#));
+    assert_eq!(e.field, "input", "{e}");
+    // many sensors cost no more than modes: 2000 of them on 6 modes
+    let a = outcome(&format!(r#"{{"sensors": [{}], "simulation": false}}"#, sensors(2000))).expect("2000 sensors");
+    assert_eq!(a.modes[0].c.len(), 2000);
+    // the dense fallback is not attempted beyond 200 modes: refused at once, or computed
+    let _ = outcome(r#"{"modes": 543, "observer": {"gamma": 1e12}, "simulation": false, "output": {"galerkin": false}}"#);
+}
+
+#[test]
+fn error_eigenvalues_keep_re_at_most_zero_and_their_digits_at_huge_gains() {
+    for text in [
+        r#"{"observer": {"gamma": 1e15}, "modes": 2, "simulation": false}"#,
+        r#"{"observer": {"gamma": 1e15}, "simulation": false}"#,
+        r#"{"observer": {"gamma": 1e100}, "simulation": false}"#,
+        r#"{"beam": {"I": 1e-22}, "modes": 2, "sensors": [{"kind": "strain", "at": 1.4}], "simulation": false}"#,
+    ] {
+        // a result obeys Theorem 1 (checked by `outcome`), or it is refused naming the gain
+        if let Err(e) = outcome(text) {
+            assert_eq!(e.field, "observer.gamma", "{e}");
+        }
+    }
+    // one mode, overdamped: s^2 + fc s + lambda = 0, the slow root -2 lambda /
+    // (fc + sqrt(fc^2 - 4 lambda)) in closed form, without cancellation
+    for gamma in [1e6, 1e9, 1e12, 1e15] {
+        let a = outcome(&format!(r#"{{"modes": 1, "observer": {{"gamma": {gamma}}}, "simulation": false}}"#)).expect("analysis");
+        let (lambda, c) = (a.eigenvalues[0], a.modes[0].c[0]);
+        let fc = gamma * c * c / lambda;
+        let slow = 2.0 * lambda / (fc + (fc * fc - 4.0 * lambda).sqrt());
+        assert!((a.observer.slowest_decay_rate - slow).abs() <= 1e-12 * slow, "gamma {gamma}: {} vs {slow}", a.observer.slowest_decay_rate);
+    }
+    // two modes: every root satisfies its quartic (s^2 + w1^2)(s^2 + w2^2) + g1^2 s (s^2 + w2^2) + g2^2 s (s^2 + w1^2) = 0
+    let a = outcome(r#"{"modes": 2, "observer": {"gamma": 1e15}, "simulation": false}"#).expect("analysis");
+    let w: Vec<f64> = a.eigenvalues.iter().map(|l| l.sqrt()).collect();
+    let g2: Vec<f64> = a.modes.iter().zip(&w).map(|(m, w)| 1e15 * m.c[0] * m.c[0] / (w * w)).collect();
+    for &[re, im] in &a.observer.error_eigenvalues {
+        let s = nalgebra::Complex::new(re, im);
+        let terms = [(s * s + w[0] * w[0]) * (s * s + w[1] * w[1]), g2[0] * s * (s * s + w[1] * w[1]), g2[1] * s * (s * s + w[0] * w[0])];
+        let residual = (terms[0] + terms[1] + terms[2]).norm() / terms.iter().map(|t| t.norm()).sum::<f64>();
+        assert!(residual < 1e-12, "root {s}: relative residual {residual:e}");
+    }
+}
+
+#[test]
+fn v_never_increases_without_spillover_at_any_gain_or_spacing() {
+    for text in [
+        r#"{"modes": 2, "observer": {"gamma": 1e20}, "input": {"force": {"kind": "zero"}}}"#,
+        r#"{"modes": 6, "observer": {"gamma": 1e-30}, "simulation": {"horizon": 1e9, "samples": 2001}}"#,
+        r#"{"modes": 6, "observer": {"gamma": 1e12}, "simulation": {"horizon": 200, "samples": 101}}"#,
+    ] {
+        // `outcome` checks V(e) sample by sample; a refusal must name its cause
+        if let Err(e) = outcome(text) {
+            assert!(e.field.starts_with("simulation") || e.field == "observer.gamma", "{text}: {e}");
+        }
+    }
+    let a = outcome(r#"{"modes": 2, "observer": {"gamma": 1e20}, "input": {"force": {"kind": "zero"}}}"#).expect("computed");
+    let v = &a.simulation.expect("simulated").lyapunov;
+    assert!(v[v.len() - 1] < v[0], "the error decays: {} -> {}", v[0], v[v.len() - 1]);
+    // omega h = 1e16 between samples: refused naming the spacing or the horizon
+    let e = refused(r#"{"modes": 6, "observer": {"gamma": 1e-30}, "simulation": {"horizon": 1e16, "samples": 101}}"#);
+    assert!(e.field.starts_with("simulation."), "{e}");
+}
+
+#[test]
+fn the_body_and_the_filter_beyond_double_precision_are_refused_by_name() {
+    assert_eq!(refused(r#"{"beam": {"m": 1e-300, "kappa": 1e300}}"#).field, "beam.m");
+    for process in ["1e30", "1e100"] {
+        assert_eq!(refused(&format!(r#"{{"design": {{"kalman": {{"process": {process}}}}}}}"#)).field, "design.kalman");
+    }
+}
+
+#[test]
+fn numbers_are_read_exactly_and_null_means_the_default() {
+    // the largest double below l = 1.875 is a valid l0; the smallest above it is not on the beam
+    outcome(r#"{"beam": {"l0": 1.8749999999999998}, "modes": 2, "simulation": false}"#).expect("l0 just below l");
+    let e = refused(r#"{"sensors": [{"kind": "strain", "at": 1.8750000000000002}]}"#);
+    assert_eq!(e.field, "sensors[0].at", "{e}");
+    assert!(e.message.contains("1.8750000000000002"), "the value as given: {e}");
+    let with_null = outcome(r#"{"modes": null, "beam": {"l0": null}, "simulation": false}"#).expect("null fields");
+    let default = outcome(r#"{"simulation": false}"#).expect("defaults");
+    assert_eq!(with_null.eigenvalues, default.eigenvalues);
+}

@@ -1,0 +1,47 @@
+//! Generated scenarios over the whole documented space (tests/common/
+//! generator.rs, a fixed seed): every outcome is a refusal naming a field or
+//! a result obeying the theory (tests/common/invariants.rs): eigenvalues
+//! positive and in order, error eigenvalues with Re <= 0, V(e) non-increasing
+//! without spillover, every number finite, and no run that hangs. The long
+//! run with other seeds: `cargo bench --bench properties`.
+
+mod common;
+use common::{generator, invariants};
+use std::time::{Duration, Instant};
+
+/// The bounded run of `cargo test`.
+const CASES: u64 = 400;
+const SEED: u64 = 20261214;
+/// A run this long is a hang, not a slow case (the work model bounds
+/// accepted scenarios to about 10 s): the test fails.
+const HANG: Duration = Duration::from_secs(60);
+
+#[test]
+fn every_generated_scenario_is_refused_by_name_or_obeys_the_theory() {
+    let (mut accepted, mut refused) = (0, 0);
+    let mut slowest = (Duration::ZERO, 0);
+    let mut broken = Vec::new();
+    for i in 0..CASES {
+        let text = generator::scenario(SEED, i);
+        let start = Instant::now();
+        let Ok(outcome) = std::panic::catch_unwind(|| beam_observer::analyze_text(&text)) else {
+            broken.push(format!("case {i}: the core panicked\n  {text}"));
+            continue;
+        };
+        let elapsed = start.elapsed();
+        if elapsed > slowest.0 {
+            slowest = (elapsed, i);
+        }
+        assert!(elapsed < HANG, "case {i} ran {elapsed:?}: {text}");
+        if std::env::var("SLOW").is_ok() && elapsed > Duration::from_secs(2) {
+            eprintln!("case {i} took {elapsed:?}: {text}");
+        }
+        if let Err(why) = invariants::check(&text, &outcome) {
+            broken.push(format!("case {i}: {why}\n  {text}"));
+        }
+        if outcome.is_ok() { accepted += 1 } else { refused += 1 }
+    }
+    eprintln!("{accepted} accepted, {refused} refused; slowest case {} took {:?}", slowest.1, slowest.0);
+    assert!(broken.is_empty(), "{} of {CASES} cases broke an invariant:\n{}", broken.len(), broken.join("\n"));
+    assert!(accepted > CASES / 2 && refused > CASES / 10, "the stream covers both outcomes: {accepted} accepted, {refused} refused");
+}
