@@ -224,3 +224,38 @@ fn degenerate_beams_are_refused_or_computed_never_a_trap() {
         }
     }
 }
+
+#[wasm_bindgen_test]
+fn generated_scenarios_give_the_native_outcomes() {
+    // tests/fixtures/generated-parity.json: generated scenarios with the
+    // native build's outcome (tests/parity.rs keeps it current): the same
+    // refusal message, or the same numbers to rounding
+    let cases = js(include_str!("fixtures/generated-parity.json"));
+    let mut compared = 0;
+    for case in Array::from(&cases).iter() {
+        let text = get(&case, "scenario").as_string().expect("scenario text");
+        let native = get(&case, "native");
+        match analyze(js(&text)) {
+            Err(e) => {
+                let message = String::from(JsValue::from(e).dyn_into::<js_sys::Error>().expect("a JS Error").message());
+                assert_eq!(Some(message), get(&native, "error").as_string(), "{text}");
+            }
+            Ok(a) => {
+                assert!(get(&native, "error").is_undefined(), "{text}: native refused it");
+                let eigenvalues = numbers(&get(&a, "eigenvalues"));
+                for (w, n) in eigenvalues.iter().zip(numbers(&get(&native, "eigenvalues"))) {
+                    assert!(relative(*w, n) < 1e-12, "{text}: eigenvalue {w} vs {n}");
+                }
+                let error = |v: &JsValue| Array::from(v).iter().map(|p| numbers(&p)).collect::<Vec<_>>();
+                let (we, ne) = (error(&get(&a, "observer.error_eigenvalues")), error(&get(&native, "error_eigenvalues")));
+                let scale = ne.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (w, n) in we.iter().zip(&ne) {
+                    assert!((w[0] - n[0]).abs() <= 1e-9 * scale && (w[1] - n[1]).abs() <= 1e-9 * scale, "{text}: {w:?} vs {n:?}");
+                }
+                assert_eq!(get(&a, "observability.rank").as_f64(), get(&native, "rank").as_f64(), "{text}");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 10, "{compared} accepted scenarios compared");
+}

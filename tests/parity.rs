@@ -36,3 +36,48 @@ fn parity_fixture_is_current() {
     let current = serde_json::to_value(&analysis).expect("serialise");
     close("analysis", &current, &fixture);
 }
+
+mod common;
+
+/// The native outcome of a generated scenario, reduced to what the wasm
+/// parity test compares: the refusal's message, or the eigenvalues, the
+/// error spectrum, the structural rank and the last V(e).
+fn reduced(text: &str) -> Value {
+    match beam_observer::analyze_text(text) {
+        Err(e) => serde_json::json!({ "error": e.to_string() }),
+        Ok(a) => serde_json::json!({
+            "eigenvalues": a.eigenvalues,
+            "error_eigenvalues": a.observer.error_eigenvalues,
+            "rank": a.observability.rank,
+            "lyapunov_last": a.simulation.as_ref().and_then(|s| s.lyapunov.last().copied()),
+        }),
+    }
+}
+
+/// tests/fixtures/generated-parity.json: 24 generated scenarios (seed 7,
+/// at most 60 modes and 5001 samples, so that the wasm test stays quick)
+/// with their native outcomes, for tests/node.rs. Regenerate with
+/// `REGENERATE_PARITY=1 cargo test --release --test parity`.
+#[test]
+fn generated_parity_fixture_is_current() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/generated-parity.json");
+    if std::env::var("REGENERATE_PARITY").is_ok() {
+        let mut cases = Vec::new();
+        let mut i = 0;
+        while cases.len() < 24 {
+            let text = common::generator::scenario(7, i);
+            i += 1;
+            let value: Value = serde_json::from_str(&text).expect("generated JSON");
+            let small = value["modes"].as_u64().is_some_and(|n| n <= 60) && value["simulation"]["samples"].as_u64().is_none_or(|k| k <= 5001);
+            if small {
+                cases.push(serde_json::json!({ "scenario": text, "native": reduced(&text) }));
+            }
+        }
+        std::fs::write(path, serde_json::to_string_pretty(&cases).expect("JSON") + "\n").expect("write the fixture");
+    }
+    let fixture: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).expect("fixture JSON");
+    for case in fixture.as_array().expect("cases") {
+        let text = case["scenario"].as_str().expect("scenario text");
+        close("generated", &reduced(text), &case["native"]);
+    }
+}
