@@ -34,8 +34,9 @@ pub struct Modal {
     s: Vec<C64>,
     /// column k: v_k (2N); the roots with Im >= 0 only, conjugates implied
     v: DMatrix<C64>,
-    /// row k: w_k^T / (w_k^T v_k)
-    w: DMatrix<C64>,
+    /// row k: w_k^T / (w_k^T v_k), real and imaginary parts
+    w_re: DMatrix<f64>,
+    w_im: DMatrix<f64>,
     /// 1 for a real root, 2 for a root standing for its conjugate pair too
     weight: Vec<f64>,
 }
@@ -92,21 +93,28 @@ impl Modal {
                 w[(k, col)] *= scale;
             }
         }
-        let modal = Modal { s, v, w, weight };
+        let modal = Modal { s, v, w_re: w.map(|z| z.re), w_im: w.map(|z| z.im), weight };
         modal.rebuilds(spectrum).then_some(modal)
     }
 
-    /// sum_k weight_k Re(f(s_k) v_k w_k^T), the real matrix of a function of B.
+    /// sum_k weight_k Re(f(s_k) v_k w_k^T), the real matrix of a function of
+    /// B: Re(A W) = A_re W_re - A_im W_im with A = V diag(weight f(s)), two
+    /// real products (fast kernels) instead of one complex one.
     fn function(&self, f: impl Fn(C64) -> C64) -> DMatrix<f64> {
         let (d, count) = self.v.shape();
-        let mut scaled = self.v.clone();
+        let mut a_re = DMatrix::zeros(d, count);
+        let mut a_im = DMatrix::zeros(d, count);
         for k in 0..count {
             let factor = f(self.s[k]) * self.weight[k];
             for r in 0..d {
-                scaled[(r, k)] *= factor;
+                let z = self.v[(r, k)] * factor;
+                a_re[(r, k)] = z.re;
+                a_im[(r, k)] = z.im;
             }
         }
-        (scaled * &self.w).map(|z| z.re)
+        let mut out = a_re * &self.w_re;
+        out.gemm(-1.0, &a_im, &self.w_im, 1.0);
+        out
     }
 
     /// exp(B t), exact but for rounding whatever ||B t||.

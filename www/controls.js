@@ -1,186 +1,270 @@
-// The control panel: one labelled input (with its unit) per scenario field,
-// lists of sensors and patches, signals, presets. Editing a number reports
-// (path, value); structural edits (add/remove, kinds, presets) report a new
-// scenario. Inline error messages sit next to the control they name.
+// The control panel: one labelled field (with its unit) per scenario value,
+// lists of sensors and patches, signals, presets, the simulation switch.
+// Editing a number reports (path, value); structural edits (add/remove,
+// kinds, presets, switches) report a new scenario. Every control has an
+// accessible name saying what it is; an inline error sits next to the
+// control it names and is linked to it (aria-describedby). A re-render
+// keeps the keyboard focus on the control the user used, or moves it to
+// the one that replaced it.
 
-import { PRESETS, addActuator, addSensor, getPath, removeActuator, removeSensor, setPath, signalOfKind, withKalman } from "./state.js";
+import { PRESETS, addActuator, addSensor, formatField, getPath, presetOf, removeActuator, removeSensor, setPath, signalOfKind, stepped, withKalman, withSimulation } from "./state.js";
 import { element } from "./views.js";
 
+// [key, symbol, unit, name, {min, integer}]
 const BEAM_FIELDS = [
-  ["l", "l", "m", "beam length"],
-  ["l0", "l₀", "m", "shaker position"],
-  ["E", "E", "Pa", "Young modulus"],
-  ["I", "I", "m⁴", "area moment"],
-  ["rho", "ρ", "kg/m", "mass per length"],
-  ["m", "m", "kg", "shaker mass"],
-  ["kappa", "κ", "N/m", "shaker stiffness"],
+  ["l", "l", "m", "beam length", { min: 0 }],
+  ["l0", "l₀", "m", "shaker position", { min: 0 }],
+  ["E", "E", "Pa", "Young modulus", { min: 0 }],
+  ["I", "I", "m⁴", "area moment of the cross section", { min: 0 }],
+  ["rho", "ρ", "kg/m", "mass per unit length", { min: 0 }],
+  ["m", "m", "kg", "shaker mass", { min: 0 }],
+  ["kappa", "κ", "N/m", "shaker stiffness", { min: 0 }],
 ];
+
+const SENSOR_NAMES = { displacement: "displacement w(x)", strain: "strain gauge w''(x)", strain_patch: "strain patch ∫w''" };
+
+let ids = 0;
 
 export class Controls {
   /**
    * @param {HTMLElement} container
-   * @param {{onNumber: (path: string, value: number) => void, onScenario: (s: object) => void,
+   * @param {{onNumber: (path: string, value: number) => void, onScenario: (s: object, focus?: string) => void,
    *   onInvalid: (path: string, message: string) => void}} handlers
    */
   constructor(container, handlers) {
     this.container = container;
     this.handlers = handlers;
+    this.prefix = `bo${++ids}`;
   }
 
-  /** Rebuilds every control from the scenario. */
-  render(scenario) {
+  /**
+   * Rebuilds every control from the scenario; the focus stays on the
+   * control with the same key, or moves to `focus` (a data-focus key).
+   */
+  render(scenario, focus) {
+    const active = this.container.contains(document.activeElement) ? document.activeElement.dataset.focus : null;
+    const open = new Map([...this.container.querySelectorAll("details[data-section]")].map((d) => [d.dataset.section, d.open]));
     this.scenario = scenario;
     const c = this.container;
     c.replaceChildren();
-    const presets = element("select", { "data-role": "preset", "aria-label": "preset" },
-      element("option", { value: "", text: "Presets…" }),
+    const current = presetOf(scenario);
+    const presets = element("select", { "data-role": "preset", "data-focus": "preset", "aria-label": "preset scenario" },
+      element("option", { value: "custom", text: "custom scenario" }),
       ...Object.entries(PRESETS).map(([id, p]) => element("option", { value: id, text: p.label })));
+    presets.value = current;
     presets.addEventListener("change", () => {
-      if (presets.value) this.handlers.onScenario(PRESETS[presets.value].make());
+      if (PRESETS[presets.value]) this.handlers.onScenario(PRESETS[presets.value].make(), "preset");
     });
-    c.append(element("div", { class: "bo-row" }, presets));
+    c.append(element("div", { class: "bo-row" }, element("label", { class: "bo-inline" }, "Preset ", presets)));
 
-    c.append(this.section("Beam and shaker", BEAM_FIELDS.map(([key, symbol, unit, title]) => this.number(`beam.${key}`, symbol, unit, title))));
-    c.append(this.section("Model", [
-      this.number("modes", "N", "modes", "number of modes of the observer's Galerkin model", { step: "1", min: "1" }),
+    c.append(this.section("beam", "Beam and shaker", BEAM_FIELDS.map(([key, symbol, unit, name, opts]) => this.number(`beam.${key}`, symbol, unit, name, opts))));
+    c.append(this.section("model", "Model", [
+      this.number("modes", "N", "modes", "number of modes of the observer's model", { integer: true, min: 1 }),
     ]));
-    c.append(this.section("Sensors (output y) and gains γ", [
+    c.append(this.section("sensors", "Sensors (output y) and gains γ", [
       ...scenario.sensors.map((s, i) => this.sensorRow(s, i)),
       element("div", { class: "bo-row" },
-        this.button("+ displacement", () => this.handlers.onScenario(addSensor(this.scenario, "displacement")), "add-displacement"),
-        this.button("+ strain gauge", () => this.handlers.onScenario(addSensor(this.scenario, "strain")), "add-strain"),
-        this.button("+ strain patch", () => this.handlers.onScenario(addSensor(this.scenario, "strain_patch")), "add-strain-patch")),
+        this.button("+ displacement", "add a displacement sensor", () => this.added(addSensor(this.scenario, "displacement")), "add-displacement"),
+        this.button("+ strain gauge", "add a strain gauge", () => this.added(addSensor(this.scenario, "strain")), "add-strain"),
+        this.button("+ strain patch", "add a strain patch", () => this.added(addSensor(this.scenario, "strain_patch")), "add-strain-patch")),
       this.errorSlot("sensors"),
       this.errorSlot("observer.gamma"),
     ]));
-    c.append(this.section("Shaker force F(t)", [this.signal("input.force", scenario.input.force, "N")]));
-    c.append(this.section("Piezo patches (torques M_i)", [
+    c.append(this.section("force", "Shaker force F(t)", [this.signal("input.force", scenario.input.force, "N", "shaker force")]));
+    c.append(this.section("actuators", "Piezo patches (torques M_i)", [
       ...scenario.actuators.map((a, i) => this.actuatorRow(a, i)),
-      element("div", { class: "bo-row" }, this.button("+ piezo patch", () => this.handlers.onScenario(addActuator(this.scenario)), "add-actuator")),
+      element("div", { class: "bo-row" }, this.button("+ piezo patch", "add a piezo patch", () => this.handlers.onScenario(addActuator(this.scenario), `actuators[${this.scenario.actuators.length}].from`), "add-actuator")),
       this.errorSlot("actuators"),
+      this.errorSlot("input"),
     ]));
-    c.append(this.section("Initial state (every mode)", [
-      this.number("initial.q", "q(0)", "", "plant modal displacement"),
-      this.number("initial.p", "p(0)", "1/s", "plant modal velocity"),
-      this.number("initial.q_hat", "q̂(0)", "", "observer"),
-      this.number("initial.p_hat", "p̂(0)", "1/s", "observer"),
+    c.append(this.section("initial", "Initial state (every mode)", [
+      this.number("initial.q", "q(0)", "", "initial plant modal displacement"),
+      this.number("initial.p", "p(0)", "1/s", "initial plant modal velocity"),
+      this.number("initial.q_hat", "q̂(0)", "", "initial observer modal displacement"),
+      this.number("initial.p_hat", "p̂(0)", "1/s", "initial observer modal velocity"),
+      this.errorSlot("initial"),
     ]));
     const kalman = scenario.design && scenario.design.kalman;
-    const toggle = element("input", { type: "checkbox", "data-role": "kalman-toggle" });
-    toggle.checked = Boolean(kalman);
-    toggle.addEventListener("change", () => this.handlers.onScenario(withKalman(this.scenario, toggle.checked)));
-    c.append(this.section("Kalman filter (comparison)", [
-      element("label", { class: "bo-row" }, toggle, " compare with the steady-state Kalman–Bucy filter"),
+    c.append(this.section("kalman", "Kalman filter (comparison)", [
+      this.toggle("kalman-toggle", "compare with the steady-state Kalman–Bucy filter", Boolean(kalman), (on) => this.handlers.onScenario(withKalman(this.scenario, on), "kalman-toggle")),
       ...(kalman ? [
-        this.number("design.kalman.process", "Q", "", "process noise intensity: a white force on every mode"),
-        this.number("design.kalman.measurement", "R", "", "measurement noise intensity (every sensor)"),
-        this.number("design.kalman.seed", "seed", "", "seed of the measurement noise", { step: "1", min: "0" }),
+        this.number("design.kalman.process", "Q", "", "Kalman process noise intensity (a white force on every mode)", { min: 0 }),
+        this.number("design.kalman.measurement", "R", "", "Kalman measurement noise intensity (every sensor)", { min: 0 }),
+        this.number("design.kalman.seed", "seed", "", "seed of the measurement noise", { integer: true, min: 0 }),
       ] : []),
       this.errorSlot("design.kalman"),
+      this.errorSlot("design"),
     ]));
     const sim = scenario.simulation;
-    c.append(this.section("Simulation", sim ? [
-      this.number("simulation.horizon", "T", "s", "horizon"),
-      this.number("simulation.samples", "K", "samples", "time samples", { step: "1", min: "2" }),
-      this.number("simulation.plant_modes", "plant", "modes", "modes of the simulated beam (> N: spillover)", { step: "1", min: "1" }),
-    ] : [element("p", { text: "no simulation" })]));
+    c.append(this.section("simulation", "Simulation", [
+      this.toggle("simulation-toggle", "simulate plant and observer", Boolean(sim), (on) => this.handlers.onScenario(withSimulation(this.scenario, on), "simulation-toggle")),
+      ...(sim ? [
+        this.number("simulation.horizon", "T", "s", "simulation horizon", { min: 0 }),
+        this.number("simulation.samples", "K", "samples", "number of time samples", { integer: true, min: 2 }),
+        this.number("simulation.plant_modes", "plant", "modes", "modes of the simulated beam (more than N: spillover)", { integer: true, min: 1 }),
+      ] : [element("p", { class: "bo-note", text: "not simulated: the analysis covers up to 2000 modes" })]),
+      this.errorSlot("simulation"),
+    ]));
+    c.append(this.errorSlot("scenario"));
+    for (const d of c.querySelectorAll("details[data-section]")) if (open.has(d.dataset.section)) d.open = open.get(d.dataset.section);
+    const target = (focus && c.querySelector(`[data-focus="${CSS.escape(focus)}"]`)) || (active && c.querySelector(`[data-focus="${CSS.escape(active)}"]`));
+    if (target) {
+      const section = target.closest("details");
+      if (section) section.open = true;
+      target.focus({ preventScroll: false });
+    }
   }
 
-  section(title, children) {
-    return element("fieldset", { class: "bo-section" }, element("legend", { text: title }), ...children);
+  /** A sensor was added: its first field takes the focus. */
+  added(scenario) {
+    const i = scenario.sensors.length - 1;
+    const kind = scenario.sensors[i].kind;
+    this.handlers.onScenario(scenario, kind === "strain_patch" ? `sensors[${i}].from` : kind === "displacement" ? `observer.gamma[${i}]` : `sensors[${i}].at`);
   }
 
-  button(text, onClick, role) {
-    const b = element("button", { type: "button", text, "data-role": role });
+  section(id, title, children) {
+    return element("details", { class: "bo-section", "data-section": id, open: "" }, element("summary", { text: title }), ...children);
+  }
+
+  button(text, name, onClick, role) {
+    const b = element("button", { type: "button", text, "data-role": role, "data-focus": role, "aria-label": name });
     b.addEventListener("click", onClick);
     return b;
   }
 
-  errorSlot(path) {
-    return element("div", { class: "bo-error", "data-error-for": path, role: "alert" });
+  toggle(role, text, checked, onChange) {
+    const box = element("input", { type: "checkbox", "data-role": role, "data-focus": role });
+    box.checked = checked;
+    box.addEventListener("change", () => onChange(box.checked));
+    return element("label", { class: "bo-row bo-check" }, box, ` ${text}`);
   }
 
-  /** A labelled number input bound to `path`. */
-  number(path, symbol, unit, title, { step = "any", min, optional } = {}) {
-    const input = element("input", { type: "number", step, "data-path": path, "aria-label": `${symbol} ${unit}`.trim(), title: title || symbol });
-    if (min !== undefined) input.min = min;
+  errorSlot(path) {
+    return element("div", { class: "bo-error", "data-error-for": path, id: this.errorId(path), role: "alert" });
+  }
+
+  errorId(path) {
+    return `${this.prefix}-error-${path.replace(/[^a-zA-Z0-9_-]/g, "_")}`;
+  }
+
+  /**
+   * A labelled number field bound to `path`; `name` is its accessible name
+   * (the unit is added). Arrow keys step it ([`stepped`]).
+   */
+  number(path, symbol, unit, name, { integer = false, min, optional } = {}) {
+    const id = `${this.prefix}-${path.replace(/[^a-zA-Z0-9_-]/g, "_")}`;
+    const label = unit ? `${name} (${unit})` : name;
+    const input = element("input", {
+      type: "text", inputmode: integer ? "numeric" : "text", spellcheck: "false", autocomplete: "off", id,
+      "data-path": path, "data-focus": path, "aria-label": label, title: label, "aria-describedby": this.errorId(path),
+    });
     if (optional) input.placeholder = optional;
     const value = getPath(this.scenario, path);
-    input.value = value === undefined ? "" : String(value);
-    input.addEventListener("input", () => {
+    input.value = formatField(value);
+    const report = () => {
       const text = input.value.trim();
       const v = Number(text);
       if (text === "" && optional) {
         this.handlers.onNumber(path, undefined);
         return;
       }
-      if (text === "" || !Number.isFinite(v)) {
-        this.handlers.onInvalid(path, `${path}: must be a number`);
+      if (text === "" || !Number.isFinite(v) || (integer && !Number.isInteger(v))) {
+        this.handlers.onInvalid(path, `${path}: must be ${integer ? "a whole number" : "a finite number"} (got "${text}")`);
         return;
       }
       this.handlers.onNumber(path, v);
+    };
+    input.addEventListener("input", report);
+    input.addEventListener("keydown", (e) => {
+      if (e.key !== "ArrowUp" && e.key !== "ArrowDown") return;
+      const v = Number(input.value.trim());
+      if (!Number.isFinite(v)) return;
+      e.preventDefault();
+      input.value = formatField(stepped(v, e.key === "ArrowUp" ? 1 : -1, { integer, min }));
+      report();
     });
-    return element("label", { class: "bo-field" },
-      element("span", { class: "bo-symbol", text: symbol }),
+    return element("div", { class: "bo-field" },
+      element("label", { for: id, class: "bo-symbol", text: symbol, title: label }),
       input,
-      element("span", { class: "bo-unit", text: unit }),
+      element("span", { class: "bo-unit", text: unit, "aria-hidden": "true" }),
       this.errorSlot(path));
   }
 
   sensorRow(sensor, i) {
     const base = `sensors[${i}]`;
-    const names = { displacement: "displacement w(x)", strain: "strain gauge w''(x)", strain_patch: "strain patch ∫w''" };
+    const n = i + 1;
     const fields = sensor.kind === "strain_patch"
-      ? [this.number(`${base}.from`, "from", "m"), this.number(`${base}.to`, "to", "m")]
-      : [this.number(`${base}.at`, "at", "m", "sensor position", sensor.kind === "displacement" ? { optional: "l₀" } : {})];
+      ? [this.number(`${base}.from`, "from", "m", `start of strain patch ${n}`, { min: 0 }), this.number(`${base}.to`, "to", "m", `end of strain patch ${n}`, { min: 0 })]
+      : [this.number(`${base}.at`, "at", "m", `position of sensor ${n}`, sensor.kind === "displacement" ? { optional: "l₀", min: 0 } : { min: 0 })];
+    const next = i + 1 < this.scenario.sensors.length ? `remove-sensor-${i}` : this.scenario.sensors.length > 1 ? `remove-sensor-${i - 1}` : "add-displacement";
     return element("div", { class: "bo-item", "data-sensor": String(i) },
-      element("span", { class: "bo-kind", text: `${i + 1}. ${names[sensor.kind]}` }),
+      element("span", { class: "bo-kind", text: `${n}. ${SENSOR_NAMES[sensor.kind]}` }),
       ...fields,
-      this.number(`observer.gamma[${i}]`, "γ", "", "observer gain of this sensor"),
-      this.button("×", () => this.handlers.onScenario(removeSensor(this.scenario, i)), `remove-sensor-${i}`),
+      this.number(`observer.gamma[${i}]`, "γ", "", `gain γ of sensor ${n}`, { min: 0 }),
+      this.button("×", `remove sensor ${n}`, () => this.handlers.onScenario(removeSensor(this.scenario, i), next), `remove-sensor-${i}`),
       this.errorSlot(base));
   }
 
   actuatorRow(actuator, i) {
     const base = `actuators[${i}]`;
+    const n = i + 1;
+    const next = i + 1 < this.scenario.actuators.length ? `remove-actuator-${i}` : this.scenario.actuators.length > 1 ? `remove-actuator-${i - 1}` : "add-actuator";
     return element("div", { class: "bo-item" },
-      element("span", { class: "bo-kind", text: `${i + 1}. piezo patch` }),
-      this.number(`${base}.from`, "from", "m"),
-      this.number(`${base}.to`, "to", "m"),
-      this.signal(`input.torques[${i}]`, this.scenario.input.torques[i] || { kind: "zero" }, "N·m"),
-      this.button("×", () => this.handlers.onScenario(removeActuator(this.scenario, i)), `remove-actuator-${i}`),
+      element("span", { class: "bo-kind", text: `${n}. piezo patch` }),
+      this.number(`${base}.from`, "from", "m", `start of piezo patch ${n}`, { min: 0 }),
+      this.number(`${base}.to`, "to", "m", `end of piezo patch ${n}`, { min: 0 }),
+      this.signal(`input.torques[${i}]`, this.scenario.input.torques[i] || { kind: "zero" }, "N·m", `torque of piezo patch ${n}`),
+      this.button("×", `remove piezo patch ${n}`, () => this.handlers.onScenario(removeActuator(this.scenario, i), next), `remove-actuator-${i}`),
       this.errorSlot(base));
   }
 
-  signal(path, signal, unit) {
-    const kind = element("select", { "data-role": `${path}.kind`, "aria-label": `${path} kind` },
+  signal(path, signal, unit, name) {
+    const kind = element("select", { "data-role": `${path}.kind`, "data-focus": `${path}.kind`, "aria-label": `kind of the ${name}` },
       ...["zero", "sine", "step"].map((k) => element("option", { value: k, text: k })));
     kind.value = signal.kind;
-    kind.addEventListener("change", () => this.handlers.onScenario(setPath(this.scenario, path, signalOfKind(signal, kind.value))));
+    kind.addEventListener("change", () => this.handlers.onScenario(setPath(this.scenario, path, signalOfKind(signal, kind.value)), `${path}.kind`));
     const fields = signal.kind === "sine"
-      ? [this.number(`${path}.amplitude`, "A", unit), this.number(`${path}.omega`, "ω", "rad/s"), this.number(`${path}.phase`, "φ", "rad")]
-      : signal.kind === "step" ? [this.number(`${path}.amplitude`, "A", unit), this.number(`${path}.at`, "at", "s")] : [];
+      ? [this.number(`${path}.amplitude`, "A", unit, `amplitude of the ${name}`), this.number(`${path}.omega`, "ω", "rad/s", `angular frequency of the ${name}`, { min: 0 }), this.number(`${path}.phase`, "φ", "rad", `phase of the ${name}`)]
+      : signal.kind === "step" ? [this.number(`${path}.amplitude`, "A", unit, `amplitude of the ${name}`), this.number(`${path}.at`, "at", "s", `onset time of the ${name}`, { min: 0 })] : [];
     return element("div", { class: "bo-signal" }, kind, ...fields, this.errorSlot(path));
   }
 
-  /** Updates the other number inputs whose values a change implied. */
+  /** Updates the other fields whose values a change implied. */
   sync(scenario, editedPath) {
     this.scenario = scenario;
     for (const input of this.container.querySelectorAll("input[data-path]")) {
       if (input.dataset.path === editedPath) continue;
-      const value = getPath(scenario, input.dataset.path);
-      const text = value === undefined ? "" : String(value);
+      const text = formatField(getPath(scenario, input.dataset.path));
       if (input.value !== text) input.value = text;
     }
+    const presets = this.container.querySelector('[data-role="preset"]');
+    if (presets) presets.value = presetOf(scenario);
   }
 
-  /** Shows `message` at the control it names (or the nearest enclosing slot). */
-  showError(path, message) {
+  /**
+   * Shows `message` at the control `path` names (or the nearest enclosing
+   * slot) and, when the user edited another one (`edited`), there too,
+   * scrolled into view; false when there is no slot for it.
+   */
+  showError(path, message, edited) {
     const slot = this.container.querySelector(`[data-error-for="${CSS.escape(path)}"]`);
     if (!slot) return false;
     slot.textContent = message;
     const input = this.container.querySelector(`[data-path="${CSS.escape(path)}"]`);
     if (input) input.setAttribute("aria-invalid", "true");
+    let shown = slot;
+    if (edited && edited !== path) {
+      const own = this.container.querySelector(`[data-error-for="${CSS.escape(edited)}"]`);
+      if (own) {
+        own.textContent = message;
+        shown = own;
+        const field = this.container.querySelector(`[data-path="${CSS.escape(edited)}"]`);
+        if (field) field.setAttribute("aria-invalid", "true");
+      }
+    }
+    const section = shown.closest("details");
+    if (section) section.open = true;
+    shown.scrollIntoView({ block: "nearest" });
     return true;
   }
 

@@ -192,35 +192,156 @@ export function withNumber(scenario, path, value) {
 /** The Kalman comparison's settings when it is switched on. */
 const KALMAN_DEFAULTS = { process: 1, measurement: 1e-8, seed: 1 };
 
+const isObject = (v) => typeof v === "object" && v !== null && !Array.isArray(v);
+const SIGNAL_KINDS = ["zero", "sine", "step"];
+const SENSOR_KINDS = ["displacement", "strain", "strain_patch"];
+
+/**
+ * Where a partial scenario has a shape the controls cannot show (a list
+ * that is not a list, an item that is not an object of a known kind, ...):
+ * its path, or null when the controls can show it. The core says what is
+ * wrong (naming the field); this only decides whether the controls can
+ * render the scenario at all.
+ */
+export function unrenderable(partial) {
+  if (!isObject(partial)) return "scenario";
+  for (const key of ["beam", "observer", "input", "initial", "design", "output"]) {
+    if (partial[key] !== undefined && partial[key] !== null && !isObject(partial[key])) return key;
+  }
+  const numberOrList = (v) => v === undefined || v === null || typeof v === "number" || (Array.isArray(v) && v.every((x) => typeof x === "number"));
+  if (partial.beam) for (const [k, v] of Object.entries(partial.beam)) if (v !== null && typeof v !== "number") return `beam.${k}`;
+  if (partial.modes !== undefined && partial.modes !== null && typeof partial.modes !== "number") return "modes";
+  for (const [key, kinds] of [["sensors", SENSOR_KINDS], ["actuators", ["piezo_patch"]]]) {
+    const list = partial[key];
+    if (list === undefined || list === null) continue;
+    if (!Array.isArray(list)) return key;
+    for (const [i, item] of list.entries()) if (!isObject(item) || !kinds.includes(item.kind)) return `${key}[${i}]`;
+  }
+  if (partial.observer && !numberOrList(partial.observer.gamma)) return "observer.gamma";
+  if (partial.input) {
+    const { force, torques } = partial.input;
+    if (force !== undefined && force !== null && !(isObject(force) && SIGNAL_KINDS.includes(force.kind))) return "input.force";
+    if (torques !== undefined && torques !== null) {
+      if (!Array.isArray(torques)) return "input.torques";
+      for (const [i, t] of torques.entries()) if (!(isObject(t) && SIGNAL_KINDS.includes(t.kind))) return `input.torques[${i}]`;
+    }
+  }
+  if (partial.initial) for (const [k, v] of Object.entries(partial.initial)) if (!numberOrList(v)) return `initial.${k}`;
+  const sim = partial.simulation;
+  if (sim !== undefined && sim !== null && typeof sim !== "boolean" && !isObject(sim)) return "simulation";
+  if (isObject(sim)) for (const [k, v] of Object.entries(sim)) if (k !== "field" && v !== null && typeof v !== "number") return `simulation.${k}`;
+  if (partial.design && partial.design.kalman !== undefined && typeof partial.design.kalman !== "boolean" && !isObject(partial.design.kalman)) return "design.kalman";
+  return null;
+}
+
 /**
  * The full scenario the controls edit, from a partial one (a link, an
- * import, an embedding attribute): the paper preset where fields are
+ * import, an embedding attribute, a notebook kernel) that the controls can
+ * show ([`unrenderable`] is null): the paper preset where fields are
  * missing, one gamma per sensor, one torque per patch, a plant of at least
- * N modes, and of the design aids only the Kalman comparison (the others are
- * asked for by `requestFor`).
+ * N modes. Every field it does not know is kept, at every level, so that
+ * the core refuses it by name and nothing is dropped silently.
  */
 export function completeScenario(partial) {
   const s = paperScenario();
   const p = clone(partial || {});
-  if (p.beam) Object.assign(s.beam, p.beam);
-  for (const key of ["modes", "sensors", "actuators"]) if (p[key] !== undefined) s[key] = p[key];
+  for (const [key, value] of Object.entries(p)) {
+    if (!(key in s) && key !== "design") s[key] = value;
+  }
+  if (p.beam) for (const [k, v] of Object.entries(p.beam)) if (v !== null) s.beam[k] = v;
+  for (const key of ["modes", "sensors", "actuators"]) if (p[key] !== undefined && p[key] !== null) s[key] = p[key];
   if (p.initial) s.initial = { ...s.initial, ...p.initial };
-  if (p.observer && p.observer.gamma !== undefined) {
-    s.observer.gamma = Array.isArray(p.observer.gamma) ? p.observer.gamma : s.sensors.map(() => p.observer.gamma);
-  } else s.observer.gamma = s.sensors.map((_, i) => (i < s.observer.gamma.length ? s.observer.gamma[i] : 3));
+  if (p.observer) {
+    const { gamma, ...rest } = p.observer;
+    Object.assign(s.observer, rest);
+    if (gamma !== undefined && gamma !== null) s.observer.gamma = Array.isArray(gamma) ? gamma : s.sensors.map(() => gamma);
+  }
+  if (!(p.observer && Array.isArray(p.observer.gamma))) {
+    const given = s.observer.gamma;
+    s.observer.gamma = s.sensors.map((_, i) => (i < given.length ? given[i] : 3));
+  }
   if (p.input) {
-    if (p.input.force) s.input.force = p.input.force;
-    if (p.input.torques) s.input.torques = p.input.torques;
+    const { force, torques, ...rest } = p.input;
+    Object.assign(s.input, rest);
+    if (force) s.input.force = force;
+    if (torques) s.input.torques = torques;
   }
   while (s.input.torques.length < s.actuators.length) s.input.torques.push({ kind: "zero" });
   if (p.simulation === false) s.simulation = false;
   else {
-    s.simulation = { ...s.simulation, ...(typeof p.simulation === "object" ? p.simulation : {}) };
+    s.simulation = { ...s.simulation, ...(p.simulation && typeof p.simulation === "object" ? p.simulation : {}) };
     if (!(p.simulation && p.simulation.plant_modes)) s.simulation.plant_modes = Math.max(6, s.modes);
     delete s.simulation.field;
   }
-  if (p.design && p.design.kalman) s.design = { kalman: p.design.kalman === true ? { ...KALMAN_DEFAULTS } : p.design.kalman };
+  if (p.design) {
+    const { kalman, tuning, placement, ...rest } = p.design;
+    // the gain sweep and the placement map are the widget's own (requestFor)
+    const design = { ...rest };
+    if (kalman) design.kalman = kalman === true ? { ...KALMAN_DEFAULTS } : kalman;
+    if (Object.keys(design).length) s.design = design;
+  }
+  if (p.output) {
+    const { galerkin, shapes, modal_series, ...rest } = p.output;
+    if (Object.keys(rest).length) s.output = rest;
+  }
   return s;
+}
+
+/** A copy of `object` without the value at `path` (a field the core does not know). */
+export function withoutPath(object, path) {
+  const copy = clone(object);
+  const keys = parsePath(path);
+  let target = copy;
+  for (const key of keys.slice(0, -1)) {
+    if (target === undefined || target === null) return copy;
+    target = target[key];
+  }
+  if (target && typeof target === "object") {
+    if (Array.isArray(target)) target.splice(keys[keys.length - 1], 1);
+    else delete target[keys[keys.length - 1]];
+  }
+  return copy;
+}
+
+/** The field a refusal is about, when it says the field is unknown. */
+export function unknownFieldOf(message) {
+  const match = /^([^:]+): (unknown field|is not a field of kind)/.exec(String(message));
+  return match ? match[1] : null;
+}
+
+/** The id of the preset `scenario` equals, or "custom". */
+export function presetOf(scenario) {
+  const text = JSON.stringify(scenario);
+  for (const [id, p] of Object.entries(PRESETS)) if (JSON.stringify(completeScenario(p.make())) === text) return id;
+  return "custom";
+}
+
+/**
+ * A number as a field shows it: short and whole, in exponent notation
+ * outside 1e-3 .. 1e5 ("7.1e10", not "71000000000"); the input reads it back
+ * exactly (shortest round-trip digits).
+ */
+export function formatField(v) {
+  if (typeof v !== "number" || !Number.isFinite(v)) return v === undefined || v === null ? "" : String(v);
+  const a = Math.abs(v);
+  if (v === 0 || (a >= 1e-3 && a < 1e5)) return String(v);
+  return v.toExponential().replace("e+", "e");
+}
+
+/**
+ * The value an arrow key moves a field to: integers by 1 (not below `min`),
+ * other numbers by one unit of their second significant digit (0.045 ->
+ * 0.046, 7.1e10 -> 7.2e10, 1.6875e-10 -> 1.6975e-10), not below `min`.
+ */
+export function stepped(value, direction, { integer = false, min } = {}) {
+  let next;
+  if (integer) next = Math.round(value) + direction;
+  else {
+    const a = Math.abs(value);
+    const unit = a > 0 ? 10 ** (Math.floor(Math.log10(a)) - 1) : 0.01;
+    next = Number((value + direction * unit).toPrecision(12));
+  }
+  return min !== undefined && next < min ? min : next;
 }
 
 /** The Kalman filter comparison switched on (default intensities) or off. */
@@ -278,6 +399,9 @@ export function signalOfKind(signal, kind) {
   return { kind: "step", amplitude, at: (signal && signal.at) || 0 };
 }
 
+/** The widget computes the gain sweep and the placement map up to this many modes. */
+export const DESIGN_AIDS_MODES = 40;
+
 /**
  * What the widget asks the core for besides the scenario: mode shapes for
  * the plot and, for the animation, a deflection field of at most ~400
@@ -285,14 +409,24 @@ export function signalOfKind(signal, kind) {
  */
 export function requestFor(scenario) {
   const s = clone(scenario);
-  s.output = { galerkin: false, shapes: 161 };
+  s.output = { ...(s.output || {}), galerkin: false, shapes: 161 };
   // the design aids, while they stay cheap
-  if ((Number(s.modes) || 0) <= 40) s.design = { ...(s.design || {}), tuning: { points: 120 }, placement: { points: 200 } };
+  if ((Number(s.modes) || 0) <= DESIGN_AIDS_MODES) s.design = { tuning: { points: 120 }, placement: { points: 200 }, ...(s.design || {}) };
   // long runs: the page draws the error measures, not the modal coordinates
   if (s.simulation && (Number(s.simulation.samples) || 0) * (Number(s.simulation.plant_modes) || 0) > 2e6) s.output.modal_series = false;
   if (s.simulation && typeof s.simulation === "object") {
     const samples = Number(s.simulation.samples) || 2001;
     s.simulation.field = { points: 81, every: Math.max(1, Math.ceil(samples / 400)) };
   }
+  return s;
+}
+
+/**
+ * The simulation switched on (the paper's horizon and samples, a plant of
+ * the observer's N modes, or `settings` kept from before) or off.
+ */
+export function withSimulation(scenario, on, settings) {
+  const s = clone(scenario);
+  s.simulation = on ? { horizon: 20, samples: 2001, ...(settings || {}), plant_modes: Math.max(Number(s.modes) || 1, (settings && settings.plant_modes) || 0) } : false;
   return s;
 }

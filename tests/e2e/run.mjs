@@ -137,7 +137,7 @@ await test("an invalid value shows the inline message and keeps the plots", asyn
   assert.deepEqual((await canvasHashes(page)).slice(0, 4), before.slice(0, 4));
   await page.screenshot({ path: `${artifacts}invalid-l0.png`, fullPage: true });
   await fill(page, "beam.l0", "");
-  assert.match(await page.textContent('[data-error-for="beam.l0"]'), /must be a number/);
+  assert.match(await page.textContent('[data-error-for="beam.l0"]'), /must be a finite number/);
   await fill(page, "beam.l0", 1.4);
   await ready(page);
   assert.equal(await page.textContent('[data-error-for="beam.l0"]'), "");
