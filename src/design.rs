@@ -72,7 +72,14 @@ fn scaled(gamma: &[f64], sigma: f64) -> Vec<f64> {
 pub fn tune(galerkin: &Galerkin, modes: &[Mode], sensors: &[Sensor], gamma: &[f64], amplitude: f64, spec: &TuningSpec) -> Result<Tuning, InputError> {
     let (a, b) = (spec.from.ln(), spec.to.ln());
     let scale: Vec<f64> = (0..spec.points).map(|i| (a + (b - a) * i as f64 / (spec.points - 1) as f64).exp()).collect();
-    let sweep: Vec<Option<(f64, usize)>> = scale.iter().map(|&s| slowest(galerkin, &scaled(gamma, s))).collect();
+    let sweep: Vec<Option<(f64, usize)>> = scale
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| {
+            crate::progress::report(i as f64 / scale.len() as f64);
+            slowest(galerkin, &scaled(gamma, s))
+        })
+        .collect();
     let rate_at = |log_sigma: f64| slowest(galerkin, &scaled(gamma, log_sigma.exp())).map_or(f64::NEG_INFINITY, |r| r.0);
 
     let best_index = sweep

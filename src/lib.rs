@@ -26,6 +26,7 @@ pub mod modal;
 pub mod modes;
 pub mod observability;
 pub mod observer;
+pub mod progress;
 pub mod propagate;
 pub mod scenario;
 pub mod simulate;
@@ -108,7 +109,9 @@ impl Model {
         }
         let simulation = match scenario.simulation.as_ref() {
             Some(spec) => {
+                progress::stage(0.05, 0.6);
                 let response = self.plant_response(&plant, scenario, spec);
+                progress::stage(0.6, 0.9);
                 let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?;
                 if !scenario.output.modal_series {
                     s.q = Default::default();
@@ -134,6 +137,13 @@ impl Model {
                 kalman::TRUSTED_RESIDUAL
             ));
         }
+        let tuning = match &scenario.design.tuning {
+            Some(spec) => {
+                progress::stage(0.9, 1.0);
+                Some(design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec)?)
+            }
+            None => None,
+        };
         let modes = observed
             .iter()
             .enumerate()
@@ -168,10 +178,7 @@ impl Model {
             observer: ObserverReport::new(&observer, &scenario.gamma),
             simulation,
             shapes: scenario.output.shapes.map(|points| Shapes::sample(observed, beam.l, points)),
-            tuning: match &scenario.design.tuning {
-                Some(spec) => Some(design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec)?),
-                None => None,
-            },
+            tuning,
             placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
             kalman,
             notes,

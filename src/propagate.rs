@@ -236,6 +236,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         // sample is more than log2(BLOCK) + (its blocks) products from x_{k-1}
         let mut c = k;
         while c < segment_end {
+            crate::progress::report(c as f64 / samples as f64);
             let known = c + 1 - k;
             let level = if doubling { known.min(BLOCK) } else { 1 };
             let width = level.min(segment_end - c);

@@ -119,6 +119,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     let mut q = Vec::with_capacity(plant_modes);
     let mut p = Vec::with_capacity(plant_modes);
     // modes in groups sharing one exosystem: [q_j, p_j, ..., exosystem]
+    let groups = plant_modes.div_ceil(PLANT_GROUP);
     for first in (0..plant_modes).step_by(PLANT_GROUP) {
         let group = first..(first + PLANT_GROUP).min(plant_modes);
         let g = 2 * group.len();
@@ -136,7 +137,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         x0.rows_mut(g, exo.dimension).copy_from_slice(&exo.initial);
         rotations.extend(exo.rotations_at(g));
         let scale = oscillator_scale(&plant.lambda[group.clone()], exo.dimension);
-        let states = propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None, None);
+        let states = crate::progress::part(first / PLANT_GROUP, groups, || propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None, None));
         for r in 0..group.len() {
             // times 1/scale as the error's series are read (ErrorSeries), so
             // that equal q and Delta give q_hat = 0 exactly

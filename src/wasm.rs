@@ -184,13 +184,22 @@ fn simulation_object(s: &Simulation) -> Result<JsValue, JsError> {
     Ok(o.into())
 }
 
-/// The analysis as a plain object, the long series as Float64Array.
+/// The analysis as a plain object, the long series (the simulation's and
+/// the mode shapes) as Float64Array.
 fn to_js(mut analysis: Analysis) -> Result<JsValue, JsError> {
     let simulation = analysis.simulation.take();
+    let shapes = analysis.shapes.take();
     let serializer = serde_wasm_bindgen::Serializer::json_compatible();
     let value = analysis.serialize(&serializer).map_err(|e| JsError::new(&format!("cannot convert the analysis: {e}")))?;
     if let Some(s) = &simulation {
         set(value.unchecked_ref(), "simulation", &simulation_object(s)?)?;
+    }
+    if let Some(shapes) = &shapes {
+        let o = Object::new();
+        set(&o, "x", &series(&shapes.x))?;
+        set(&o, "w", &series_list(&shapes.w))?;
+        set(&o, "ddw", &series_list(&shapes.ddw))?;
+        set(value.unchecked_ref(), "shapes", &o.into())?;
     }
     Ok(value)
 }
@@ -226,9 +235,29 @@ impl Analyzer {
     }
 
     /// The analysis of `scenario`, re-solving the spectrum only when the beam
-    /// or the number of modes needs it.
+    /// or the number of modes needs it; `progress`, when given, hears how far
+    /// it is (a number from 0 to 1, at most once per percent).
     #[wasm_bindgen(unchecked_return_type = "Analysis")]
-    pub fn analyze(&mut self, #[wasm_bindgen(unchecked_param_type = "Scenario")] scenario: JsValue) -> Result<JsValue, JsError> {
+    pub fn analyze(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Scenario")] scenario: JsValue,
+        progress: Option<js_sys::Function>,
+    ) -> Result<JsValue, JsError> {
+        match progress {
+            Some(callback) => crate::progress::with_hook(move |x| drop(callback.call1(&JsValue::NULL, &JsValue::from_f64(x))), || self.analyze_now(scenario)),
+            None => self.analyze_now(scenario),
+        }
+    }
+
+    /// How many times this analyser has solved the spectral problem.
+    #[wasm_bindgen(getter)]
+    pub fn solves(&self) -> u32 {
+        self.solves
+    }
+}
+
+impl Analyzer {
+    fn analyze_now(&mut self, scenario: JsValue) -> Result<JsValue, JsError> {
         let scenario = read_scenario(scenario)?;
         let model = match self.model.take() {
             Some(model) if model.covers(&scenario) => model,
@@ -240,11 +269,5 @@ impl Analyzer {
         let result = model.analyze(&scenario);
         self.model = Some(model);
         to_js(result.map_err(input_error)?)
-    }
-
-    /// How many times this analyser has solved the spectral problem.
-    #[wasm_bindgen(getter)]
-    pub fn solves(&self) -> u32 {
-        self.solves
     }
 }

@@ -87,17 +87,17 @@ fn analyzer_keeps_the_spectrum_while_only_gains_change() {
     let mut analyzer = Analyzer::new();
     for gamma in [3.0, 10.0, 100.0] {
         let scenario = js(&format!(r#"{{"observer": {{"gamma": {gamma}}}}}"#));
-        let analysis = analyzer.analyze(scenario).map_err(JsValue::from).expect("analysis");
+        let analysis = analyzer.analyze(scenario, None).map_err(JsValue::from).expect("analysis");
         let f = Array::from(&Array::from(&get(&analysis, "observer.F")).get(0)).get(0).as_f64().expect("F");
         let c = numbers(&get(&Array::from(&get(&analysis, "modes")).get(0), "c"))[0];
         assert!(relative(f, gamma * c / PAPER_EIGENVALUES[0]) < 1e-12);
     }
     assert_eq!(analyzer.solves(), 1);
-    analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#)).map_err(JsValue::from).expect("analysis");
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#), None).map_err(JsValue::from).expect("analysis");
     assert_eq!(analyzer.solves(), 2);
     // a bad scenario leaves the analyser usable
-    assert!(analyzer.analyze(js(r#"{"modes": 0}"#)).is_err());
-    analyzer.analyze(js(r#"{"beam": {"m": 0.05}, "modes": 4}"#)).map_err(JsValue::from).expect("analysis");
+    assert!(analyzer.analyze(js(r#"{"modes": 0}"#), None).is_err());
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}, "modes": 4}"#), None).map_err(JsValue::from).expect("analysis");
     assert_eq!(analyzer.solves(), 2);
 }
 

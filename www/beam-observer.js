@@ -3,10 +3,11 @@
 // core and the stylesheet inside) exports.
 //
 // - mount(element, scenario, options) -> widget (getScenario, setScenario,
-//   load, destroy)
+//   load, undo, reset, destroy)
 // - view(scenario, {invalidation}) -> an Observable view ({scenario, summary})
 // - the custom element <beam-observer-widget>
-// - default: the anywidget module {render}
+// - default: the anywidget module {initialize, render}
 
-export { BeamObserverElement, Widget, mount, view } from "./widget.js";
+export { Widget, mount } from "./widget.js";
+export { BeamObserverElement, view } from "./element.js";
 export { default } from "./anywidget.js";

@@ -1,7 +1,9 @@
 // Runs analyses in a Web Worker, latest request first: while one runs, a
 // newer request replaces any waiting one; if the running one is slow, the
-// worker is restarted so the newest request starts at once. The wasm core
-// is compiled once per page (platform.js) and handed to each worker.
+// worker is restarted so the newest request starts at once. The running
+// analysis reports its progress. Validations (a scenario's refusal message
+// without computing) go beside the queue. The wasm core is compiled once
+// per page (platform.js) and handed to each worker.
 
 import { createWorker, wasmModule } from "./platform.js";
 
@@ -13,8 +15,9 @@ const NO_CORE =
 export class Computer {
   constructor() {
     this.nextId = 1;
-    this.running = null; // { id, resolve, started, scenario }
+    this.running = null; // { id, resolve, started, scenario, onProgress }
     this.waiting = null;
+    this.validations = new Map();
     this.destroyed = false;
     this.spawn();
   }
@@ -30,7 +33,7 @@ export class Computer {
       return;
     }
     this.worker = worker;
-    worker.onmessage = (event) => this.finish(event.data);
+    worker.onmessage = (event) => this.receive(event.data);
     worker.onerror = (event) => {
       event.preventDefault();
       this.finish({ id: this.running && this.running.id, ok: false, message: `the computation failed: ${event.message || "worker error"}` });
@@ -44,16 +47,35 @@ export class Computer {
     this.ready.catch(() => {});
   }
 
-  /** Resolves with {ok, analysis, ms} or {ok: false, message}, or {stale: true} if overtaken. */
-  request(scenario) {
+  receive(message) {
+    if (message.progress !== undefined) {
+      if (this.running && message.id === this.running.id && this.running.onProgress) this.running.onProgress(message.progress);
+      return;
+    }
+    const validation = this.validations.get(message.id);
+    if (validation) {
+      this.validations.delete(message.id);
+      validation(message.message);
+      return;
+    }
+    this.finish(message);
+  }
+
+  /**
+   * Resolves with {ok, analysis, ms} or {ok: false, message}, or {stale:
+   * true} if overtaken; `onProgress(fraction)` hears how far it is.
+   */
+  request(scenario, onProgress) {
     return new Promise((resolve) => {
-      const job = { id: this.nextId++, resolve, scenario };
+      const job = { id: this.nextId++, resolve, scenario, onProgress };
       if (this.destroyed) return resolve({ stale: true });
       if (!this.running) return this.start(job);
       if (this.waiting) this.waiting.resolve({ stale: true });
       this.waiting = job;
       if (performance.now() - this.running.started > RESTART_AFTER_MS) {
         if (this.worker) this.worker.terminate();
+        for (const done of this.validations.values()) done(undefined);
+        this.validations.clear();
         this.running.resolve({ stale: true });
         this.running = null;
         this.spawn();
@@ -61,6 +83,23 @@ export class Computer {
         this.waiting = null;
         this.start(next);
       }
+    });
+  }
+
+  /** The refusal message of a scenario (undefined when valid), without computing. */
+  validate(scenario) {
+    return new Promise((resolve) => {
+      if (this.destroyed) return resolve(undefined);
+      const id = this.nextId++;
+      this.validations.set(id, resolve);
+      const worker = this.worker;
+      this.ready.then(
+        () => worker === this.worker && worker.postMessage({ id, validate: scenario }),
+        (e) => {
+          this.validations.delete(id);
+          resolve(e.message);
+        },
+      );
     });
   }
 
@@ -103,6 +142,8 @@ export class Computer {
     if (this.worker) this.worker.terminate();
     this.worker = null;
     for (const job of [this.running, this.waiting]) if (job) job.resolve({ stale: true });
+    for (const done of this.validations.values()) done(undefined);
+    this.validations.clear();
     this.running = null;
     this.waiting = null;
   }

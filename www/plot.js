@@ -1,52 +1,115 @@
-// A small canvas plotter: axes with ticks and units, linear or log scales,
-// lines, points and reference lines, a legend, a hover readout, HiDPI and
-// resizing handled here once. Data go in as plain or typed arrays.
+// A small canvas plotter: axes with ticks in one notation per axis, linear
+// or log scales (a toggle where both make sense), lines, markers, reference
+// lines, a heat map with its colour bar, a legend in a band of its own
+// above the frame (it never covers data), a hover readout with units, zoom
+// and pan (wheel once focused, drag, pinch, keys; double-click resets),
+// exports of the figure itself as PNG and SVG (the same draw code on a
+// canvas or on an SVG recorder), a text alternative, and an empty frame
+// with a one-line reason when there is nothing current to show. HiDPI and
+// resizing are handled here once.
 
-import { extent, formatTick, formatValue, makeScale } from "./scale.js";
+import { extent, formatTicks, formatValue, makeScale } from "./scale.js";
+import { SvgContext } from "./svg.js";
 
 export const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"];
 
-const MARGIN = { left: 64, right: 14, top: 26, bottom: 42 };
+const MARGIN = { left: 64, right: 14, top: 24, bottom: 42 };
+const LEGEND_ROW = 15;
+const COLORBAR = 46;
+
+function button(text, label, onClick) {
+  const b = document.createElement("button");
+  b.type = "button";
+  b.textContent = text;
+  b.setAttribute("aria-label", label);
+  b.title = label;
+  b.addEventListener("click", onClick);
+  return b;
+}
 
 export class Plot {
   /**
    * @param {HTMLElement} container where the figure goes
-   * @param {{title: string, xLabel: string, yLabel: string, logX?: boolean, logY?: boolean, height?: number}} options
+   * @param {{title: string, name?: string, xLabel: string, yLabel: string, x?: {symbol: string, unit: string},
+   *   y?: {symbol: string, unit: string}, logX?: boolean, logY?: boolean, logToggle?: boolean, height?: number,
+   *   zoom?: boolean, onExport?: (name: string, blob: Blob) => void}} options
    */
   constructor(container, options) {
-    this.options = { height: 240, ...options };
+    this.options = { height: 240, zoom: true, ...options };
+    this.name = options.name || options.title.toLowerCase().replace(/[^a-z0-9]+/g, "-").replace(/^-|-$/g, "");
     this.figure = document.createElement("figure");
     this.figure.className = "bo-plot";
+    const tools = document.createElement("div");
+    tools.className = "bo-plot-tools";
+    if (options.logToggle) {
+      this.logButton = button(this.options.logY ? "linear y" : "log y", "switch the y axis between log and linear", () => this.setLog(!this.options.logY));
+      tools.append(this.logButton);
+    }
+    if (this.options.zoom) tools.append(button("reset", "reset zoom and pan", () => this.reset()));
+    tools.append(button("PNG", `save ${options.title} as PNG`, () => this.exportPng()), button("SVG", `save ${options.title} as SVG`, () => this.exportSvg()));
     this.canvas = document.createElement("canvas");
     this.canvas.setAttribute("role", "img");
-    this.canvas.setAttribute("aria-label", options.title);
+    this.canvas.tabIndex = 0;
     this.canvas.style.height = `${this.options.height}px`;
+    this.alternative = document.createElement("p");
+    this.alternative.className = "bo-alt";
+    this.alternative.id = `bo-alt-${Math.random().toString(36).slice(2)}`;
+    this.canvas.setAttribute("aria-label", options.title);
+    this.canvas.setAttribute("aria-describedby", this.alternative.id);
     this.readout = document.createElement("figcaption");
     this.readout.className = "bo-readout";
-    this.readout.textContent = " ";
-    this.figure.append(this.canvas, this.readout);
+    this.readout.textContent = this.options.zoom ? "drag to pan; click, then wheel or + − to zoom; double-click resets" : " ";
+    this.figure.append(tools, this.canvas, this.readout, this.alternative);
     container.append(this.figure);
     this.data = null;
-    this.drawn = false;
-    this.canvas.addEventListener("mousemove", (e) => this.hover(e));
-    this.canvas.addEventListener("mouseleave", () => {
-      this.readout.textContent = " ";
-      this.draw();
-    });
+    this.reason = null;
+    this.view = null;
+    this.pointers = new Map();
+    this.listen();
     this.resizer = new ResizeObserver(() => this.draw());
     this.resizer.observe(this.canvas);
   }
 
   /**
    * @param {{series: Array<{label: string, x: ArrayLike<number>, y: ArrayLike<number>, color?: string,
-   *   mode?: "line"|"points", dash?: number[], width?: number}>,
+   *   mode?: "line"|"points", marker?: "circle"|"dash", dash?: number[], width?: number, symbol?: string}>,
    *   hlines?: Array<{y: number, label: string, color?: string}>,
    *   vlines?: Array<{x: number, label?: string, color?: string}>,
    *   spans?: Array<{from: number, to: number, color?: string}>,
-   *   xRange?: [number, number], yRange?: [number, number]}} data
+   *   heat?: {x: ArrayLike<number>, values: ArrayLike<number>[], colour: (v: number) => string, describe: Function, scale?: {from: number, to: number, label: string}},
+   *   cursor?: {x: number}, xRange?: [number, number], yRange?: [number, number]}} data
    */
   set(data) {
     this.data = data;
+    this.reason = null;
+    this.figure.dataset.state = "drawn";
+    this.draw();
+  }
+
+  /** An empty frame saying why there is nothing current to show. */
+  empty(reason) {
+    this.data = null;
+    this.reason = reason;
+    this.figure.dataset.state = "empty";
+    this.figure.dataset.reason = reason;
+    this.describe(`${this.options.title}: ${reason}`);
+    this.draw();
+  }
+
+  /** The text alternative: what the figure shows and its key numbers. */
+  describe(text) {
+    this.alternative.textContent = text;
+  }
+
+  setLog(on) {
+    this.options.logY = on;
+    this.view = null;
+    if (this.logButton) this.logButton.textContent = on ? "linear y" : "log y";
+    this.draw();
+  }
+
+  reset() {
+    this.view = null;
     this.draw();
   }
 
@@ -55,7 +118,48 @@ export class Plot {
     this.resizer.disconnect();
   }
 
-  layout() {
+  /** The scales of the current data and view for a drawing of this size. */
+  layout(width, height, measure) {
+    const { logX, logY } = this.options;
+    const d = this.data;
+    const legend = this.legendLayout(measure, width);
+    const right = MARGIN.right + (d.heat && d.heat.scale ? COLORBAR : 0);
+    const frame = { left: MARGIN.left, right: width - right, top: MARGIN.top + legend.height, bottom: height - MARGIN.bottom };
+    const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []).concat(d.heat ? [d.heat.x] : []);
+    const ys = d.series.map((s) => s.y).concat(d.hlines ? [d.hlines.map((h) => h.y)] : []);
+    const [x0, x1] = (this.view && this.view.x) || d.xRange || extent(xs, { log: logX, pad: 0 });
+    const [y0, y1] = (this.view && this.view.y) || d.yRange || extent(ys, { log: logY });
+    const x = makeScale(x0, x1, frame.left, frame.right, logX);
+    const y = makeScale(y0, y1, frame.bottom, frame.top, logY);
+    return { x, y, frame, legend };
+  }
+
+  /** The legend's entries laid out in rows above the frame. */
+  legendLayout(measure, width) {
+    const d = this.data;
+    const entries = d.series
+      .map((s, i) => ({ label: s.label, color: s.color || COLORS[i % COLORS.length], dash: s.dash, marker: s.mode === "points" ? s.marker || "circle" : null }))
+      .concat((d.hlines || []).filter((h) => h.label).map((h) => ({ label: h.label, color: h.color || "#999", dash: [5, 4], marker: null })))
+      .filter((e) => e.label);
+    const rows = [];
+    let row = [];
+    let used = MARGIN.left;
+    for (const e of entries) {
+      const w = measure(e.label) + 34;
+      if (row.length && used + w > width - MARGIN.right) {
+        rows.push(row);
+        row = [];
+        used = MARGIN.left;
+      }
+      row.push({ ...e, at: used });
+      used += w;
+    }
+    if (row.length) rows.push(row);
+    return { rows, height: rows.length ? rows.length * LEGEND_ROW + 4 : 0 };
+  }
+
+  draw(highlight = null) {
+    if (!this.canvas.isConnected) return;
     const dpr = window.devicePixelRatio || 1;
     const width = Math.max(200, this.canvas.clientWidth || 400);
     const height = this.options.height;
@@ -65,32 +169,40 @@ export class Plot {
     }
     const ctx = this.canvas.getContext("2d");
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    const { logX, logY } = this.options;
-    const d = this.data;
-    const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []).concat(d.heat ? [d.heat.x] : []);
-    const ys = d.series.map((s) => s.y).concat(d.hlines ? [d.hlines.map((h) => h.y)] : []);
-    const [x0, x1] = d.xRange || extent(xs, { log: logX, pad: 0 });
-    const [y0, y1] = d.yRange || extent(ys, { log: logY });
-    const x = makeScale(x0, x1, MARGIN.left, width - MARGIN.right, logX);
-    const y = makeScale(y0, y1, height - MARGIN.bottom, MARGIN.top, logY);
-    return { ctx, width, height, x, y };
+    this.render(ctx, width, height, highlight);
+    this.size = { width, height };
   }
 
-  draw(highlight = null) {
-    if (!this.data || !this.canvas.isConnected) return;
-    const { ctx, width, height, x, y } = this.layout();
+  /** Draws the figure on `ctx` (a canvas context or an SvgContext). */
+  render(ctx, width, height, highlight = null) {
     const o = this.options;
     ctx.clearRect(0, 0, width, height);
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, width, height);
-    const left = MARGIN.left;
-    const right = width - MARGIN.right;
-    const top = MARGIN.top;
-    const bottom = height - MARGIN.bottom;
+    ctx.font = "600 12px system-ui, sans-serif";
+    ctx.fillStyle = "#111";
+    ctx.textAlign = "left";
+    ctx.textBaseline = "top";
+    ctx.fillText(o.title, MARGIN.left, 6);
+    if (!this.data) {
+      const frame = { left: MARGIN.left, right: width - MARGIN.right, top: MARGIN.top, bottom: height - MARGIN.bottom };
+      ctx.strokeStyle = "#bbb";
+      ctx.lineWidth = 1;
+      ctx.strokeRect(frame.left, frame.top, frame.right - frame.left, frame.bottom - frame.top);
+      ctx.font = "12px system-ui, sans-serif";
+      ctx.fillStyle = "#555";
+      ctx.textAlign = "center";
+      ctx.textBaseline = "middle";
+      ctx.fillText(this.reason || "nothing to show yet", (frame.left + frame.right) / 2, (frame.top + frame.bottom) / 2);
+      return;
+    }
+    ctx.font = "11px system-ui, sans-serif";
+    const { x, y, frame, legend } = this.layout(width, height, (t) => ctx.measureText(t).width);
+    const { left, right, top, bottom } = frame;
+    const d = this.data;
 
-    // heat map cells, spans (patches) and grid
-    if (this.data.heat) drawHeat(ctx, this.data.heat, x, y);
-    for (const span of this.data.spans || []) {
+    if (d.heat) drawHeat(ctx, d.heat, x, y, frame);
+    for (const span of d.spans || []) {
       ctx.fillStyle = span.color || "rgba(255, 165, 0, 0.18)";
       ctx.fillRect(Math.min(x(span.from), x(span.to)), top, Math.abs(x(span.to) - x(span.from)), bottom - top);
     }
@@ -98,32 +210,31 @@ export class Plot {
     ctx.strokeStyle = "#e5e5e5";
     ctx.fillStyle = "#333";
     ctx.lineWidth = 1;
+    ctx.setLineDash([]);
+    const xTicks = x.ticks(Math.max(3, Math.floor((right - left) / 80))).filter((t) => x(t) >= left - 0.5 && x(t) <= right + 0.5);
+    const yTicks = y.ticks(Math.max(4, Math.floor((bottom - top) / 36))).filter((t) => y(t) >= top - 0.5 && y(t) <= bottom + 0.5);
     ctx.textAlign = "center";
     ctx.textBaseline = "top";
-    for (const t of x.ticks(Math.max(2, Math.floor((right - left) / 80)))) {
-      const px = x(t);
-      if (px < left - 0.5 || px > right + 0.5) continue;
+    formatTicks(xTicks, o.logX).forEach((label, i) => {
+      const px = x(xTicks[i]);
       ctx.beginPath();
       ctx.moveTo(px, top);
       ctx.lineTo(px, bottom);
       ctx.stroke();
-      ctx.fillText(formatTick(t), px, bottom + 4);
-    }
+      ctx.fillText(label, px, bottom + 4);
+    });
     ctx.textAlign = "right";
     ctx.textBaseline = "middle";
-    for (const t of y.ticks(Math.max(2, Math.floor((bottom - top) / 40)))) {
-      const py = y(t);
-      if (py < top - 0.5 || py > bottom + 0.5) continue;
+    formatTicks(yTicks, o.logY).forEach((label, i) => {
+      const py = y(yTicks[i]);
       ctx.beginPath();
       ctx.moveTo(left, py);
       ctx.lineTo(right, py);
       ctx.stroke();
-      ctx.fillText(formatTick(t), left - 5, py);
-    }
+      ctx.fillText(label, left - 5, py);
+    });
     ctx.strokeStyle = "#444";
     ctx.strokeRect(left, top, right - left, bottom - top);
-
-    // labels
     ctx.fillStyle = "#111";
     ctx.textAlign = "center";
     ctx.textBaseline = "bottom";
@@ -134,16 +245,12 @@ export class Plot {
     ctx.textBaseline = "middle";
     ctx.fillText(o.yLabel, 0, 0);
     ctx.restore();
-    ctx.font = "600 12px system-ui, sans-serif";
-    ctx.textAlign = "left";
-    ctx.textBaseline = "top";
-    ctx.fillText(o.title, left, 6);
 
     ctx.save();
     ctx.beginPath();
     ctx.rect(left, top, right - left, bottom - top);
     ctx.clip();
-    for (const h of this.data.hlines || []) {
+    for (const h of d.hlines || []) {
       ctx.strokeStyle = h.color || "#999";
       ctx.setLineDash([5, 4]);
       ctx.beginPath();
@@ -151,7 +258,7 @@ export class Plot {
       ctx.lineTo(right, y(h.y));
       ctx.stroke();
     }
-    for (const v of this.data.vlines || []) {
+    for (const v of d.vlines || []) {
       ctx.strokeStyle = v.color || "#999";
       ctx.setLineDash([3, 3]);
       ctx.beginPath();
@@ -160,7 +267,7 @@ export class Plot {
       ctx.stroke();
     }
     ctx.setLineDash([]);
-    this.data.series.forEach((s, i) => {
+    d.series.forEach((s, i) => {
       const color = s.color || COLORS[i % COLORS.length];
       ctx.strokeStyle = color;
       ctx.fillStyle = color;
@@ -170,6 +277,14 @@ export class Plot {
       else drawLine(ctx, s, x, y, o.logY);
     });
     ctx.setLineDash([]);
+    if (d.cursor) {
+      ctx.strokeStyle = "#000";
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.moveTo(x(d.cursor.x), top);
+      ctx.lineTo(x(d.cursor.x), bottom);
+      ctx.stroke();
+    }
     if (highlight) {
       ctx.fillStyle = "#000";
       ctx.beginPath();
@@ -177,61 +292,138 @@ export class Plot {
       ctx.fill();
     }
     ctx.restore();
-    this.drawLegend(ctx, left, right, top, bottom);
-    this.drawn = true;
+    if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame);
+    drawLegend(ctx, legend);
   }
 
-  drawLegend(ctx, left, right, top, bottom) {
-    const entries = this.data.series
-      .map((s, i) => ({ label: s.label, color: s.color || COLORS[i % COLORS.length], dash: s.dash, points: s.mode === "points" }))
-      .concat((this.data.hlines || []).filter((h) => h.label).map((h) => ({ label: h.label, color: h.color || "#999", dash: [5, 4] })))
-      .filter((e) => e.label);
-    if (entries.length === 0) return;
-    ctx.font = "11px system-ui, sans-serif";
-    const w = Math.max(...entries.map((e) => ctx.measureText(e.label).width)) + 34;
-    const place = this.options.legend || "top-right";
-    const x0 = place.endsWith("left") ? left + 6 : right - w - 6;
-    let y0 = place.startsWith("bottom") ? bottom - entries.length * 15 - 6 : top + 6;
-    ctx.fillStyle = "rgba(255,255,255,0.85)";
-    ctx.fillRect(x0, y0 - 2, w, entries.length * 15 + 4);
-    for (const e of entries) {
-      ctx.strokeStyle = e.color;
-      ctx.fillStyle = e.color;
-      ctx.setLineDash(e.dash || []);
-      ctx.lineWidth = 1.5;
-      if (e.points) {
-        ctx.beginPath();
-        ctx.arc(x0 + 14, y0 + 6, 3, 0, 2 * Math.PI);
-        ctx.fill();
-      } else {
-        ctx.beginPath();
-        ctx.moveTo(x0 + 4, y0 + 6);
-        ctx.lineTo(x0 + 24, y0 + 6);
-        ctx.stroke();
-      }
-      ctx.setLineDash([]);
-      ctx.fillStyle = "#111";
-      ctx.textAlign = "left";
-      ctx.textBaseline = "middle";
-      ctx.fillText(e.label, x0 + 30, y0 + 6);
-      y0 += 15;
-    }
+  /** The figure as an SVG document (the same drawing as the canvas). */
+  toSvg() {
+    const width = (this.size && this.size.width) || 600;
+    const svg = new SvgContext(width, this.options.height);
+    this.render(svg, width, this.options.height);
+    return svg.toString();
   }
 
-  /** Data coordinates of a mouse event. */
+  exportPng() {
+    this.draw();
+    this.canvas.toBlob((blob) => blob && this.options.onExport && this.options.onExport(`${this.name}.png`, blob), "image/png");
+  }
+
+  exportSvg() {
+    if (this.options.onExport) this.options.onExport(`${this.name}.svg`, new Blob([this.toSvg()], { type: "image/svg+xml" }));
+  }
+
+  /** True when the figure shows data (not an empty frame). */
+  get shown() {
+    return Boolean(this.data) && this.figure.isConnected && !this.figure.closest("[hidden]");
+  }
+
+  /** Data coordinates of a pointer event. */
   at(event) {
     const rect = this.canvas.getBoundingClientRect();
-    const { x, y } = this.layout();
+    const { x, y } = this.layout(rect.width, this.options.height, (t) => t.length * 6);
     return { x: x.invert(event.clientX - rect.left), y: y.invert(event.clientY - rect.top) };
   }
 
-  /** The readout: the nearest data point to the mouse (or the heat cell under it). */
+  scales() {
+    const rect = this.canvas.getBoundingClientRect();
+    const ctx = this.canvas.getContext("2d");
+    ctx.font = "11px system-ui, sans-serif";
+    return this.layout(rect.width || 400, this.options.height, (t) => ctx.measureText(t).width);
+  }
+
+  /** Zooms by `factor` (< 1 in) about the pixel (px, py). */
+  zoom(factor, px, py) {
+    if (!this.data || !this.options.zoom) return;
+    const { x, y } = this.scales();
+    const around = (s, p, [lo, hi]) => [s.invert(p + (s(lo) - p) * factor), s.invert(p + (s(hi) - p) * factor)];
+    const xr = this.range(x);
+    const yr = this.range(y);
+    this.view = { x: around(x, px, xr), y: around(y, py, yr) };
+    this.draw();
+  }
+
+  /** Pans by (dx, dy) pixels. */
+  pan(dx, dy) {
+    if (!this.data || !this.options.zoom) return;
+    const { x, y } = this.scales();
+    const shift = (s, delta, [lo, hi]) => [s.invert(s(lo) - delta), s.invert(s(hi) - delta)];
+    this.view = { x: shift(x, dx, this.range(x)), y: shift(y, dy, this.range(y)) };
+    this.draw();
+  }
+
+  range(scale) {
+    return [scale.lo, scale.hi];
+  }
+
+  listen() {
+    const c = this.canvas;
+    c.addEventListener("pointerdown", (e) => {
+      this.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, startX: e.clientX, startY: e.clientY });
+      if (c.setPointerCapture) c.setPointerCapture(e.pointerId);
+    });
+    c.addEventListener("pointermove", (e) => {
+      const p = this.pointers.get(e.pointerId);
+      if (!p) return this.hover(e);
+      if (this.pointers.size === 2) {
+        const [a, b] = [...this.pointers.values()];
+        const before = Math.hypot(a.x - b.x, a.y - b.y);
+        p.x = e.clientX;
+        p.y = e.clientY;
+        const after = Math.hypot(a.x - b.x, a.y - b.y);
+        const rect = c.getBoundingClientRect();
+        if (before > 0 && after > 0) this.zoom(before / after, (a.x + b.x) / 2 - rect.left, (a.y + b.y) / 2 - rect.top);
+        return;
+      }
+      const dx = e.clientX - p.x;
+      const dy = e.clientY - p.y;
+      p.x = e.clientX;
+      p.y = e.clientY;
+      if (Math.hypot(e.clientX - p.startX, e.clientY - p.startY) > 3) this.pan(dx, dy);
+    });
+    const up = (e) => {
+      const p = this.pointers.get(e.pointerId);
+      this.pointers.delete(e.pointerId);
+      if (p && Math.hypot(e.clientX - p.startX, e.clientY - p.startY) <= 3 && this.onClick && this.data) this.onClick(this.at(e));
+    };
+    c.addEventListener("pointerup", up);
+    c.addEventListener("pointercancel", (e) => this.pointers.delete(e.pointerId));
+    c.addEventListener("pointerleave", () => {
+      this.readout.textContent = " ";
+      if (this.data) this.draw();
+    });
+    c.addEventListener("dblclick", () => this.reset());
+    c.addEventListener("wheel", (e) => {
+      if (document.activeElement !== c && c.getRootNode().activeElement !== c) return;
+      e.preventDefault();
+      const rect = c.getBoundingClientRect();
+      this.zoom(e.deltaY > 0 ? 1.25 : 0.8, e.clientX - rect.left, e.clientY - rect.top);
+    }, { passive: false });
+    c.addEventListener("keydown", (e) => {
+      if (this.onKey && this.onKey(e)) return e.preventDefault();
+      const { frame } = this.data ? this.scales() : {};
+      if (!frame) return;
+      const cx = (frame.left + frame.right) / 2;
+      const cy = (frame.top + frame.bottom) / 2;
+      const actions = {
+        "+": () => this.zoom(0.8, cx, cy), "=": () => this.zoom(0.8, cx, cy), "-": () => this.zoom(1.25, cx, cy),
+        ArrowLeft: () => this.pan(40, 0), ArrowRight: () => this.pan(-40, 0), ArrowUp: () => this.pan(0, 40), ArrowDown: () => this.pan(0, -40),
+        0: () => this.reset(), Escape: () => this.reset(),
+      };
+      if (actions[e.key] && this.options.zoom) {
+        e.preventDefault();
+        actions[e.key]();
+      }
+    });
+  }
+
+  /** The readout: the nearest data point to the pointer (or the heat cell under it), with units. */
   hover(event) {
     if (!this.data) return;
     const rect = this.canvas.getBoundingClientRect();
     const mx = event.clientX - rect.left;
     const my = event.clientY - rect.top;
-    const { x, y } = this.layout();
+    const { x, y } = this.scales();
     if (this.data.heat) {
       const h = this.data.heat;
       const row = Math.round(y.invert(my));
@@ -244,8 +436,7 @@ export class Plot {
     for (const s of this.data.series) {
       const n = s.x.length;
       if (n === 0) continue;
-      // candidates: near the mouse in x (sorted series) or all points
-      const indices = s.mode === "points" ? range(n) : nearIndices(s.x, x.invert(mx));
+      const indices = s.mode === "points" ? Array.from({ length: n }, (_, i) => i) : nearIndices(s.x, x.invert(mx));
       for (const i of indices) {
         const px = x(s.x[i]);
         const py = y(s.y[i]);
@@ -255,9 +446,15 @@ export class Plot {
       }
     }
     if (!best) return;
-    const { s, i } = best;
-    this.readout.textContent = `${s.label || "value"}: ${this.options.xLabel.split(" ")[0]} = ${formatValue(s.x[i])}, ${this.options.yLabel.split(" ")[0]} = ${formatValue(s.y[i])}`;
-    this.draw({ x: s.x[i], y: s.y[i] });
+    this.readout.textContent = this.readoutOf(best.s, best.s.x[best.i], best.s.y[best.i]);
+    this.draw({ x: best.s.x[best.i], y: best.s.y[best.i] });
+  }
+
+  /** "label: t = 1.79 s, ‖e‖² = 100.5 J". */
+  readoutOf(series, xv, yv) {
+    const o = this.options;
+    const quantity = (axis, symbol, value) => `${symbol || (axis && axis.symbol) || "value"} = ${formatValue(value)}${axis && axis.unit ? ` ${axis.unit}` : ""}`;
+    return `${series.label ? `${series.label}: ` : ""}${quantity(o.x, null, xv)}, ${quantity(o.y, series.symbol, yv)}`;
   }
 }
 
@@ -272,22 +469,74 @@ export function heatColour(t) {
 }
 
 /** Rows j = 1..n of cells centred on h.x, coloured by h.colour(value). */
-function drawHeat(ctx, h, x, y) {
+function drawHeat(ctx, h, x, y, frame) {
   const n = h.x.length;
   for (let j = 0; j < h.values.length; j++) {
-    const top = y(j + 1.5);
-    const bottom = y(j + 0.5);
+    const top = Math.max(frame.top, Math.min(y(j + 1.5), y(j + 0.5)));
+    const bottom = Math.min(frame.bottom, Math.max(y(j + 1.5), y(j + 0.5)));
+    if (bottom <= top) continue;
     for (let i = 0; i < n; i++) {
-      const left = x(i === 0 ? h.x[0] : 0.5 * (h.x[i - 1] + h.x[i]));
-      const right = x(i === n - 1 ? h.x[n - 1] : 0.5 * (h.x[i] + h.x[i + 1]));
+      const left = Math.max(frame.left, x(i === 0 ? h.x[0] : 0.5 * (h.x[i - 1] + h.x[i])));
+      const right = Math.min(frame.right, x(i === n - 1 ? h.x[n - 1] : 0.5 * (h.x[i] + h.x[i + 1])));
+      if (right <= left) continue;
       ctx.fillStyle = h.colour(h.values[j][i]);
-      ctx.fillRect(left, Math.min(top, bottom), right - left + 0.5, Math.abs(bottom - top) + 0.5);
+      ctx.fillRect(left, top, right - left + 0.5, bottom - top + 0.5);
     }
   }
 }
 
-function range(n) {
-  return Array.from({ length: n }, (_, i) => i);
+/** The heat map's colour bar right of the frame, with its log ticks. */
+function drawColorbar(ctx, h, frame) {
+  const { from, to, label } = h.scale;
+  const x0 = frame.right + 10;
+  const w = 10;
+  const steps = 40;
+  for (let k = 0; k < steps; k++) {
+    const v = 10 ** (Math.log10(from) + ((Math.log10(to) - Math.log10(from)) * (k + 0.5)) / steps);
+    ctx.fillStyle = h.colour(v);
+    const y0 = frame.bottom - ((k + 1) * (frame.bottom - frame.top)) / steps;
+    ctx.fillRect(x0, y0, w, (frame.bottom - frame.top) / steps + 0.5);
+  }
+  ctx.strokeStyle = "#444";
+  ctx.strokeRect(x0, frame.top, w, frame.bottom - frame.top);
+  ctx.font = "10px system-ui, sans-serif";
+  ctx.fillStyle = "#333";
+  ctx.textAlign = "left";
+  ctx.textBaseline = "middle";
+  const decades = [];
+  for (let e = Math.ceil(Math.log10(from)); e <= Math.floor(Math.log10(to)); e++) decades.push(10 ** e);
+  formatTicks(decades, true).forEach((text, i) => {
+    const t = (Math.log10(decades[i]) - Math.log10(from)) / (Math.log10(to) - Math.log10(from));
+    ctx.fillText(text, x0 + w + 3, frame.bottom - t * (frame.bottom - frame.top));
+  });
+  ctx.textAlign = "right";
+  ctx.textBaseline = "bottom";
+  ctx.fillText(label, x0 + w + 24, frame.top - 6);
+}
+
+function drawLegend(ctx, legend) {
+  ctx.font = "11px system-ui, sans-serif";
+  legend.rows.forEach((row, r) => {
+    const y = MARGIN.top + r * LEGEND_ROW + 6;
+    for (const e of row) {
+      ctx.strokeStyle = e.color;
+      ctx.fillStyle = e.color;
+      ctx.lineWidth = 1.5;
+      ctx.setLineDash(e.dash || []);
+      if (e.marker) drawMarker(ctx, e.marker, e.at + 14, y);
+      else {
+        ctx.beginPath();
+        ctx.moveTo(e.at + 4, y);
+        ctx.lineTo(e.at + 24, y);
+        ctx.stroke();
+      }
+      ctx.setLineDash([]);
+      ctx.fillStyle = "#111";
+      ctx.textAlign = "left";
+      ctx.textBaseline = "middle";
+      ctx.fillText(e.label, e.at + 30, y);
+    }
+  });
 }
 
 /** Indices around the first x >= target in an ascending array. */
@@ -346,20 +595,25 @@ function drawLine(ctx, s, x, y, logY) {
   if (started) ctx.stroke();
 }
 
+/** One marker: a filled circle, or a short horizontal dash. */
+function drawMarker(ctx, marker, px, py) {
+  ctx.beginPath();
+  if (marker === "dash") {
+    ctx.moveTo(px - 5, py);
+    ctx.lineTo(px + 5, py);
+    ctx.stroke();
+  } else {
+    ctx.arc(px, py, 3, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+}
+
 function drawPoints(ctx, s, x, y, marker) {
   const n = Math.min(s.x.length, s.y.length);
   for (let i = 0; i < n; i++) {
     const px = x(s.x[i]);
     const py = y(s.y[i]);
     if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
-    ctx.beginPath();
-    if (marker === "cross") {
-      ctx.moveTo(px - 4, py);
-      ctx.lineTo(px + 4, py);
-      ctx.stroke();
-    } else {
-      ctx.arc(px, py, 3, 0, 2 * Math.PI);
-      ctx.fill();
-    }
+    drawMarker(ctx, marker, px, py);
   }
 }

@@ -39,6 +39,8 @@ export function makeScale(lo, hi, from, to, log = false) {
     map.invert = (p) => 10 ** (a + ((p - from) / (to - from)) * span);
     map.ticks = (n) => logTicks(lo, hi, n);
     map.log = true;
+    map.lo = lo;
+    map.hi = hi;
     return map;
   }
   const span = hi - lo || 1;
@@ -46,6 +48,8 @@ export function makeScale(lo, hi, from, to, log = false) {
   map.invert = (p) => lo + ((p - from) / (to - from)) * span;
   map.ticks = (n) => linearTicks(lo, hi, n);
   map.log = false;
+  map.lo = lo;
+  map.hi = hi;
   return map;
 }
 
@@ -85,6 +89,28 @@ export function formatTick(v) {
     return `${mantissa}10${superscript(e)}`;
   }
   return String(Number(v.toPrecision(4)));
+}
+
+/**
+ * Labels for one axis's ticks, in one notation: powers of ten on a log axis
+ * (10⁻², 10⁰, 10²: never "1000" beside "10⁵"), and on a linear axis plain
+ * numbers unless one needs an exponent, then all of them in a×10ⁿ form.
+ */
+export function formatTicks(ticks, log = false) {
+  if (log) {
+    return ticks.map((t) => {
+      const e = Math.log10(t);
+      return Math.abs(e - Math.round(e)) < 1e-9 ? `10${superscript(Math.round(e))}` : formatTick(t);
+    });
+  }
+  const exponent = ticks.some((t) => t !== 0 && (Math.abs(t) >= 1e5 || Math.abs(t) < 1e-3));
+  if (!exponent) return ticks.map((t) => String(Number(t.toPrecision(4))));
+  return ticks.map((t) => {
+    if (t === 0) return "0";
+    const e = Math.floor(Math.log10(Math.abs(t)) + 1e-12);
+    const m = Number((t / 10 ** e).toPrecision(3));
+    return `${m === 1 ? "" : m === -1 ? "-" : `${m}×`}10${superscript(e)}`;
+  });
 }
 
 const SUPERSCRIPTS = { "-": "⁻", 0: "⁰", 1: "¹", 2: "²", 3: "³", 4: "⁴", 5: "⁵", 6: "⁶", 7: "⁷", 8: "⁸", 9: "⁹" };

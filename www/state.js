@@ -331,7 +331,7 @@ export function formatField(v) {
 /**
  * The value an arrow key moves a field to: integers by 1 (not below `min`),
  * other numbers by one unit of their second significant digit (0.045 ->
- * 0.046, 7.1e10 -> 7.2e10, 1.6875e-10 -> 1.6975e-10), not below `min`.
+ * 0.046, 7.1e10 -> 7.2e10, 1.6875e-10 -> 1.7875e-10), not below `min`.
  */
 export function stepped(value, direction, { integer = false, min } = {}) {
   let next;

@@ -1,19 +1,39 @@
-// The embeddable widget: `mount(element, scenario, options)` or the custom
-// element <beam-observer-widget>. Wires state, controls, the worker and the
-// figures: every change recomputes (latest first) and redraws; a refused
-// scenario shows its message at the control it names and the last good
-// figures stay.
+// The embeddable widget: `mount(element, scenario, options)`. Wires state,
+// controls, the worker and the figures, so that what is shown is always the
+// truth about the scenario the fields hold:
+//
+// - every change recomputes (latest first); a result that arrives for an
+//   older edit is dropped, never shown over a newer state;
+// - a refused scenario (or a field holding no number) shows its message at
+//   the field the user edited and the one it names, the figures stay but
+//   say they show the last valid scenario, and the summary a host reads
+//   says so too;
+// - a figure with nothing current to show says why, in its own frame;
+// - a link, an import or a kernel's scenario the controls cannot show, or
+//   cannot read, keeps its message until the user acts, offers a way out
+//   (remove an unknown field, reset) and does not overwrite the link.
 
 import { Computer } from "./compute.js";
 import { Controls } from "./controls.js";
 import { seriesColumns, toCsv } from "./csv.js";
 import { styleNode } from "./platform.js";
-import { addSensor, clone, completeScenario as complete, decodeHash, encodeHash, fieldOfError, requestFor, summaryOf, withNumber } from "./state.js";
-import { BeamAnimation, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
+import {
+  DESIGN_AIDS_MODES, addSensor, clone, completeScenario as complete, decodeHash, encodeHash, fieldOfError, requestFor, summaryOf,
+  unknownFieldOf, unrenderable, withNumber, withSimulation, withoutPath,
+} from "./state.js";
+import { BeamAnimation, Diagnosis, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
+import { formatValue } from "./scale.js";
 
-function download(name, blob) {
+/** Undo keeps this many earlier scenarios. */
+const HISTORY = 50;
+/** Edits of one field within this time are one step of undo. */
+const COALESCE_MS = 1500;
+
+let widgets = 0;
+
+function download(root, name, blob) {
   const a = element("a", { href: URL.createObjectURL(blob), download: name });
-  document.body.append(a);
+  (root.getRootNode() instanceof ShadowRoot ? root : document.body).append(a);
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
@@ -23,29 +43,47 @@ export class Widget {
   /**
    * @param {HTMLElement} root
    * @param {object} scenario a scenario of contract.md (partial is fine)
-   * @param {{hash?: boolean | string}} options hash: keep the scenario in the
-   *   page's URL hash, under the key "scenario" (true) or the key given
+   * @param {{hash?: boolean | string, name?: string}} options hash: keep the
+   *   scenario in the page's URL hash, under the key "scenario" (true) or the
+   *   key given; name: the prefix of exported files (default the element's
+   *   id, or "beam-observer" numbered from the second widget on)
    */
   constructor(root, scenario, options = {}) {
     this.root = root;
+    // for scripts and tests: the element knows its widget
+    Object.defineProperty(root, "beamObserver", { value: this, configurable: true });
     this.options = options;
     this.hashKey = options.hash === true ? "scenario" : options.hash || null;
+    widgets += 1;
+    this.name = options.name || root.id || (widgets === 1 ? "beam-observer" : `beam-observer-${widgets}`);
     this.computer = new Computer();
     this.analysis = null;
     this.cleanups = [];
+    this.history = [];
+    this.serial = 0;
     this.build();
     let initial = scenario;
+    let linkError = null;
     if (this.hashKey) {
       const fromHash = decodeHash(location.hash, this.hashKey);
       if (fromHash && fromHash.scenario) initial = fromHash.scenario;
-      else if (fromHash && fromHash.error) this.banner(fromHash.error);
+      else if (fromHash && fromHash.error) linkError = fromHash.error;
       this.listen(window, "hashchange", () => {
         if (location.hash === this.hash) return;
         const next = decodeHash(location.hash, this.hashKey);
-        if (next && next.scenario) this.setScenario(complete(next.scenario), { render: true });
+        if (next && next.error) this.banner(`${next.error}: the address bar's scenario is ignored; the widget keeps the current one.`);
+        else if (next && next.scenario) this.load(next.scenario, "the link");
       });
     }
-    this.setScenario(complete(initial), { render: true });
+    this.initial = initial;
+    // the paper preset until the scenario is loaded (a link's may need the
+    // core's word first)
+    this.scenario = complete({});
+    this.load(initial, this.hashKey && initial !== scenario ? "the link" : "the scenario");
+    if (linkError) {
+      this.banner(`${linkError}: the link could not be read; the widget shows the paper preset instead.`, this.resetActions());
+      this.keepBanner = true;
+    }
   }
 
   /** addEventListener, removed again by destroy(). */
@@ -56,68 +94,85 @@ export class Widget {
 
   build() {
     this.root.classList.add("bo-widget");
-    this.status = element("div", { class: "bo-status", "data-role": "status", "aria-live": "polite" });
+    this.status = element("div", { class: "bo-status", "data-role": "status" });
+    this.announcer = element("div", { class: "bo-alt", "aria-live": "polite", "data-role": "announce" });
     this.message = element("div", { class: "bo-banner", "data-role": "banner", role: "alert" });
-    const controls = element("form", { class: "bo-controls", "data-role": "controls" });
+    this.notes = element("div", { class: "bo-notes", "data-role": "notes" });
+    const controls = element("form", { class: "bo-controls", "data-role": "controls", "aria-label": "scenario" });
     controls.addEventListener("submit", (e) => e.preventDefault());
-    const figures = element("div", { class: "bo-figures" });
+    this.staleNote = element("p", { class: "bo-stale-note", "data-role": "stale", hidden: "" });
+    const figures = element("div", { class: "bo-figures", "data-role": "figures" });
     const panel = (role) => {
-      const p = element("div", { class: "bo-panel", "data-role": role });
+      const p = element("section", { class: "bo-panel", "data-role": role });
       figures.append(p);
       return p;
     };
-    const tools = element("div", { class: "bo-tools" });
-    const file = element("input", { type: "file", accept: "application/json,.json", hidden: "" });
+    const file = element("input", { type: "file", accept: "application/json,.json", hidden: "", "aria-label": "scenario file to import" });
     file.addEventListener("change", () => this.importFile(file));
-    tools.append(
-      this.tool("Export scenario JSON", () => this.exportScenario(), "export-json"),
-      this.tool("Import JSON…", () => file.click(), "import-json"),
-      this.tool("Series CSV", () => this.exportCsv(), "export-csv"),
-      this.tool("Plots PNG", () => this.exportPngs(), "export-png"),
-      file,
-    );
+    const tools = element("div", { class: "bo-tools", role: "toolbar", "aria-label": "scenario and exports" },
+      this.tool("Undo", "undo the last change", () => this.undo(), "undo"),
+      this.tool("Reset", "reset to the starting scenario", () => this.reset(), "reset"),
+      this.tool("Export JSON", "export the scenario as JSON", () => this.exportScenario(), "export-json"),
+      this.tool("Import JSON…", "import a scenario from a JSON file", () => file.click(), "import-json"),
+      this.tool("Series CSV", "export the simulated series as CSV", () => this.exportCsv(), "export-csv"),
+      this.tool("Plots PNG", "export every figure shown as PNG", () => this.exportPngs(), "export-png"),
+      file);
     this.root.replaceChildren(
       styleNode(),
       element("div", { class: "bo-top" }, this.status, tools),
+      this.announcer,
       this.message,
-      element("div", { class: "bo-layout" }, controls, figures),
+      this.notes,
+      element("div", { class: "bo-layout" }, element("div", { class: "bo-results" }, this.staleNote, figures), controls),
     );
     this.controls = new Controls(controls, {
       onNumber: (path, value) => {
         const next = withNumber(this.scenario, path, value);
-        this.setScenario(next, { path, edited: true });
+        this.change(next, { path });
         this.controls.sync(next, path);
       },
-      onScenario: (s) => this.setScenario(complete(s), { render: true, edited: true }),
-      onInvalid: (path, message) => {
-        this.controls.clearErrors();
-        this.controls.showError(path, message);
-      },
+      onScenario: (s, focus) => this.change(complete(s), { render: true, focus }),
+      onInvalid: (path, message) => this.invalid(path, message),
     });
+    const save = (name, blob) => download(this.root, `${this.name}-${name}`, blob);
     this.table = new ModeTable(panel("table"));
-    this.eigen = new EigenvaluePlot(panel("eigenvalues"));
-    this.shapes = new ShapePlot(panel("shapes"));
-    this.error = new ErrorPlot(panel("error"));
-    this.modeError = new ModeErrorPlot(panel("mode-error"));
-    this.beam = new BeamAnimation(panel("beam"));
-    this.tuning = new TuningPlot(panel("tuning"), (gamma) => {
+    const fig1 = panel("error");
+    this.error = new ErrorPlot(fig1, save);
+    this.diagnosis = new Diagnosis(fig1, (gamma) => {
       const s = clone(this.scenario);
       s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
-      this.setScenario(s, { render: true, edited: true });
+      this.change(s, { render: true, focus: "observer.gamma[0]" });
     });
-    this.placement = new PlacementMap(panel("placement"), (kind, at) => this.setScenario(addSensor(this.scenario, kind, at), { render: true, edited: true }));
-    this.kalman = new KalmanPlot(panel("kalman"));
-    this.plots = [this.eigen.plot, this.shapes.plot, this.error.plot, this.modeError.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
+    this.modeError = new ModeErrorPlot(panel("mode-error"), save);
+    this.eigen = new EigenvaluePlot(panel("eigenvalues"), save);
+    this.shapes = new ShapePlot(panel("shapes"), save);
+    this.beam = new BeamAnimation(panel("beam"), save);
+    this.tuning = new TuningPlot(panel("tuning"), save);
+    this.placement = new PlacementMap(panel("placement"), (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }), save);
+    this.kalman = new KalmanPlot(panel("kalman"), save);
+    this.plots = [this.error.plot, this.modeError.plot, this.eigen.plot, this.shapes.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
   }
 
-  tool(text, onClick, role) {
-    const b = element("button", { type: "button", text, "data-role": role });
+  tool(text, name, onClick, role) {
+    const b = element("button", { type: "button", text, "data-role": role, "aria-label": name });
     b.addEventListener("click", onClick);
     return b;
   }
 
-  banner(text) {
-    this.message.textContent = text || "";
+  /** The banner: a message, with buttons for the ways out. */
+  banner(text, actions = []) {
+    this.message.replaceChildren();
+    if (!text) return;
+    this.message.append(element("span", { text }));
+    for (const { label, run, role } of actions) {
+      const b = element("button", { type: "button", text: label, "data-role": role });
+      b.addEventListener("click", run);
+      this.message.append(" ", b);
+    }
+  }
+
+  resetActions() {
+    return [{ label: "Reset to the paper preset", run: () => this.change(complete({}), { render: true, focus: "preset" }), role: "reset-paper" }];
   }
 
   /** The scenario being edited (a full copy). */
@@ -125,66 +180,163 @@ export class Widget {
     return clone(this.scenario);
   }
 
+  /** Shows and computes a complete scenario (as the controls hold it). */
+  setScenario(scenario, { render = true } = {}) {
+    this.change(scenario, { render, edited: false });
+  }
+
   /**
-   * Shows and computes `scenario` (partial is fine). `edited` marks a change
-   * the user made in the widget: it fires "scenariochange" on the root.
+   * A scenario from outside (an attribute, a link, an import, a notebook
+   * kernel), partial or not: completed, shown, computed. One whose shape the
+   * controls cannot show is refused with the core's message naming the
+   * field; the widget then shows the paper preset, and says so.
    */
-  setScenario(scenario, { render = false, edited = false } = {}) {
+  async load(partial, source = "the scenario") {
     if (this.destroyed) return;
-    this.scenario = scenario;
-    if (render) this.controls.render(scenario);
-    else this.controls.scenario = scenario;
-    if (this.hashKey) {
-      this.hash = encodeHash(scenario, this.hashKey, location.hash);
-      history.replaceState(null, "", this.hash);
+    const where = unrenderable(partial);
+    if (where === null) {
+      this.change(complete(partial), { render: true, edited: false, source });
+      return;
     }
-    if (edited) this.root.dispatchEvent(new CustomEvent("scenariochange", { detail: clone(scenario) }));
+    const serial = ++this.serial;
+    const message = (await this.computer.validate(partial)) || `${where}: cannot be shown by the controls`;
+    if (this.destroyed || serial !== this.serial) return;
+    this.change(complete({}), { render: true, edited: false });
+    this.banner(`${source} is refused: ${message}. The widget shows the paper preset instead.`, this.resetActions());
+    this.keepBanner = true;
+    this.report(summaryOf(null, null, message));
+  }
+
+  /**
+   * The scenario becomes `scenario`: rendered or kept in the controls,
+   * remembered for undo, written to the hash (only after an edit of the
+   * user's), announced ("scenariochange") and computed.
+   */
+  change(scenario, { render = false, edited = true, path = null, focus, fromUndo = false } = {}) {
+    if (this.destroyed) return;
+    if (edited && !fromUndo && this.scenario) this.remember(path);
+    this.scenario = scenario;
+    this.lastEdited = path;
+    if (render) this.controls.render(scenario, focus);
+    else this.controls.scenario = scenario;
+    if (edited) {
+      this.keepBanner = false;
+      if (this.hashKey) {
+        this.hash = encodeHash(scenario, this.hashKey, location.hash);
+        history.replaceState(null, "", this.hash);
+      }
+      this.root.dispatchEvent(new CustomEvent("scenariochange", { detail: clone(scenario) }));
+    }
     this.compute();
   }
 
-  /** A scenario from outside (an attribute, a notebook kernel): completed, shown, computed. */
-  load(scenario) {
-    this.setScenario(complete(scenario), { render: true });
+  remember(path) {
+    const now = performance.now();
+    const last = this.history[this.history.length - 1];
+    if (last && path && last.path === path && now - last.at < COALESCE_MS) {
+      last.at = now;
+      return;
+    }
+    this.history.push({ scenario: clone(this.scenario), path, at: now });
+    if (this.history.length > HISTORY) this.history.shift();
+  }
+
+  /** Back to the scenario before the last change. */
+  undo() {
+    const last = this.history.pop();
+    if (last) this.change(last.scenario, { render: true, fromUndo: true, focus: last.path || "undo" });
+    else this.status.textContent = "nothing to undo";
+  }
+
+  /** Back to the scenario the widget started with. */
+  reset() {
+    this.change(complete(unrenderable(this.initial) === null ? this.initial : {}), { render: true, focus: "reset" });
+  }
+
+  /** A field holds no number: the figures are not of what it says. */
+  invalid(path, message) {
+    this.serial += 1;
+    this.lastEdited = path;
+    this.controls.clearErrors();
+    this.controls.showError(path, message);
+    this.refused(message, false);
+  }
+
+  /** The widget's state for a refused scenario or field. */
+  refused(message, placed) {
+    clearInterval(this.timer);
+    this.status.classList.remove("bo-busy");
+    this.root.dataset.state = "refused";
+    this.markCurrent(false);
+    if (!placed) this.status.textContent = "input refused; the figures show the last valid scenario";
+    this.announce(`Input refused: ${message}`);
+    this.report(summaryOf(null, null, message));
+  }
+
+  /** Marks the figures as the current scenario's, or as an older one's. */
+  markCurrent(current) {
+    this.root.dataset.current = String(current);
+    this.staleNote.hidden = current || !this.analysis;
+    this.staleNote.textContent = current ? "" : "These figures show the last valid scenario, not what the fields say now.";
+  }
+
+  announce(text) {
+    this.announcer.textContent = text;
   }
 
   async compute() {
-    const serial = (this.serial = (this.serial || 0) + 1);
+    const serial = (this.serial += 1);
     const scenario = clone(this.scenario);
     const started = performance.now();
     this.root.dataset.state = "computing";
     clearInterval(this.timer);
+    this.progress = null;
     this.timer = setInterval(() => {
-      this.status.textContent = `computing… ${((performance.now() - started) / 1000).toFixed(1)} s`;
+      const percent = this.progress === null ? "" : ` ${Math.round(100 * this.progress)} %`;
+      this.status.textContent = `computing…${percent} ${((performance.now() - started) / 1000).toFixed(1)} s`;
       this.status.classList.add("bo-busy");
     }, 150);
-    const result = await this.computer.request(requestFor(scenario));
-    if (result.stale || this.destroyed) return;
-    if (serial !== this.serial) {
-      // an older request finished while a newer one waits: show it, keep waiting
-      if (result.ok) {
-        this.analysis = result.analysis;
-        this.analysed = scenario;
-        this.draw();
-      }
-      return;
-    }
+    const result = await this.computer.request(requestFor(scenario), (fraction) => {
+      if (serial === this.serial) this.progress = fraction;
+    });
+    // a result for an older edit never overwrites a newer state
+    if (result.stale || this.destroyed || serial !== this.serial) return;
     clearInterval(this.timer);
     this.status.classList.remove("bo-busy");
     this.controls.clearErrors();
     if (!result.ok) {
-      this.root.dataset.state = "refused";
       const path = fieldOfError(result.message, this.controls.errorPaths);
-      if (!(path && this.controls.showError(path, result.message))) this.banner(result.message);
-      else this.banner("");
+      const placed = Boolean(path && this.controls.showError(path, result.message, this.lastEdited));
+      const actions = [];
+      const unknown = unknownFieldOf(result.message);
+      if (unknown) actions.push({ label: `Remove ${unknown}`, run: () => this.change(withoutPath(this.scenario, unknown), { render: true }), role: "remove-unknown" });
+      if (/"simulation": false/.test(result.message) && this.scenario.simulation) {
+        actions.push({ label: "Switch the simulation off", run: () => this.change(withSimulation(this.scenario, false), { render: true, focus: "simulation-toggle" }), role: "simulation-off" });
+      }
+      if (!this.keepBanner) {
+        // the message at its field is enough, unless there is a way out to offer
+        if (actions.length || !placed) this.banner(result.message, [...actions, ...this.resetActions()]);
+        else this.banner("");
+      }
       this.status.textContent = "input refused; the figures show the last valid scenario";
-      this.report(summaryOf(null, null, result.message));
+      this.refused(result.message, true);
       return;
     }
-    this.banner(result.analysis.notes.join(" "));
+    if (!this.keepBanner) this.banner("");
+    this.notes.textContent = result.analysis.notes.join(" ");
     this.analysis = result.analysis;
     this.analysed = scenario;
-    this.draw();
-    this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${result.analysis.modes.length} modes, error spectrum by ${result.analysis.observer.method} solver)`;
+    // one figure per task, so that no task keeps the page busy; a newer
+    // result stops an older drawing
+    for (const step of this.drawing()) {
+      step();
+      await new Promise((r) => setTimeout(r, 0));
+      if (this.destroyed || serial !== this.serial) return;
+    }
+    this.markCurrent(true);
+    const a = result.analysis;
+    this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${a.modes.length} modes, error spectrum by ${a.observer.method} solver)`;
+    this.announce(`Computed: ${a.modes.length} modes, ${a.observability.observable ? "observable" : "not observable"}, slowest error decay ${formatValue(a.observer.slowest_decay_rate)} 1/s.`);
     this.root.dataset.state = "ready";
     this.root.dispatchEvent(new CustomEvent("analysis", { detail: this.analysis }));
     this.report(summaryOf(result.analysis, result.ms));
@@ -196,47 +348,74 @@ export class Widget {
     this.root.dispatchEvent(new CustomEvent("summary", { detail: summary }));
   }
 
-  draw() {
+  /** The figures' drawing, one step per figure, the key ones first. */
+  drawing() {
     const a = this.analysis;
     const s = this.analysed;
-    this.table.show(a);
-    this.eigen.show(a);
-    this.shapes.show(a, s);
-    this.tuning.show(a);
-    this.placement.show(a);
-    this.kalman.show(a);
-    if (a.simulation) {
-      this.error.show(a);
-      this.modeError.show(a);
-      this.beam.show(a, s);
-    }
+    return [
+      () => this.table.show(a),
+      () => {
+        this.diagnosis.show(a, DESIGN_AIDS_MODES);
+        this.error.show(a);
+      },
+      () => this.modeError.show(a),
+      () => this.eigen.show(a),
+      () => this.shapes.show(a, s),
+      () => this.beam.show(a, s),
+      () => this.tuning.show(a, DESIGN_AIDS_MODES),
+      () => this.placement.show(a, DESIGN_AIDS_MODES),
+      () => this.kalman.show(a),
+    ];
+  }
+
+  /** Draws every figure at once. */
+  draw() {
+    for (const step of this.drawing()) step();
+  }
+
+  /** True when the figures show the scenario the fields hold. */
+  get current() {
+    return this.root.dataset.current === "true";
   }
 
   exportScenario() {
-    download("scenario.json", new Blob([JSON.stringify(this.scenario, null, 2) + "\n"], { type: "application/json" }));
+    download(this.root, `${this.name}-scenario.json`, new Blob([JSON.stringify(this.scenario, null, 2) + "\n"], { type: "application/json" }));
   }
 
   exportCsv() {
-    if (!this.analysis) return;
-    download("series.csv", new Blob([toCsv(seriesColumns(this.analysis))], { type: "text/csv" }));
+    if (!this.analysis || !this.current) return this.say("nothing to export: the figures do not show the current scenario (it is refused or computing)");
+    if (!this.analysis.simulation) return this.say("nothing to export: the current scenario is not simulated (switch the simulation on)");
+    const header = `# beam-observer series; scenario: ${JSON.stringify(this.analysed)}\r\n`;
+    download(this.root, `${this.name}-series.csv`, new Blob([header + toCsv(seriesColumns(this.analysis))], { type: "text/csv" }));
   }
 
   exportPngs() {
-    const names = ["eigenvalues", "mode-shapes", "error", "mode-error", "beam", "tuning", "placement", "kalman"];
-    this.plots.forEach((plot, i) => plot.canvas.toBlob((blob) => blob && download(`${names[i]}.png`, blob), "image/png"));
+    const shown = this.plots.filter((p) => p.shown);
+    if (shown.length === 0) return this.say("nothing to export: no figure shows data");
+    for (const plot of shown) plot.exportPng();
+  }
+
+  /** A one-line answer in the status line (and to screen readers). */
+  say(text) {
+    this.status.textContent = text;
+    this.announce(text);
   }
 
   async importFile(input) {
     const file = input.files && input.files[0];
     input.value = "";
     if (!file) return;
+    let value;
     try {
-      const value = JSON.parse(await file.text());
+      value = JSON.parse(await file.text());
       if (typeof value !== "object" || value === null || Array.isArray(value)) throw new Error("not a JSON object");
-      this.setScenario(complete(value), { render: true, edited: true });
     } catch (e) {
       this.banner(`${file.name}: cannot import (${e.message})`);
+      return;
     }
+    this.remember(null);
+    await this.load(value, file.name);
+    this.root.dispatchEvent(new CustomEvent("scenariochange", { detail: clone(this.scenario) }));
   }
 
   /** Ends the worker, the timers, the animation and every listener; empties the root. */
@@ -251,126 +430,16 @@ export class Widget {
     this.root.replaceChildren();
     this.root.classList.remove("bo-widget");
     delete this.root.dataset.state;
+    delete this.root.dataset.current;
   }
 }
 
 /**
  * Puts a widget into `element`; returns it (getScenario, setScenario, load,
- * destroy). Options: `hash` keeps the scenario in the URL hash (true: under
- * "scenario"; a string: under that key).
+ * undo, reset, destroy). Options: `hash` keeps the scenario in the URL hash
+ * (true: under "scenario"; a string: under that key); `name` prefixes
+ * exported files.
  */
 export function mount(target, scenario = {}, options = {}) {
   return new Widget(target, scenario, options);
-}
-
-/**
- * <beam-observer-widget scenario='{"modes": 8}' hash></beam-observer-widget>
- *
- * - `scenario` (attribute, JSON; or the property) may change at any time:
- *   the widget recomputes.
- * - `hash` keeps the scenario in the URL under the attribute's value, the
- *   element's id, or "scenario" (one key per widget).
- * - `.value` is `{scenario, summary}` (contract.md, "Notebook hosts"); an
- *   `input` event fires on the element after every computation, so that
- *   an Observable view or any page script can follow it. The controls' own
- *   input events stay inside.
- * - Removing the element ends its worker; putting it back starts a new one
- *   on the last scenario.
- */
-export class BeamObserverElement extends HTMLElement {
-  static get observedAttributes() {
-    return ["scenario"];
-  }
-
-  constructor() {
-    super();
-    this.value = { scenario: null, summary: null };
-    this.addEventListener("input", (e) => {
-      if (e.target !== this) e.stopImmediatePropagation();
-    });
-    this.addEventListener("summary", (e) => {
-      this.value = { scenario: this.widget ? this.widget.getScenario() : null, summary: e.detail };
-      this.dispatchEvent(new Event("input", { bubbles: true }));
-    });
-  }
-
-  /** The scenario to show: the attribute's JSON, or what was set as the property. */
-  get scenario() {
-    return this.widget ? this.widget.getScenario() : this.pending || this.parsed().scenario;
-  }
-
-  set scenario(value) {
-    if (this.widget) this.widget.load(value || {});
-    else this.pending = value || {};
-  }
-
-  parsed() {
-    const attribute = this.getAttribute("scenario");
-    if (!attribute) return { scenario: {} };
-    try {
-      const value = JSON.parse(attribute);
-      if (typeof value !== "object" || value === null || Array.isArray(value)) throw new Error("not a JSON object");
-      return { scenario: value };
-    } catch (e) {
-      return { scenario: {}, error: `beam-observer-widget: the scenario attribute is not a valid JSON object (${e.message})` };
-    }
-  }
-
-  /** Mounts the widget (on connection, or at once for a view). */
-  start() {
-    clearTimeout(this.ending);
-    if (this.widget) return;
-    const { scenario, error } = this.parsed();
-    const hash = this.hasAttribute("hash") ? this.getAttribute("hash") || this.id || "scenario" : false;
-    this.widget = mount(this, this.kept || this.pending || scenario, { hash });
-    this.pending = null;
-    this.value = { scenario: this.widget.getScenario(), summary: null };
-    if (error) this.widget.banner(error);
-  }
-
-  connectedCallback() {
-    this.start();
-  }
-
-  attributeChangedCallback(name, old, value) {
-    if (!this.widget || old === value) return;
-    const { scenario, error } = this.parsed();
-    if (error) this.widget.banner(error);
-    else this.widget.load(scenario);
-  }
-
-  disconnectedCallback() {
-    // a move within the page reconnects at once: end the worker only when
-    // the element stays out of the document
-    clearTimeout(this.ending);
-    this.ending = setTimeout(() => {
-      if (this.isConnected) return;
-      this.destroy();
-    }, 0);
-  }
-
-  /** Ends the widget now (its worker, timers, listeners). */
-  destroy() {
-    clearTimeout(this.ending);
-    if (!this.widget) return;
-    this.kept = this.widget.getScenario();
-    this.widget.destroy();
-    this.widget = null;
-  }
-}
-
-if (typeof customElements !== "undefined" && !customElements.get("beam-observer-widget")) customElements.define("beam-observer-widget", BeamObserverElement);
-
-/**
- * An Observable view: a live widget whose `.value` is `{scenario, summary}`,
- * firing `input` after every computation (`const beam = view(beamView({modes:
- * 8}))` in a notebook). Its worker ends when the element leaves the page
- * (a re-run cell) or when `invalidation` resolves.
- */
-export function view(scenario = {}, { invalidation } = {}) {
-  const el = document.createElement("beam-observer-widget");
-  el.scenario = scenario;
-  el.start();
-  if (invalidation) invalidation.then(() => el.destroy());
-  return el;
 }

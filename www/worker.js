@@ -2,10 +2,12 @@
 // of modes, 10^5 samples) never block the page. The page compiles the core
 // once and sends it as the first message ({module}); one Analyzer per
 // worker keeps the spectrum while only gains, inputs or the horizon change.
-// The same source runs as a module worker on the page and, bundled, as a
+// An analysis reports its progress ({id, progress}) as it goes; a
+// validation ({id, validate}) answers with the refusal message, if any. The
+// same source runs as a module worker on the page and, bundled, as a
 // classic worker inside dist/beam-observer.js.
 
-import { Analyzer, initSync } from "../pkg/beam_observer.js";
+import { Analyzer, initSync, validate } from "../pkg/beam_observer.js";
 
 let failure = null;
 let analyzer = null;
@@ -35,12 +37,22 @@ self.onmessage = (event) => {
     self.postMessage({ id, ok: false, message: failure });
     return;
   }
+  if ("validate" in event.data) {
+    let message;
+    try {
+      message = validate(event.data.validate);
+    } catch (e) {
+      message = e instanceof Error ? e.message : String(e);
+    }
+    self.postMessage({ id, message });
+    return;
+  }
   try {
     analyzer = analyzer || new Analyzer();
     const start = performance.now();
-    const analysis = analyzer.analyze(scenario);
+    const analysis = analyzer.analyze(scenario, (progress) => self.postMessage({ id, progress }));
     const ms = performance.now() - start;
-    self.postMessage({ id, ok: true, analysis, ms }, [...buffers(analysis.simulation)]);
+    self.postMessage({ id, ok: true, analysis, ms }, [...buffers([analysis.simulation, analysis.shapes])]);
   } catch (e) {
     // a refused scenario (an Error naming the field) or, should the core
     // ever panic, the RuntimeError: a fresh analyser for the next request

@@ -3,6 +3,7 @@
 // tests/e2e/artifacts/. Fails on any console error or failed request.
 
 import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
+import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
 const suite = new Suite("e2e");
@@ -169,7 +170,7 @@ await test("a heavy request does not freeze the page", async () => {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
   assert.ok(Date.now() - t0 < 1000, "main thread blocked");
   await ready(page);
-  assert.equal((await tableLambdas(page)).length, 60);
+  assert.match(await page.textContent('[data-role="summary"]'), /rank 120 of 120/);
   await page.close();
 });
 
@@ -226,6 +227,8 @@ await test("two widgets embed on one page", async () => {
   await page.screenshot({ path: `${artifacts}embed.png`, fullPage: true });
   await page.close();
 });
+
+await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
 
 await browser.close();
 server.kill();

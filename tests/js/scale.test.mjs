@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { extent, formatTick, formatValue, linearTicks, logTicks, makeScale } from "../../www/scale.js";
+import { extent, formatTick, formatTicks, formatValue, linearTicks, logTicks, makeScale } from "../../www/scale.js";
 
 test("linear ticks are nice and cover the range", () => {
   const unit = linearTicks(0, 1, 5);
@@ -44,4 +44,11 @@ test("numbers format compactly", () => {
   assert.equal(formatTick(0.25), "0.25");
   assert.equal(formatValue(767.1325737), "767.133");
   assert.equal(formatValue(1.2962e-7), "1.29620e-7");
+});
+
+test("one axis, one notation", () => {
+  assert.deepEqual(formatTicks([1e3, 1e4, 1e5], true), ["10³", "10⁴", "10⁵"], "never 1000 beside 10⁵");
+  assert.deepEqual(formatTicks([0, 5e4, 1e5, 1.5e5]), ["0", "5×10⁴", "10⁵", "1.5×10⁵"]);
+  assert.deepEqual(formatTicks([0, 0.5, 1]), ["0", "0.5", "1"]);
+  assert.deepEqual(formatTicks([-2e-4, 0, 2e-4]), ["-2×10⁻⁴", "0", "2×10⁻⁴"]);
 });
