@@ -51,6 +51,7 @@
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
+use crate::hamiltonian::{Secular, Weight, stable_root};
 use crate::observer::error_matrix;
 use crate::simulate::error_energy;
 use nalgebra::{Complex, DMatrix, DVector};
@@ -317,38 +318,21 @@ impl Balanced {
 
 /// The stabilising P of the filter Riccati equation (balanced coordinates)
 /// and the eigenvalues of A - LC, two per mode in mode order (Im >= 0 first),
-/// from the secular equation (module doc); None where Aberth's iteration
-/// does not converge cleanly.
+/// from the secular equation (module doc, [`crate::hamiltonian`]); None
+/// where Aberth's iteration does not converge cleanly.
 fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
     let n = lambda.len();
-    let secular = Secular { lambda, c, process, measurement };
-    // first-order guesses delta^2 = -q c_a^T R_a(0)^-1 c_a, inside the gap
-    let mut delta: Vec<C64> = (0..n)
-        .map(|a| {
-            let kappa = secular.anchored(a, C64::new(0.0, 0.0))?.kappa;
-            let guess = C64::new(0.0, 1.0) * kappa.sqrt();
-            let limit = 0.25 * secular.gap(a);
-            Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
-        })
-        .collect::<Option<_>>()?;
-    let anchors: Vec<C64> = lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
-    let converged = crate::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_SECULAR_ITERATIONS, |k, d| secular.newton_step(k, d));
-    // each root in the upper half plane: M is positive definite for real
-    // zeta, so no root is real, and one that is flags a failed iteration
-    if !converged || delta.iter().any(|z| z.im.is_nan() || z.im <= 0.0) {
-        return None;
-    }
+    let secular = Secular { lambda, vectors: c, weight: Weight::Constant(process), diagonal: measurement };
+    // M is positive definite for real zeta, so no root is real
+    let delta = secular.roots()?;
     let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
     let q = process;
     let mut x1 = DMatrix::zeros(2 * n, 2 * n);
     let mut x2 = DMatrix::zeros(2 * n, 2 * n);
     let mut eigenvalues = Vec::with_capacity(2 * n);
     for k in 0..n {
-        // mu^2 = -lambda_k + delta, mu = -(i omega_k + tau) the stable root
-        // with Im < 0: tau = delta / (i omega (1 + sqrt(1 - delta / lambda)))
-        let one = C64::new(1.0, 0.0);
-        let tau = delta[k] / (C64::new(0.0, omega[k]) * (one + (one - delta[k] / lambda[k]).sqrt()));
-        let mu = -(C64::new(0.0, omega[k]) + tau);
+        // mu^2 = -lambda_k + delta, mu the stable root with Im < 0
+        let mu = stable_root(lambda[k], delta[k]);
         if mu.re.is_nan() || mu.re >= 0.0 {
             return None;
         }
@@ -379,78 +363,6 @@ fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[
     let p = (&p_transposed + p_transposed.transpose()) * 0.5;
     p.iter().all(|v| v.is_finite()).then_some((p, eigenvalues))
 }
-
-const MAX_SECULAR_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
-
-/// The secular matrix M(zeta) of the filter (module doc), anchored at a
-/// pole -lambda_a.
-struct Secular<'a> {
-    lambda: &'a [f64],
-    c: &'a [Vec<f64>],
-    process: f64,
-    measurement: &'a [f64],
-}
-
-/// M at zeta = -lambda_a + delta with the anchor's pole taken out.
-struct Anchored {
-    /// sum over the other poles of d/dzeta log (zeta + lambda_j)^2
-    poles: C64,
-    /// tr(R_a^-1 R_a')
-    trace: C64,
-    /// q c_a^T R_a^-1 c_a and its derivative in delta
-    kappa: C64,
-    kappa_prime: C64,
-    /// R_a^-1 c_a, the null vector of M at a root
-    u: DVector<C64>,
-}
-
-impl Secular<'_> {
-    /// Distance from -lambda_a to its nearest other pole (or to zero).
-    fn gap(&self, a: usize) -> f64 {
-        crate::aberth::anchor_gap(self.lambda, a, self.lambda[a])
-    }
-
-    /// R_a = R + q sum_{j != a} c_j c_j^T / (zeta + lambda_j)^2, its
-    /// derivative, and what the Newton step and the eigenvector need.
-    fn anchored(&self, a: usize, delta: C64) -> Option<Anchored> {
-        let sensors = self.measurement.len();
-        let q = self.process;
-        let mut rest = DMatrix::from_fn(sensors, sensors, |i, j| C64::new(if i == j { self.measurement[i] } else { 0.0 }, 0.0));
-        let mut rest_prime = DMatrix::<C64>::zeros(sensors, sensors);
-        let mut poles = C64::new(0.0, 0.0);
-        for (j, cj) in self.c.iter().enumerate().filter(|&(j, _)| j != a) {
-            let inverse = (C64::new(self.lambda[j] - self.lambda[a], 0.0) + delta).inv();
-            let square = inverse * inverse;
-            poles += 2.0 * inverse;
-            let (value, slope) = (q * square, -2.0 * q * square * inverse);
-            for s in 0..sensors {
-                for t in 0..sensors {
-                    let cc = cj[s] * cj[t];
-                    rest[(s, t)] += value * cc;
-                    rest_prime[(s, t)] += slope * cc;
-                }
-            }
-        }
-        let ca = DVector::from_fn(sensors, |s, _| C64::new(self.c[a][s], 0.0));
-        let lu = rest.lu();
-        let u = lu.solve(&ca)?;
-        let rest_inv_prime = lu.solve(&rest_prime)?;
-        let kappa = q * ca.dot(&u);
-        let kappa_prime = -q * ca.dot(&(&rest_inv_prime * &u));
-        Some(Anchored { poles, trace: rest_inv_prime.trace(), kappa, kappa_prime, u })
-    }
-
-    /// Newton's correction p/p' at zeta = -lambda_a + delta: p ~ det R_a h,
-    /// h = delta^2 + kappa, so p'/p = (other poles) + tr(R_a^-1 R_a') + h'/h.
-    fn newton_step(&self, a: usize, delta: C64) -> Option<C64> {
-        let m = self.anchored(a, delta)?;
-        let h = delta * delta + m.kappa;
-        let h_prime = 2.0 * delta + m.kappa_prime;
-        let denominator = h * (m.poles + m.trace) + h_prime;
-        (denominator != C64::new(0.0, 0.0)).then(|| h / denominator)
-    }
-}
-
 
 /// The error matrix A - LC for a full 2N x S gain.
 pub fn error_matrix_full(galerkin: &Galerkin, l: &DMatrix<f64>) -> DMatrix<f64> {

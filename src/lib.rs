@@ -18,6 +18,7 @@ pub mod design;
 pub mod error;
 pub mod expm;
 pub mod galerkin;
+pub mod hamiltonian;
 pub mod json;
 pub mod kalman;
 pub mod kernel;

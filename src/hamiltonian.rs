@@ -1,0 +1,150 @@
+//! The Hamiltonian of a Riccati equation for an undamped modal system, by
+//! its secular equation: shared by the Kalman-Bucy filter (`kalman`) and the
+//! LQR of the observer's model (`lqr`), which are dual problems.
+//!
+//! In balanced coordinates (omega_j q_j, p_j) the model's A is skew, and the
+//! Hamiltonian is a rank-r change of a block-triangular matrix, r the
+//! number of outputs (filter) or inputs (control). Its eigenvalues mu are
+//! the roots of det M(zeta) in zeta = mu^2, with one vector v_j per mode
+//! (the filter: c_j, the sensors' row; the control: b_j, the inputs')
+//!
+//! ```text
+//! M(zeta) = R + sum_j w_j(zeta) v_j v_j^T / (zeta + lambda_j)^2,
+//!   filter:  w_j = q                 (a white force of intensity q on every mode)
+//!   control: w_j = s (lambda_j - zeta) (the state weight s on the energy sum lambda_j q_j^2 + p_j^2)
+//! ```
+//!
+//! prod_j (zeta + lambda_j)^2 det M has degree 2N: two roots near each
+//! -lambda_j, a conjugate pair zeta = -lambda_a + delta and its conjugate.
+//! They are found by Aberth's iteration with each root written as its
+//! offset delta from the anchor, the anchor's double pole removed by the
+//! determinant lemma: delta^2 det M = det R_a (delta^2 + kappa_a(delta)),
+//! kappa_a = w_a v_a^T R_a^-1 v_a with R_a the sum without the anchor's
+//! term. The stable mu of each root, and the null vector u = R_a^-1 v_a of
+//! M there, give the Riccati solution's eigenvectors in closed form (each
+//! caller's own, as the two problems' vectors differ).
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+type C64 = Complex<f64>;
+
+/// The weight w_j(zeta) of the secular matrix.
+#[derive(Clone, Copy, Debug)]
+pub enum Weight {
+    /// w_j = q (the filter's process noise intensity)
+    Constant(f64),
+    /// w_j = s (lambda_j - zeta) (the control's state weight)
+    Energy(f64),
+}
+
+/// The secular matrix M(zeta) of one Riccati equation.
+pub struct Secular<'a> {
+    pub lambda: &'a [f64],
+    /// v_j per mode (r entries each)
+    pub vectors: &'a [Vec<f64>],
+    pub weight: Weight,
+    /// the diagonal of R (r entries)
+    pub diagonal: &'a [f64],
+}
+
+/// M at zeta = -lambda_a + delta with the anchor's pole taken out.
+pub struct Anchored {
+    /// sum over the other poles of d/dzeta log (zeta + lambda_j)^2
+    pub poles: C64,
+    /// tr(R_a^-1 R_a')
+    pub trace: C64,
+    /// w_a v_a^T R_a^-1 v_a and its derivative in delta
+    pub kappa: C64,
+    pub kappa_prime: C64,
+    /// R_a^-1 v_a, the null vector of M at a root
+    pub u: DVector<C64>,
+}
+
+const MAX_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
+
+impl Secular<'_> {
+    /// Distance from -lambda_a to its nearest other pole (or to zero).
+    pub fn gap(&self, a: usize) -> f64 {
+        crate::aberth::anchor_gap(self.lambda, a, self.lambda[a])
+    }
+
+    /// w_j at zeta = -lambda_a + delta and its derivative in delta.
+    fn weight(&self, j: usize, a: usize, delta: C64) -> (C64, C64) {
+        match self.weight {
+            Weight::Constant(q) => (C64::new(q, 0.0), C64::new(0.0, 0.0)),
+            // lambda_j - zeta = lambda_j + lambda_a - delta
+            Weight::Energy(s) => (s * (C64::new(self.lambda[j] + self.lambda[a], 0.0) - delta), C64::new(-s, 0.0)),
+        }
+    }
+
+    /// R_a and its derivative, and what the Newton step and the
+    /// eigenvectors need.
+    pub fn anchored(&self, a: usize, delta: C64) -> Option<Anchored> {
+        let r = self.diagonal.len();
+        let mut rest = DMatrix::from_fn(r, r, |i, j| C64::new(if i == j { self.diagonal[i] } else { 0.0 }, 0.0));
+        let mut rest_prime = DMatrix::<C64>::zeros(r, r);
+        let mut poles = C64::new(0.0, 0.0);
+        for (j, vj) in self.vectors.iter().enumerate().filter(|&(j, _)| j != a) {
+            let inverse = (C64::new(self.lambda[j] - self.lambda[a], 0.0) + delta).inv();
+            let square = inverse * inverse;
+            poles += 2.0 * inverse;
+            let (w, w_prime) = self.weight(j, a, delta);
+            let (value, slope) = (w * square, w_prime * square - 2.0 * w * square * inverse);
+            for s in 0..r {
+                for t in 0..r {
+                    let vv = vj[s] * vj[t];
+                    rest[(s, t)] += value * vv;
+                    rest_prime[(s, t)] += slope * vv;
+                }
+            }
+        }
+        let va = DVector::from_fn(r, |s, _| C64::new(self.vectors[a][s], 0.0));
+        let lu = rest.lu();
+        let u = lu.solve(&va)?;
+        let rest_inv_prime = lu.solve(&rest_prime)?;
+        let (w, w_prime) = self.weight(a, a, delta);
+        let projection = va.dot(&u);
+        let kappa = w * projection;
+        let kappa_prime = w_prime * projection - w * va.dot(&(&rest_inv_prime * &u));
+        Some(Anchored { poles, trace: rest_inv_prime.trace(), kappa, kappa_prime, u })
+    }
+
+    /// Newton's correction p/p' at zeta = -lambda_a + delta: p ~ det R_a h,
+    /// h = delta^2 + kappa, so p'/p = (other poles) + tr(R_a^-1 R_a') + h'/h.
+    pub fn newton_step(&self, a: usize, delta: C64) -> Option<C64> {
+        let m = self.anchored(a, delta)?;
+        let h = delta * delta + m.kappa;
+        let h_prime = 2.0 * delta + m.kappa_prime;
+        let denominator = h * (m.poles + m.trace) + h_prime;
+        (denominator != C64::new(0.0, 0.0)).then(|| h / denominator)
+    }
+
+    /// The offsets delta_k of the N roots zeta_k = -lambda_k + delta_k in
+    /// the upper half plane, by Aberth's iteration from the first-order
+    /// guesses delta^2 = -kappa_a(0); None where it does not converge
+    /// cleanly (a root on the real line, or one that wanders).
+    pub fn roots(&self) -> Option<Vec<C64>> {
+        let n = self.lambda.len();
+        let mut delta: Vec<C64> = (0..n)
+            .map(|a| {
+                let kappa = self.anchored(a, C64::new(0.0, 0.0))?.kappa;
+                let guess = C64::new(0.0, 1.0) * kappa.sqrt();
+                let limit = 0.25 * self.gap(a);
+                Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
+            })
+            .collect::<Option<_>>()?;
+        let anchors: Vec<C64> = self.lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
+        let converged = crate::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
+        (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
+    }
+}
+
+/// The stable mu (Re < 0) of zeta = mu^2 = -lambda + delta, as -(i omega +
+/// tau) with tau = delta / (i omega (1 + sqrt(1 - delta / lambda))) carried
+/// without cancellation.
+pub fn stable_root(lambda: f64, delta: C64) -> C64 {
+    let omega = lambda.sqrt();
+    let one = C64::new(1.0, 0.0);
+    let tau = delta / (C64::new(0.0, omega) * (one + (one - delta / lambda).sqrt()));
+    -(C64::new(0.0, omega) + tau)
+}
