@@ -35,6 +35,9 @@ pub struct Analysis {
     /// the Kalman-Bucy filter for comparison, when `design.kalman` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kalman: Option<crate::kalman::Kalman>,
+    /// observer-based feedback, when `control` asks for it
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control: Option<crate::control::ControlReport>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }

@@ -14,6 +14,7 @@
 pub mod aberth;
 pub mod analysis;
 pub mod beam;
+pub mod control;
 pub mod design;
 pub mod error;
 pub mod expm;
@@ -23,6 +24,7 @@ pub mod json;
 pub mod kalman;
 pub mod kernel;
 pub mod limits;
+pub mod lqr;
 pub mod modal;
 pub mod modes;
 pub mod observability;
@@ -108,12 +110,28 @@ impl Model {
                 "no simulation: {n} modes exceed the {MAX_SIMULATED_MODES} a simulation propagates"
             ));
         }
+        let feedback = match &scenario.control {
+            Some(control) => Some(control::feedback(&plant, n, &observer, control)?),
+            None => None,
+        };
+        if let (Some(f), Some(spec)) = (&feedback, &scenario.simulation) {
+            let growth = -f.report.slowest_decay_rate;
+            if growth * spec.horizon > 690.0 {
+                return Err(InputError::new(
+                    "control",
+                    format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {} s its state would grow by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", spec.horizon, growth * spec.horizon),
+                ));
+            }
+        }
         let simulation = match scenario.simulation.as_ref() {
             Some(spec) => {
                 progress::stage(0.05, 0.6);
                 let response = self.plant_response(&plant, scenario, spec);
                 progress::stage(0.6, 0.9);
-                let mut s = simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?;
+                let mut s = match &feedback {
+                    Some(f) => control::simulate(&plant, all, n, &observer, &f.gain, &response, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
+                    None => simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
+                };
                 if !scenario.output.modal_series {
                     s.q = Default::default();
                     s.p = Default::default();
@@ -182,6 +200,7 @@ impl Model {
             tuning,
             placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
             kalman,
+            control: feedback.map(|f| f.report),
             notes,
         })
     }

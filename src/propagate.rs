@@ -72,11 +72,7 @@ impl Exosystem {
     pub fn write_mode(&self, m: &mut DMatrix<f64>, row: usize, plant: &Galerkin, j: usize, offset: usize) {
         m[(row, row + 1)] = 1.0;
         m[(row + 1, row)] = -plant.lambda[j];
-        for (i, state) in self.input_state.iter().enumerate() {
-            if let Some(state) = state {
-                m[(row + 1, offset + state)] += plant.b[j][i];
-            }
-        }
+        self.write_drive(m, row + 1, &plant.b[j], offset);
     }
 
     /// The rotation blocks (first state, omega) moved by `offset`.
@@ -106,6 +102,24 @@ impl Exosystem {
             s[o.state][first..].fill(o.amplitude);
         }
         s
+    }
+
+    /// u_i(t_k) of every input (zero where the input is zero), from
+    /// [`Exosystem::states`].
+    pub fn inputs(&self, h: f64, samples: usize) -> Vec<Vec<f64>> {
+        let states = self.states(h, samples);
+        self.input_state.iter().map(|state| state.map_or_else(|| vec![0.0; samples], |s| states[s].clone())).collect()
+    }
+
+    /// Writes the inputs' drive b_j . u into the state `row` of m (a p row
+    /// of a mode with input coefficients b), read from the exosystem at
+    /// `offset`.
+    pub fn write_drive(&self, m: &mut DMatrix<f64>, row: usize, b: &[f64], offset: usize) {
+        for (i, state) in self.input_state.iter().enumerate() {
+            if let Some(state) = state {
+                m[(row, offset + state)] += b[i];
+            }
+        }
     }
 
     /// The onsets with their states moved by `offset`.

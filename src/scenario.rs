@@ -158,6 +158,23 @@ pub struct Scenario {
     pub output: Output,
     /// the design aids asked for (`design`)
     pub design: Design,
+    /// observer-based feedback (`control`), None without
+    pub control: Option<Control>,
+}
+
+/// The feedback u = u_ext - K z_hat through every input (the shaker force,
+/// then the patches), z_hat the observer's state (`control`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Control {
+    /// K of the LQR of the observer's model for the cost integral of
+    /// state_weight E(z) + u^T diag(input_weight) u
+    Lqr { state_weight: f64, input_weight: Vec<f64> },
+    /// K given (inputs x 2N, state order q_1, p_1, ...)
+    Gain {
+        #[serde(rename = "K")]
+        k: Vec<Vec<f64>>,
+    },
 }
 
 /// Design aids beyond the paper (`design`): each is computed only when asked.
@@ -223,6 +240,7 @@ const SCENARIO_FIELDS: &[&str] = &[
     "simulation",
     "output",
     "design",
+    "control",
 ];
 
 impl Scenario {
@@ -262,7 +280,8 @@ impl Scenario {
         let initial = read_initial(field("initial"), modes, plant_modes)?;
         let output = read_output(field("output"), modes)?;
         let design = read_design(field("design"), modes, sensors.len())?;
-        let scenario = Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design };
+        let control = read_control(field("control"), modes, 1 + actuators.len())?;
+        let scenario = Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design, control };
         scenario.demand().check()?;
         Ok(scenario)
     }
@@ -353,6 +372,65 @@ fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Re
         design.kalman = Some(spec);
     }
     Ok(design)
+}
+
+/// `control`: absent, `{"kind": "lqr", "state_weight": 1, "input_weight": 1}`
+/// (a number for every input, or one per input) or `{"kind": "gain", "K":
+/// [[...]]}` (inputs x 2N, finite).
+fn read_control(value: Option<(&str, &Json)>, modes: usize, inputs: usize) -> Result<Option<Control>, InputError> {
+    let Some((path, v)) = value else { return Ok(None) };
+    let (kind, entries) = kind_of(Field { path, value: v }, &["kind", "state_weight", "input_weight", "K"], &["lqr", "gain"])?;
+    if modes > MAX_KALMAN_MODES {
+        return Err(InputError::new(path, format!("designs feedback for at most {MAX_KALMAN_MODES} observer modes (got {modes})")));
+    }
+    if kind == "lqr" {
+        only(path, entries, &["kind", "state_weight", "input_weight"], kind)?;
+        let mut state_weight = 1.0;
+        if let Some(v) = get(entries, "state_weight") {
+            let p = join(path, "state_weight");
+            state_weight = Field { path: &p, value: v }.number()?;
+            positive(&p, state_weight)?;
+        }
+        let input_weight = match get(entries, "input_weight") {
+            None => vec![1.0; inputs],
+            Some(v) => {
+                let p = join(path, "input_weight");
+                let f = Field { path: &p, value: v };
+                let values = match v {
+                    Json::Number(_) => vec![f.number()?; inputs],
+                    _ => {
+                        let items = f.array()?;
+                        if items.len() != inputs {
+                            return Err(f.error(format!("needs one weight per input (the force, then each piezo patch): {inputs} value(s) (got {})", items.len())));
+                        }
+                        items.iter().enumerate().map(|(i, item)| Field { path: &index(&p, i), value: item }.number()).collect::<Result<_, _>>()?
+                    }
+                };
+                for (i, &w) in values.iter().enumerate() {
+                    positive(&index(&p, i), w)?;
+                }
+                values
+            }
+        };
+        return Ok(Some(Control::Lqr { state_weight, input_weight }));
+    }
+    only(path, entries, &["kind", "K"], kind)?;
+    let kp = join(path, "K");
+    let k = get(entries, "K").ok_or_else(|| InputError::new(&kp, format!("is required: {inputs} row(s) (the force, then each piezo patch) of {} numbers", 2 * modes)))?;
+    let rows = Field { path: &kp, value: k }.array()?;
+    if rows.len() != inputs {
+        return Err(InputError::new(&kp, format!("needs one row per input (the force, then each piezo patch): {inputs} row(s) (got {})", rows.len())));
+    }
+    let mut gain = Vec::with_capacity(inputs);
+    for (i, row) in rows.iter().enumerate() {
+        let rp = index(&kp, i);
+        let items = Field { path: &rp, value: row }.array()?;
+        if items.len() != 2 * modes {
+            return Err(InputError::new(&rp, format!("needs 2N = {} numbers, state order q_1, p_1, ... (got {})", 2 * modes, items.len())));
+        }
+        gain.push(items.iter().enumerate().map(|(j, item)| Field { path: &index(&rp, j), value: item }.number()).collect::<Result<Vec<f64>, _>>()?);
+    }
+    Ok(Some(Control::Gain { k: gain }))
 }
 
 fn read_beam(value: Option<(&str, &Json)>) -> Result<Beam, InputError> {

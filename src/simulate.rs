@@ -51,6 +51,21 @@ pub struct Simulation {
     pub y_hat: Vec<Vec<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field: Option<DeflectionField>,
+    /// with feedback (`control`): the applied inputs and the plant's energy
+    /// with and without it
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlSeries>,
+}
+
+/// The series of a simulation with feedback (contract.md, "Feedback control").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ControlSeries {
+    /// u_i(t_k) = u_ext,i - (K z_hat)_i, per input (the force, then the patches)
+    pub u: Vec<Vec<f64>>,
+    /// E = sum over the plant's modes of lambda_j q_j^2 + p_j^2, with feedback
+    pub energy: Vec<f64>,
+    /// the same without feedback
+    pub open_loop_energy: Vec<f64>,
 }
 
 impl Simulation {
@@ -83,6 +98,7 @@ impl Simulation {
             && all(&self.y)
             && all(&self.y_hat)
             && self.field.as_ref().is_none_or(|f| all(&f.w) && all(&f.w_hat))
+            && self.control.as_ref().is_none_or(|c| all(&c.u) && finite(&c.energy) && finite(&c.open_loop_energy))
     }
 }
 
@@ -150,6 +166,13 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     PlantResponse { q: Arc::new(q), p: Arc::new(p) }
 }
 
+/// t_k = k h, k < samples (the last exactly the horizon), and h.
+pub(crate) fn time_grid(spec: &SimulationSpec) -> (Vec<f64>, f64) {
+    let samples = spec.samples;
+    let h = spec.horizon / (samples - 1) as f64;
+    ((0..samples).map(|k| if k + 1 == samples { spec.horizon } else { k as f64 * h }).collect(), h)
+}
+
 /// kappa/2 Delta^2 + m/2 delta^2: a mode's share of error_norm2 (Fig. 1).
 pub fn error_energy(kappa: f64, m: f64, delta_q: f64, delta_p: f64) -> f64 {
     0.5 * kappa * delta_q * delta_q + 0.5 * m * delta_p * delta_p
@@ -180,10 +203,8 @@ pub fn simulate(
     let f = &observer.f;
     let plant_modes = plant.modes();
     let rest = plant_modes - n;
-    let sensors = plant.sensors();
     let samples = spec.samples;
-    let h = spec.horizon / (samples - 1) as f64;
-    let t: Vec<f64> = (0..samples).map(|k| if k + 1 == samples { spec.horizon } else { k as f64 * h }).collect();
+    let (t, h) = time_grid(spec);
     let exo = Exosystem::new(input);
 
     let PlantResponse { q, p } = plant_response;
@@ -224,8 +245,35 @@ pub fn simulate(
         (propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None), scale)
     };
 
+    let simulation = assemble(plant, modes, n, spec, t, errors.as_slice(), errors.nrows(), &scale, q, p, kappa, m);
+    verify(&simulation, plant, observer, input, initial, n)?;
+    Ok(simulation)
+}
+
+/// The simulated series from the plant's modal coordinates q, p (all its
+/// modes) and the error e = z_N - z_hat of the observer's n modes, held in
+/// `errors` as one column of `d` balanced states per sample (the error's 2n
+/// first, balanced by `scale`): the error measures, the observer's
+/// estimate, the outputs and the deflection field.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assemble(
+    plant: &Galerkin,
+    modes: &[Mode],
+    n: usize,
+    spec: &SimulationSpec,
+    t: Vec<f64>,
+    errors: &[f64],
+    d: usize,
+    scale: &[f64],
+    q: Arc<Vec<Vec<f64>>>,
+    p: Arc<Vec<Vec<f64>>>,
+    kappa: f64,
+    m: f64,
+) -> Simulation {
+    let samples = t.len();
+    let sensors = plant.sensors();
     let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =
-        ErrorSeries::new(errors.as_slice(), errors.nrows(), &scale, &plant.lambda[..n], &q, &p, kappa, m);
+        ErrorSeries::new(errors, d, scale, &plant.lambda[..n], &q, &p, kappa, m);
     for row in &q[n..] {
         for (d, qk) in deflection_error2.iter_mut().zip(row) {
             *d += qk * qk;
@@ -244,9 +292,24 @@ pub fn simulate(
     let y = (0..sensors).map(|s| output(&q, s)).collect();
     let y_hat = (0..sensors).map(|s| output(&q_hat, s)).collect();
     let field = spec.field.as_ref().map(|fs| deflection_field(modes, fs.points, fs.every, &t, &q, &q_hat));
-    let simulation = Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field };
-    verify(&simulation, plant, observer, input, initial, n)?;
-    Ok(simulation)
+    Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field, control: None }
+}
+
+/// Theorem 1 without spillover: V(e) never increases (to rounding), or the
+/// propagation could not keep it so in double precision.
+pub(crate) fn lyapunov_holds(s: &Simulation) -> Result<(), InputError> {
+    for k in 1..s.lyapunov.len() {
+        if s.lyapunov[k] > s.lyapunov[k - 1] * (1.0 + 1e-12) + f64::MIN_POSITIVE {
+            return Err(InputError::new(
+                "simulation",
+                format!(
+                    "the propagation cannot keep Theorem 1's V(e) non-increasing (it grows from {:.6e} to {:.6e} at t = {:.4e}) in double precision at this gain and sample spacing; lower observer.gamma or simulation.horizon, or raise simulation.samples",
+                    s.lyapunov[k - 1], s.lyapunov[k], s.t[k]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// What the theory guarantees of a simulation, checked before it is
@@ -291,12 +354,7 @@ fn verify(s: &Simulation, plant: &Galerkin, observer: &Observer, input: &Input, 
         )
     };
     if plant.modes() == n {
-        for k in 1..s.lyapunov.len() {
-            if s.lyapunov[k] > s.lyapunov[k - 1] * (1.0 + 1e-12) + f64::MIN_POSITIVE {
-                return Err(broken(k, format!("Theorem 1's V(e) non-increasing (it grows from {:.6e} to {:.6e})", s.lyapunov[k - 1], s.lyapunov[k])));
-            }
-        }
-        return Ok(());
+        return lyapunov_holds(s);
     }
     // X in balanced coordinates: -f_i . c_j omega_i / omega_j, q rows of e by q columns of z_rest
     let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();

@@ -1,0 +1,384 @@
+//! Observer-based feedback (the paper's future work): u = u_ext - K z_hat
+//! through every input, z_hat the state of Theorem 1's observer, which knows
+//! the u it applies. The loop holds the whole plant (plant_modes modes) and
+//! the observer (N modes): in balanced coordinates x = (omega_j q_j, p_j),
+//!
+//! ```text
+//! [x_plant]'   [ J_P           -B_P K_x              ] [x_plant]   [B_P]
+//! [x_hat  ]  = [ F_x C_P   J_N - B_N K_x - F_x C_N  ] [x_hat  ] + [B_N] u_ext.
+//! ```
+//!
+//! Without spillover (plant_modes = N) its spectrum is eig(A - BK) ∪ eig(A
+//! - FC) (separation), both known to full relative accuracy (the LQR's
+//! secular roots, the observer's). With spillover the loop is taken whole:
+//! a dense Schur decomposition locates its roots, and each plant mode l
+//! beyond N, whose open-loop eigenvalue i omega_l the feedback moves, is
+//! refined on its own: with T(s) = sum_j c_j b_j^T / (s^2 + lambda_j) the
+//! plant's transfer function and A_hat = J_N - B_N K_x - F_x C_N,
+//!
+//! ```text
+//! det(sI - loop) = prod_j (s^2 + lambda_j) det(sI - A_hat + F_x T(s) K_x),
+//! ```
+//!
+//! and the determinant lemma takes mode l's pole out: its root solves
+//! tau (2 i omega_l + tau) + b_l^T K_x N_l(s)^-1 F_x c_l = 0, s = i omega_l +
+//! tau, N_l = sI - A_hat + F_x T_(j != l)(s) K_x, by Newton's iteration in
+//! tau, carried on its own: the spillover's shift of Re s keeps its digits
+//! and its sign however small. The loop is simulated exactly like the rest
+//! (exosystem, exponential propagation).
+
+use crate::error::InputError;
+use crate::galerkin::Galerkin;
+use crate::kernel::oscillator_scale;
+use crate::lqr;
+use crate::modes::Mode;
+use crate::observer::{Observer, slowest_decay_rate};
+use crate::propagate::{Exosystem, propagate};
+use crate::scenario::{Control, Initial, Input, SimulationSpec};
+use crate::simulate::{ControlSeries, PlantResponse, Simulation, assemble, time_grid};
+use nalgebra::{Complex, DMatrix, DVector};
+use serde::Serialize;
+use std::sync::Arc;
+
+type C64 = Complex<f64>;
+
+/// The feedback's report (contract.md, "Feedback control").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ControlReport {
+    /// K (inputs x 2N), state order (q_1, p_1, ...)
+    pub K: Vec<Vec<f64>>,
+    /// [re, im] of the whole loop: 2 plant_modes + 2N
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// -max re
+    pub slowest_decay_rate: f64,
+    /// every closed-loop eigenvalue has re < 0
+    pub stable: bool,
+    /// the plant modes beyond N whose closed-loop eigenvalue moved right of
+    /// the open-loop one (re > 0: the open-loop modes are undamped)
+    pub spillover_modes: Vec<SpilloverMode>,
+    /// the control Riccati equation's relative residual (null for a given K)
+    pub residual: Option<f64>,
+    /// "secular" or "sign" (the LQR's solver), "given"
+    pub method: &'static str,
+    /// 1-based observer modes no input moves (the LQR leaves them undamped)
+    pub uncontrollable_modes: Vec<usize>,
+}
+
+/// A plant mode the spillover destabilises.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpilloverMode {
+    /// 1-based mode number
+    pub mode: usize,
+    pub open_loop: [f64; 2],
+    pub closed_loop: [f64; 2],
+    /// how far right it moved (re of the closed-loop eigenvalue)
+    pub shift: f64,
+}
+
+/// The feedback of a scenario, designed and analysed.
+pub struct Feedback {
+    /// K in the model's coordinates (inputs x 2N)
+    pub gain: DMatrix<f64>,
+    pub report: ControlReport,
+}
+
+/// Designs K (`control`) for the observer's model and analyses the whole
+/// loop with the plant's `plant_modes` modes.
+pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Control) -> Result<Feedback, InputError> {
+    let model = plant.truncated(n);
+    let (gain, residual, method, regulated, uncontrollable) = match control {
+        Control::Lqr { state_weight, input_weight } => {
+            let r = lqr::lqr(&model, *state_weight, input_weight)?;
+            (r.gain, Some(r.residual), r.method, Some(r.eigenvalues), r.uncontrollable)
+        }
+        Control::Gain { k } => (DMatrix::from_fn(k.len(), 2 * n, |i, j| k[i][j]), None, "given", None, Vec::new()),
+    };
+    let eigenvalues = loop_spectrum(plant, n, observer, &gain, regulated)?;
+    let slowest = slowest_decay_rate(&eigenvalues);
+    let spillover_modes = (n..plant.modes())
+        .filter_map(|l| {
+            let omega = plant.lambda[l].sqrt();
+            let root = nearest(&eigenvalues, C64::new(0.0, omega));
+            (root.re > 0.0).then(|| SpilloverMode { mode: l + 1, open_loop: [0.0, omega], closed_loop: [root.re, root.im], shift: root.re })
+        })
+        .collect();
+    let report = ControlReport {
+        K: (0..gain.nrows()).map(|i| gain.row(i).iter().copied().collect()).collect(),
+        closed_loop_eigenvalues: eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+        slowest_decay_rate: slowest,
+        stable: eigenvalues.iter().all(|z| z.re < 0.0),
+        spillover_modes,
+        residual,
+        method,
+        uncontrollable_modes: uncontrollable,
+    };
+    Ok(Feedback { gain, report })
+}
+
+fn nearest(values: &[C64], target: C64) -> C64 {
+    *values.iter().min_by(|a, b| (*a - target).norm().total_cmp(&(*b - target).norm())).expect("a spectrum")
+}
+
+/// The loop's blocks in balanced coordinates.
+struct Blocks {
+    /// K_x = K D_N^-1 (inputs x 2N)
+    k: DMatrix<f64>,
+    /// F_x = D_N F (2N x S)
+    f: DMatrix<f64>,
+    /// A_hat = J_N - B_N K_x - F_x C_N (2N x 2N)
+    a_hat: DMatrix<f64>,
+}
+
+impl Blocks {
+    fn new(plant: &Galerkin, n: usize, observer: &Observer, gain: &DMatrix<f64>) -> Blocks {
+        let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+        let (inputs, sensors) = (plant.inputs(), plant.sensors());
+        let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
+        let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[r / 2][s] } else { 0.0 });
+        let mut a_hat = DMatrix::zeros(2 * n, 2 * n);
+        for j in 0..n {
+            a_hat[(2 * j, 2 * j + 1)] = omega[j];
+            a_hat[(2 * j + 1, 2 * j)] = -omega[j];
+            for c in 0..2 * n {
+                // -B_N K_x in the p rows, -F_x C_N in the x rows
+                a_hat[(2 * j + 1, c)] -= (0..inputs).map(|i| plant.b[j][i] * k[(i, c)]).sum::<f64>();
+                if c % 2 == 0 {
+                    let col = c / 2;
+                    a_hat[(2 * j, c)] -= (0..sensors).map(|s| f[(2 * j, s)] * plant.c[col][s] / omega[col]).sum::<f64>();
+                }
+            }
+        }
+        Blocks { k, f, a_hat }
+    }
+}
+
+/// The loop's 2 plant_modes + 2N eigenvalues (module doc).
+fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, gain: &DMatrix<f64>, regulated: Option<Vec<C64>>) -> Result<Vec<C64>, InputError> {
+    let blocks = Blocks::new(plant, n, observer, gain);
+    let refuse = || InputError::new("control", "the closed loop's eigenvalues could not be computed for this gain; lower the weights or the gain");
+    let total = plant.modes();
+    if total == n {
+        // separation: eig(A - BK) and eig(A - FC)
+        let regulated = match regulated {
+            Some(e) => e,
+            None => {
+                let mut a_bk = blocks.a_hat.clone();
+                // add back -F_x C_N: A - BK alone
+                for j in 0..n {
+                    for c in (0..2 * n).step_by(2) {
+                        a_bk[(2 * j, c)] += (0..plant.sensors()).map(|s| blocks.f[(2 * j, s)] * plant.c[c / 2][s] / plant.lambda[c / 2].sqrt()).sum::<f64>();
+                    }
+                }
+                crate::observer::dense_eigenvalues(a_bk, 100 * (2 * n).max(10)).ok_or_else(refuse)?
+            }
+        };
+        return Ok(regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect());
+    }
+    let whole = balanced_loop(plant, n, &blocks);
+    let dimension = whole.nrows();
+    let mut located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(refuse)?;
+    // each mode beyond N, refined where its open-loop pole was
+    for l in n..total {
+        let omega = plant.lambda[l].sqrt();
+        let Some(root) = refine_rest_mode(plant, n, &blocks, l) else { continue };
+        for target in [root, root.conj()] {
+            let anchor = C64::new(0.0, omega * target.im.signum());
+            let (i, _) = located.iter().enumerate().min_by(|a, b| (*a.1 - anchor).norm().total_cmp(&(*b.1 - anchor).norm())).expect("eigenvalues");
+            located[i] = target;
+        }
+    }
+    Ok(located)
+}
+
+/// The whole loop in balanced coordinates (module doc).
+fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
+    let total = plant.modes();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let d = 2 * total + 2 * n;
+    let mut m = DMatrix::zeros(d, d);
+    for j in 0..total {
+        let omega = plant.lambda[j].sqrt();
+        m[(2 * j, 2 * j + 1)] = omega;
+        m[(2 * j + 1, 2 * j)] = -omega;
+        for c in 0..2 * n {
+            m[(2 * j + 1, 2 * total + c)] = -(0..inputs).map(|i| plant.b[j][i] * blocks.k[(i, c)]).sum::<f64>();
+        }
+    }
+    for r in 0..2 * n {
+        for j in 0..total {
+            if r % 2 == 0 {
+                m[(2 * total + r, 2 * j)] = (0..sensors).map(|s| blocks.f[(r, s)] * plant.c[j][s] / plant.lambda[j].sqrt()).sum::<f64>();
+            }
+        }
+        for c in 0..2 * n {
+            m[(2 * total + r, 2 * total + c)] = blocks.a_hat[(r, c)];
+        }
+    }
+    m
+}
+
+/// The root near i omega_l of plant mode l beyond N (module doc), by
+/// Newton's iteration on h(tau); None where it does not settle.
+fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Option<C64> {
+    let omega = plant.lambda[l].sqrt();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let dimension = 2 * n;
+    let bk = DVector::from_fn(dimension, |c, _| C64::new((0..inputs).map(|i| plant.b[l][i] * blocks.k[(i, c)]).sum::<f64>(), 0.0)).transpose();
+    let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[l][s]).sum::<f64>(), 0.0));
+    if bk.iter().all(|z| z.norm() == 0.0) || fc.iter().all(|z| z.norm() == 0.0) {
+        // neither moved nor seen: the feedback leaves it where it was
+        return Some(C64::new(0.0, omega));
+    }
+    let f = blocks.f.map(|x| C64::new(x, 0.0));
+    let k = blocks.k.map(|x| C64::new(x, 0.0));
+    let a_hat = blocks.a_hat.map(|x| C64::new(x, 0.0));
+    // k_l(s) and its derivative
+    let drive = |s: C64| -> Option<(C64, C64)> {
+        let mut t = DMatrix::<C64>::zeros(sensors, inputs);
+        let mut t_prime = DMatrix::<C64>::zeros(sensors, inputs);
+        for j in (0..plant.modes()).filter(|&j| j != l) {
+            let pole = (s * s + plant.lambda[j]).inv();
+            for a in 0..sensors {
+                for b in 0..inputs {
+                    let cb = plant.c[j][a] * plant.b[j][b];
+                    t[(a, b)] += cb * pole;
+                    t_prime[(a, b)] -= cb * 2.0 * s * pole * pole;
+                }
+            }
+        }
+        let mut nl = &f * &t * &k - &a_hat;
+        for i in 0..dimension {
+            nl[(i, i)] += s;
+        }
+        let mut nl_prime = &f * &t_prime * &k;
+        for i in 0..dimension {
+            nl_prime[(i, i)] += C64::new(1.0, 0.0);
+        }
+        let lu = nl.lu();
+        let x = lu.solve(&fc)?;
+        let value = (&bk * &x)[(0, 0)];
+        let y = lu.solve(&(&nl_prime * &x))?;
+        Some((value, -(&bk * &y)[(0, 0)]))
+    };
+    let i_omega = C64::new(0.0, omega);
+    let (k0, _) = drive(i_omega)?;
+    let mut tau = -k0 / (2.0 * i_omega);
+    for _ in 0..40 {
+        let (value, slope) = drive(i_omega + tau)?;
+        let h = tau * (2.0 * i_omega + tau) + value;
+        let h_prime = 2.0 * i_omega + 2.0 * tau + slope;
+        let step = h / h_prime;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        tau -= step;
+        if step.norm() <= 4.0 * f64::EPSILON * tau.norm().max(f64::MIN_POSITIVE) {
+            return Some(i_omega + tau);
+        }
+    }
+    None
+}
+
+/// The loop simulated exactly: [x_plant; x_hat; exosystem] by the
+/// exponential of its matrix, the observer's estimate and the error from
+/// it, the inputs applied, and the plant's energy with and without
+/// feedback (the latter from the open-loop response).
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    plant: &Galerkin,
+    modes: &[Mode],
+    n: usize,
+    observer: &Observer,
+    gain: &DMatrix<f64>,
+    open_loop: &PlantResponse,
+    input: &Input,
+    initial: &Initial,
+    spec: &SimulationSpec,
+    kappa: f64,
+    m: f64,
+) -> Result<Simulation, InputError> {
+    let total = plant.modes();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let samples = spec.samples;
+    let (t, h) = time_grid(spec);
+    let exo = Exosystem::new(input);
+    let (np, nh) = (2 * total, 2 * n);
+    let d = np + nh + exo.dimension;
+    // the loop in the model's coordinates (propagate balances it)
+    let mut mz = DMatrix::zeros(d, d);
+    for j in 0..total {
+        exo.write_mode(&mut mz, 2 * j, plant, j, np + nh);
+        for c in 0..nh {
+            mz[(2 * j + 1, np + c)] -= (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum::<f64>();
+        }
+    }
+    for j in 0..n {
+        let (qr, pr) = (np + 2 * j, np + 2 * j + 1);
+        mz[(qr, pr)] = 1.0;
+        mz[(pr, qr)] = -plant.lambda[j];
+        exo.write_drive(&mut mz, pr, &plant.b[j], np + nh);
+        for c in 0..nh {
+            mz[(pr, np + c)] -= (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum::<f64>();
+        }
+        // F (y - C z_hat): y over every plant mode
+        for k in 0..total {
+            mz[(qr, 2 * k)] += (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum::<f64>();
+        }
+        for k in 0..n {
+            mz[(qr, np + 2 * k)] -= (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum::<f64>();
+        }
+    }
+    exo.write(&mut mz, np + nh);
+    let mut scale = oscillator_scale(&plant.lambda, 0);
+    scale.extend(oscillator_scale(&plant.lambda[..n], exo.dimension));
+    let mut x0 = DVector::zeros(d);
+    for j in 0..total {
+        x0[2 * j] = initial.q.value(j);
+        x0[2 * j + 1] = initial.p.value(j);
+    }
+    for j in 0..n {
+        x0[np + 2 * j] = initial.q_hat.value(j);
+        x0[np + 2 * j + 1] = initial.p_hat.value(j);
+    }
+    x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
+    let rotations: Vec<(usize, f64)> = exo.rotations_at(np + nh).collect();
+    let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+    // unbalanced plant and observer coordinates
+    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
+    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
+    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
+    let q_hat: Vec<Vec<f64>> = (0..n).map(|j| row(np + 2 * j)).collect();
+    let p_hat: Vec<Vec<f64>> = (0..n).map(|j| row(np + 2 * j + 1)).collect();
+    // the error e = z_N - z_hat in balanced coordinates, one column per sample
+    let error_scale = oscillator_scale(&plant.lambda[..n], 0);
+    let mut errors = vec![0.0; nh * samples];
+    for (k, column) in errors.chunks_exact_mut(nh).enumerate() {
+        for j in 0..n {
+            column[2 * j] = (q[j][k] - q_hat[j][k]) * error_scale[2 * j];
+            column[2 * j + 1] = p[j][k] - p_hat[j][k];
+        }
+    }
+    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
+        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
+    };
+    let applied: Vec<Vec<f64>> = exo
+        .inputs(h, samples)
+        .into_iter()
+        .enumerate()
+        .map(|(i, external)| {
+            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
+        })
+        .collect();
+    let series = ControlSeries { u: applied, energy: energy(&q, &p), open_loop_energy: energy(&open_loop.q, &open_loop.p) };
+    let mut simulation = assemble(plant, modes, n, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p), kappa, m);
+    simulation.control = Some(series);
+    if !simulation.is_finite() {
+        return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
+    }
+    // the observer knows the u it applies: its error obeys Theorem 1 still
+    if total == n {
+        crate::simulate::lyapunov_holds(&simulation)?;
+    }
+    Ok(simulation)
+}

@@ -1,0 +1,202 @@
+//! The linear-quadratic regulator of the observer's Galerkin model: the
+//! gain K of the feedback u = u_ext - K z_hat that minimises
+//!
+//! ```text
+//! integral of ( s E(z) + u^T R u ) dt,   E(z) = sum_j (lambda_j q_j^2 + p_j^2),
+//! ```
+//!
+//! the model's energy in the H-norm (`state_weight` s, `input_weight` R =
+//! diag(r_i), one per input: the shaker force, then the piezo patches). K =
+//! R^-1 B^T X with X the stabilising solution of the control Riccati
+//! equation A^T X + X A - X B R^-1 B^T X + Q = 0.
+//!
+//! In balanced coordinates x = (omega_j q_j, p_j) the energy is |x|^2, so Q
+//! = s I, and A = J is skew: the Hamiltonian's eigenvalues come from the
+//! secular equation of [`crate::hamiltonian`] with w_j = s (lambda_j - zeta)
+//! and the inputs' b_j. For a root zeta = mu^2 with null vector u, the
+//! stable invariant subspace has, mode by mode,
+//!
+//! ```text
+//! v1_j = -(b_j . u) / (zeta + lambda_j) [omega_j; mu],
+//! v2_j =  s (b_j . u) / (zeta + lambda_j)^2 [2 mu omega_j; zeta - lambda_j],
+//! ```
+//!
+//! so X = X2 X1^-1 is one real 2N x 2N solve, and the closed loop's
+//! eigenvalues (those of A - BK) are the stable mu, to full relative
+//! accuracy. Where the iteration does not settle (real roots, near-repeated
+//! eigenvalues) or X's residual is above 1e-11, the matrix sign function of
+//! the dual filter problem takes over (`kalman::filter_riccati`). A mode no
+//! input moves (b_j = 0: the shaker on its node, no patch there) has no
+//! stabilising solution; it is left out of the design (its rows of K are
+//! zero) and keeps its eigenvalues +-i omega_j, which the analysis reports.
+
+use crate::error::InputError;
+use crate::galerkin::Galerkin;
+use crate::hamiltonian::{Secular, Weight, stable_root};
+use crate::kernel::oscillator_scale;
+use nalgebra::{Complex, DMatrix};
+
+type C64 = Complex<f64>;
+
+/// Residual above which the secular solution gives way to the sign function.
+const SECULAR_RESIDUAL: f64 = 1e-11;
+
+/// The regulator of the model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Regulator {
+    /// K (inputs x 2N), state order (q_1, p_1, ...)
+    pub gain: DMatrix<f64>,
+    /// the control Riccati equation's relative residual
+    pub residual: f64,
+    /// the 2N eigenvalues of A - BK, two per mode (Im >= 0 first); +-i
+    /// omega_j for a mode no input moves
+    pub eigenvalues: Vec<C64>,
+    /// "secular" or "sign"
+    pub method: &'static str,
+    /// 1-based modes no input moves
+    pub uncontrollable: Vec<usize>,
+}
+
+/// The LQR of `galerkin` for the state weight `s` and the input weights `r`
+/// (one per input).
+pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputError> {
+    let n = galerkin.modes();
+    // the modes an input moves; the others stay out of the design
+    let controllable: Vec<usize> = (0..n).filter(|&j| galerkin.b[j].iter().any(|&b| b != 0.0)).collect();
+    let uncontrollable: Vec<usize> = (0..n).filter(|j| !controllable.contains(j)).map(|j| j + 1).collect();
+    let lambda: Vec<f64> = controllable.iter().map(|&j| galerkin.lambda[j]).collect();
+    let b: Vec<Vec<f64>> = controllable.iter().map(|&j| galerkin.b[j].clone()).collect();
+    let problem = Balanced::new(&lambda, &b, s, r);
+    let solved = match secular(&lambda, &b, s, r) {
+        Some((x, eigenvalues)) if problem.residual(&x) < SECULAR_RESIDUAL => Some((x, eigenvalues, "secular")),
+        other => {
+            let sign = problem.by_sign_function();
+            match (other, sign) {
+                (Some((x, e)), Some((y, f))) => Some(if problem.residual(&x) <= problem.residual(&y) { (x, e, "secular") } else { (y, f, "sign") }),
+                (Some((x, e)), None) => Some((x, e, "secular")),
+                (None, Some((y, f))) => Some((y, f, "sign")),
+                (None, None) => None,
+            }
+        }
+    };
+    let (x, sub_eigenvalues, method) = solved.ok_or_else(|| {
+        InputError::new("control", "the control Riccati equation has no stabilising solution for these weights in double precision; bring control.state_weight and control.input_weight closer")
+    })?;
+    let residual = problem.residual(&x);
+    // K_x = R^-1 B^T X in balanced coordinates, then K_z = K_x D
+    let k_balanced = problem.gain(&x);
+    let d = oscillator_scale(&galerkin.lambda, 0);
+    let inputs = galerkin.inputs();
+    let mut gain = DMatrix::zeros(inputs, 2 * n);
+    for (k, &j) in controllable.iter().enumerate() {
+        for i in 0..inputs {
+            gain[(i, 2 * j)] = k_balanced[(i, 2 * k)] * d[2 * j];
+            gain[(i, 2 * j + 1)] = k_balanced[(i, 2 * k + 1)];
+        }
+    }
+    let mut eigenvalues = Vec::with_capacity(2 * n);
+    let mut sub = sub_eigenvalues.chunks(2);
+    for j in 0..n {
+        if controllable.contains(&j) {
+            eigenvalues.extend_from_slice(sub.next().expect("two per mode"));
+        } else {
+            let omega = galerkin.lambda[j].sqrt();
+            eigenvalues.extend([C64::new(0.0, omega), C64::new(0.0, -omega)]);
+        }
+    }
+    Ok(Regulator { gain, residual, eigenvalues, method, uncontrollable })
+}
+
+/// X in balanced coordinates and the 2N eigenvalues of A - BK (two per
+/// mode, Im >= 0 first) from the secular equation (module doc); None where
+/// the iteration does not converge cleanly.
+fn secular(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
+    let n = lambda.len();
+    let secular = Secular { lambda, vectors: b, weight: Weight::Energy(s), diagonal: r };
+    let delta = secular.roots()?;
+    let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
+    let mut x1 = DMatrix::zeros(2 * n, 2 * n);
+    let mut x2 = DMatrix::zeros(2 * n, 2 * n);
+    let mut eigenvalues = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        let mu = stable_root(lambda[k], delta[k]);
+        if mu.re.is_nan() || mu.re >= 0.0 {
+            return None;
+        }
+        eigenvalues.push(mu.conj());
+        eigenvalues.push(mu);
+        let zeta = C64::new(-lambda[k], 0.0) + delta[k];
+        let u = secular.anchored(k, delta[k])?.u;
+        let projection = |j: usize| -> C64 { b[j].iter().zip(u.iter()).map(|(&bs, &us)| bs * us).sum() };
+        let own = projection(k);
+        if own == C64::new(0.0, 0.0) {
+            return None;
+        }
+        // the column scaled by -delta_k / (b_k . u), so that v1_k = [omega_k; mu]
+        for j in 0..n {
+            let offset = C64::new(lambda[j] - lambda[k], 0.0) + delta[k];
+            let weight = projection(j) / own * (delta[k] / offset);
+            let v1 = [weight * omega[j], weight * mu];
+            let v2 = [-s * weight / offset * (2.0 * mu * omega[j]), -s * weight / offset * (zeta - lambda[j])];
+            for (row, (p, q)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
+                x1[(row, 2 * k)] = p.re;
+                x1[(row, 2 * k + 1)] = p.im;
+                x2[(row, 2 * k)] = q.re;
+                x2[(row, 2 * k + 1)] = q.im;
+            }
+        }
+    }
+    // X = X2 X1^-1: X1^T X^T = X2^T
+    let transposed = x1.transpose().lu().solve(&x2.transpose())?;
+    let x = (&transposed + transposed.transpose()) * 0.5;
+    x.iter().all(|v| v.is_finite()).then_some((x, eigenvalues))
+}
+
+/// The control problem in balanced coordinates: A = J skew, B in the p
+/// rows, Q = s I, R = diag(r).
+struct Balanced {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    r_inv: DMatrix<f64>,
+    q: DMatrix<f64>,
+}
+
+impl Balanced {
+    fn new(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Balanced {
+        let n = lambda.len();
+        let inputs = r.len();
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for (j, l) in lambda.iter().enumerate() {
+            a[(2 * j, 2 * j + 1)] = l.sqrt();
+            a[(2 * j + 1, 2 * j)] = -l.sqrt();
+        }
+        let b = DMatrix::from_fn(2 * n, inputs, |row, i| if row % 2 == 1 { b[row / 2][i] } else { 0.0 });
+        let r_inv = DMatrix::from_fn(inputs, inputs, |i, j| if i == j { 1.0 / r[i] } else { 0.0 });
+        Balanced { a, b, r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
+    }
+
+    /// ||A^T X + X A - X B R^-1 B^T X + Q|| relative to its terms.
+    fn residual(&self, x: &DMatrix<f64>) -> f64 {
+        let atx = self.a.transpose() * x;
+        let xa = x * &self.a;
+        let quadratic = x * &self.b * &self.r_inv * self.b.transpose() * x;
+        let residual = &atx + &xa - &quadratic + &self.q;
+        let value = residual.norm() / (atx.norm() + xa.norm() + quadratic.norm() + self.q.norm());
+        if value.is_finite() { value } else { f64::INFINITY }
+    }
+
+    fn gain(&self, x: &DMatrix<f64>) -> DMatrix<f64> {
+        &self.r_inv * self.b.transpose() * x
+    }
+
+    /// The sign function of the dual filter problem: A^T P + P A - P (B R^-1
+    /// B^T) P + Q = 0 is the filter equation of (A^T, B^T, Q); the
+    /// eigenvalues of A - BK by a dense Schur decomposition.
+    fn by_sign_function(&self) -> Option<(DMatrix<f64>, Vec<C64>)> {
+        let x = crate::kalman::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
+        let closed = &self.a - &self.b * self.gain(&x);
+        let mut all = crate::observer::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
+        all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)));
+        Some((x, all))
+    }
+}
