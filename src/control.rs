@@ -264,7 +264,7 @@ fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Op
     let i_omega = C64::new(0.0, omega);
     let (k0, _) = drive(i_omega)?;
     let mut tau = -k0 / (2.0 * i_omega);
-    for _ in 0..40 {
+    for _ in 0..crate::limits::REST_MODE_ITERATIONS {
         let (value, slope) = drive(i_omega + tau)?;
         let h = tau * (2.0 * i_omega + tau) + value;
         let h_prime = 2.0 * i_omega + 2.0 * tau + slope;

@@ -41,6 +41,9 @@ pub const MAX_KALMAN_MODES: usize = 60;
 /// dense fallback's unanchored refinement, which runs up to twice).
 pub const SECULAR_ITERATIONS: usize = 100;
 pub const POLISH_ITERATIONS: usize = 60;
+/// Newton's iteration cap for each plant mode beyond N in a feedback loop
+/// (from the first-order guess it settles in one or two steps).
+pub const REST_MODE_ITERATIONS: usize = 8;
 
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
@@ -63,6 +66,8 @@ pub struct Demand {
     pub tuning_points: Option<usize>,
     pub placement_points: Option<usize>,
     pub kalman: bool,
+    /// observer-based feedback (`control`)
+    pub control: bool,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -160,10 +165,37 @@ impl Demand {
                 what: format!("the Kalman filter of {} modes and {} sensors", self.modes, self.sensors),
             });
         }
+        if self.control {
+            shares.push(self.control_share());
+        }
         if let Some(sim) = &self.simulation {
             shares.extend(self.simulation_shares(sim, r));
         }
         shares
+    }
+
+    /// The feedback: the LQR (secular iteration, then the sign function's
+    /// fallback on the 4N Hamiltonian), the loop's Schur decomposition with
+    /// the plant's modes, each mode beyond N refined by Newton's iteration
+    /// on a complex 2N determinant, and the loop's simulation.
+    fn control_share(&self) -> Share {
+        let n = self.modes as f64;
+        let (s, inputs) = (self.sensors as f64, 1.0 + self.actuators as f64);
+        let plant = self.simulation.as_ref().map_or(self.modes, |sim| sim.plant_modes.max(self.modes)) as f64;
+        let lqr = secular(SECULAR_ITERATIONS, n, n, inputs) + 100.0 * (4.0 * n).powi(3);
+        let rest = plant - n;
+        let refinement = if rest > 0.0 { schur(2.0 * plant + 2.0 * n) + rest * REST_MODE_ITERATIONS as f64 * (4.0 * (2.0 * n).powi(3) + 8.0 * plant * s * inputs + 16.0 * n * n * (s + inputs)) } else { 0.0 };
+        let simulation = self.simulation.as_ref().map_or(0.0, |sim| {
+            let d = 2.0 * plant + 2.0 * n + 2.0 * self.sines as f64 + self.steps as f64;
+            (1.0 + self.steps as f64) * expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
+        });
+        let samples = self.simulation.as_ref().map_or(0.0, |sim| sim.samples as f64);
+        Share {
+            field: "control",
+            operations: lqr + refinement + simulation,
+            values: (2.0 * plant + 2.0 * n).powi(2) + samples * (inputs + 2.0 + 2.0 * plant + 2.0 * n),
+            what: format!("feedback through a loop of a {}-mode plant and a {}-mode observer", plant, self.modes),
+        }
     }
 
     fn simulation_shares(&self, sim: &SimulationDemand, _r: f64) -> Vec<Share> {
@@ -266,6 +298,7 @@ fn lower(field: &str) -> &'static str {
         "design.kalman" => "modes, the number of sensors or simulation.samples",
         "input" => "the number of step inputs or simulation.plant_modes",
         "simulation.field" => "simulation.field.points or raise simulation.field.every",
+        "control" => "simulation.plant_modes, modes or simulation.samples, or remove control",
         _ => "simulation.samples, simulation.plant_modes or the number of sensors, or set \"simulation\": false",
     }
 }

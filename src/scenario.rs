@@ -306,6 +306,7 @@ impl Scenario {
             tuning_points: self.design.tuning.as_ref().map(|t| t.points),
             placement_points: self.design.placement.as_ref().map(|p| p.points),
             kalman: self.design.kalman.is_some(),
+            control: self.control.is_some(),
         }
     }
 }

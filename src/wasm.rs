@@ -181,6 +181,11 @@ fn simulation_object(s: &Simulation) -> Result<JsValue, JsError> {
         set(&f, "w_hat", &series_list(&field.w_hat))?;
         set(&o, "field", &f.into())?;
     }
+    if let Some(c) = &s.control {
+        set(&o, "u", &series_list(&c.u))?;
+        set(&o, "energy", &series(&c.energy))?;
+        set(&o, "open_loop_energy", &series(&c.open_loop_energy))?;
+    }
     Ok(o.into())
 }
 
