@@ -231,7 +231,7 @@ fn generated_scenarios_give_the_native_outcomes() {
     // native build's outcome (tests/parity.rs keeps it current): the same
     // refusal message, or the same numbers to rounding
     let cases = js(include_str!("fixtures/generated-parity.json"));
-    let mut compared = 0;
+    let (mut compared, mut controlled) = (0, 0);
     for case in Array::from(&cases).iter() {
         let text = get(&case, "scenario").as_string().expect("scenario text");
         let native = get(&case, "native");
@@ -253,9 +253,21 @@ fn generated_scenarios_give_the_native_outcomes() {
                     assert!((w[0] - n[0]).abs() <= 1e-9 * scale && (w[1] - n[1]).abs() <= 1e-9 * scale, "{text}: {w:?} vs {n:?}");
                 }
                 assert_eq!(get(&a, "observability.rank").as_f64(), get(&native, "rank").as_f64(), "{text}");
+                let native_loop = get(&native, "closed_loop");
+                if !native_loop.is_null() {
+                    let (wl, nl) = (error(&get(&a, "control.closed_loop_eigenvalues")), error(&native_loop));
+                    let scale = nl.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                    assert_eq!(wl.len(), nl.len(), "{text}");
+                    // matched by nearness: a Schur decomposition may order them apart
+                    for w in &wl {
+                        let near = nl.iter().map(|n| (w[0] - n[0]).abs().max((w[1] - n[1]).abs())).fold(f64::INFINITY, f64::min);
+                        assert!(near <= 1e-9 * scale, "{text}: loop eigenvalue {w:?} is {near:e} from the native ones");
+                    }
+                    controlled += 1;
+                }
                 compared += 1;
             }
         }
     }
-    assert!(compared >= 10, "{compared} accepted scenarios compared");
+    assert!(compared >= 10 && controlled >= 1, "{compared} accepted scenarios compared, {controlled} with feedback");
 }

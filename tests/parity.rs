@@ -41,7 +41,8 @@ mod common;
 
 /// The native outcome of a generated scenario, reduced to what the wasm
 /// parity test compares: the refusal's message, or the eigenvalues, the
-/// error spectrum, the structural rank and the last V(e).
+/// error spectrum, the structural rank, the last V(e) and the feedback
+/// loop's spectrum.
 fn reduced(text: &str) -> Value {
     match beam_observer::analyze_text(text) {
         Err(e) => serde_json::json!({ "error": e.to_string() }),
@@ -50,6 +51,7 @@ fn reduced(text: &str) -> Value {
             "error_eigenvalues": a.observer.error_eigenvalues,
             "rank": a.observability.rank,
             "lyapunov_last": a.simulation.as_ref().and_then(|s| s.lyapunov.last().copied()),
+            "closed_loop": a.control.as_ref().map(|c| c.closed_loop_eigenvalues.clone()),
         }),
     }
 }

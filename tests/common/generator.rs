@@ -167,6 +167,18 @@ pub fn legal(r: &mut Rng) -> Value {
     if r.chance(0.2) {
         s.insert("output".into(), json!({"galerkin": r.chance(0.5), "shapes": r.int(2, 200)}));
     }
+    // drawn last, so that the rest of each case is what it was before control
+    if modes <= 60 && r.chance(0.2) {
+        let control = if r.chance(0.8) {
+            let weight = if r.chance(0.5) { json!(r.log(1e-6, 1e6)) } else { json!((0..=actuators).map(|_| r.log(1e-6, 1e6)).collect::<Vec<_>>()) };
+            json!({"kind": "lqr", "state_weight": r.log(1e-6, 1e6), "input_weight": weight})
+        } else {
+            let scale = r.log(1e-6, 1e6);
+            let k: Vec<Vec<f64>> = (0..=actuators).map(|_| (0..2 * modes).map(|_| scale * r.uniform(-1.0, 1.0)).collect()).collect();
+            json!({"kind": "gain", "K": k})
+        };
+        s.insert("control".into(), control);
+    }
     Value::Object(s)
 }
 

@@ -8,7 +8,7 @@ use beam_observer::analysis::Analysis;
 use beam_observer::error::InputError;
 use serde_json::Value;
 
-const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design"];
+const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control"];
 
 /// Checks one outcome of the scenario `text`; the error says which
 /// invariant broke.
@@ -63,6 +63,28 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             return Err(format!("a Kalman filter reported with residual {} or an unstable eigenvalue", k.residual));
         }
     }
+    if let Some(c) = &a.control {
+        let model = a.observer.error_eigenvalues.len() / 2;
+        let plant = a.simulation.as_ref().map_or(model, |s| s.q.len().max(model));
+        if c.closed_loop_eigenvalues.len() != 2 * plant + 2 * model && !(a.simulation.as_ref().is_some_and(|s| s.q.is_empty())) {
+            return Err(format!("{} closed-loop eigenvalues for {plant} plant and {model} observer modes", c.closed_loop_eigenvalues.len()));
+        }
+        let rightmost = c.closed_loop_eigenvalues.iter().map(|z| z[0]).fold(f64::NEG_INFINITY, f64::max);
+        if c.stable != (rightmost < 0.0) || c.slowest_decay_rate != -rightmost {
+            return Err(format!("the verdict stable = {} with rate {} for a rightmost eigenvalue at {rightmost}", c.stable, c.slowest_decay_rate));
+        }
+        if c.residual.is_some_and(|r| !(r <= 1e-8)) {
+            return Err(format!("an LQR reported with residual {:?}", c.residual));
+        }
+        // separation: without spillover the error spectrum is in the loop's
+        if plant == model {
+            for e in &a.observer.error_eigenvalues {
+                if !c.closed_loop_eigenvalues.iter().any(|z| (z[0] - e[0]).abs() + (z[1] - e[1]).abs() <= 1e-9 * (e[0].hypot(e[1]))) {
+                    return Err(format!("the error eigenvalue {e:?} is missing from the loop without spillover"));
+                }
+            }
+        }
+    }
     // every number finite: serde writes a NaN or an infinity as null, and
     // null is legitimate only where the documentation says so
     let value = serde_json::to_value(a).map_err(|e| e.to_string())?;
@@ -72,7 +94,7 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
 fn nulls(path: &str, value: &Value) -> Result<(), String> {
     match value {
         Value::Null => {
-            let allowed = path == "analysis.body_eigenvalue" || path.starts_with("analysis.tuning.slowest_decay_rate[") || path.starts_with("analysis.tuning.why.nearest_node[");
+            let allowed = path == "analysis.body_eigenvalue" || path == "analysis.control.residual" || path.starts_with("analysis.tuning.slowest_decay_rate[") || path.starts_with("analysis.tuning.why.nearest_node[");
             if allowed { Ok(()) } else { Err(format!("{path} is null (a NaN or an infinity)")) }
         }
         Value::Array(items) => items.iter().enumerate().try_for_each(|(i, v)| nulls(&format!("{path}[{i}]"), v)),

@@ -1,0 +1,331 @@
+//! Observer-based feedback (issue 14) against independent computations:
+//! the LQR gain against scipy's Riccati solver (a checked-in fixture), the
+//! separation principle and the whole loop's spectrum against dense
+//! eigenvalues of loops built here from A, B, C, F and K, the loop's
+//! simulation against an adaptive Runge-Kutta integration, Theorem 1 inside
+//! the loop, and the refusals.
+
+mod common;
+use beam_observer::analysis::Analysis;
+use beam_observer::galerkin::Galerkin;
+use beam_observer::{Model, analyze, analyze_text};
+use common::*;
+use nalgebra::{Complex, DMatrix};
+use serde_json::Value;
+
+type C64 = Complex<f64>;
+
+const PATCH: &str = r#"[{"kind": "piezo_patch", "from": 0.2, "to": 0.9}]"#;
+
+fn run(json: &str) -> Analysis {
+    analyze(&scenario(json)).expect("analysis")
+}
+
+/// The presets of the widget (www/state.js): the loop without spillover,
+/// with spillover that stays stable, and with one observer mode pair
+/// fewer, destabilised by it.
+fn feedback() -> String {
+    r#"{"observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 100, "input_weight": 0.01}}"#.to_string()
+}
+fn spillover(modes: usize) -> String {
+    format!(
+        r#"{{"modes": {modes}, "actuators": {PATCH}, "observer": {{"gamma": 3e5}},
+            "control": {{"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}}, "simulation": {{"plant_modes": 12}}}}"#
+    )
+}
+
+/// Eigenvalues of a real matrix after the balancing x = D z (D =
+/// diag(omega_j, 1) per mode pair, `omega` listing every pair's omega).
+fn eigenvalues(m: &DMatrix<f64>, omega: &[f64]) -> Vec<C64> {
+    let d: Vec<f64> = omega.iter().flat_map(|&w| [w, 1.0]).collect();
+    let balanced = DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| d[i] * m[(i, j)] / d[j]);
+    balanced.complex_eigenvalues().iter().copied().collect()
+}
+
+/// Every value of `got` is within `tolerance` |z| of a distinct value of
+/// `reference`.
+fn same_spectrum(got: &[[f64; 2]], reference: &[C64], tolerance: f64) {
+    assert_eq!(got.len(), reference.len());
+    let mut free = vec![true; reference.len()];
+    for z in got {
+        let z = C64::new(z[0], z[1]);
+        let (i, distance) = reference
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| free[*i])
+            .map(|(i, r)| (i, (r - z).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a free reference value");
+        assert!(distance <= tolerance * z.norm().max(1.0), "{z} is {distance:e} from {}", reference[i]);
+        free[i] = false;
+    }
+}
+
+fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+/// The plant of `plant_modes` modes, the observer's F and the gain K of a
+/// scenario.
+struct Loop {
+    plant: Galerkin,
+    n: usize,
+    f: DMatrix<f64>,
+    k: DMatrix<f64>,
+}
+
+impl Loop {
+    fn of(json: &str, analysis: &Analysis) -> Loop {
+        let s = scenario(json);
+        let plant_modes = s.simulation.as_ref().map_or(s.modes, |sim| sim.plant_modes);
+        let model = Model::new(&s.beam, plant_modes);
+        let plant = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
+        let control = analysis.control.as_ref().expect("control");
+        Loop { plant, n: s.modes, f: matrix(&analysis.observer.F), k: matrix(&control.K) }
+    }
+
+    fn omega(&self) -> Vec<f64> {
+        self.plant.lambda.iter().map(|l| l.sqrt()).collect()
+    }
+
+    /// A, B, C of the first `modes` modes in model coordinates.
+    fn abc(&self, modes: usize) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let p = &self.plant;
+        let a = DMatrix::from_fn(2 * modes, 2 * modes, |i, j| {
+            if i % 2 == 0 && j == i + 1 {
+                1.0
+            } else if i % 2 == 1 && j + 1 == i {
+                -p.lambda[i / 2]
+            } else {
+                0.0
+            }
+        });
+        let b = DMatrix::from_fn(2 * modes, p.inputs(), |i, u| if i % 2 == 1 { p.b[i / 2][u] } else { 0.0 });
+        let c = DMatrix::from_fn(p.sensors(), 2 * modes, |s, j| if j % 2 == 0 { p.c[j / 2][s] } else { 0.0 });
+        (a, b, c)
+    }
+
+    /// [z; z_hat]' = [[A_P, -B_P K], [F C_P, A_N - B_N K - F C_N]] [z; z_hat]
+    fn matrix(&self) -> DMatrix<f64> {
+        let total = self.plant.modes();
+        let (ap, bp, cp) = self.abc(total);
+        let (an, bn, cn) = self.abc(self.n);
+        let (np, nn) = (2 * total, 2 * self.n);
+        let mut m = DMatrix::zeros(np + nn, np + nn);
+        m.view_mut((0, 0), (np, np)).copy_from(&ap);
+        m.view_mut((0, np), (np, nn)).copy_from(&(-&bp * &self.k));
+        m.view_mut((np, 0), (nn, np)).copy_from(&(&self.f * &cp));
+        m.view_mut((np, np), (nn, nn)).copy_from(&(&an - &bn * &self.k - &self.f * &cn));
+        m
+    }
+}
+
+#[test]
+fn the_lqr_gain_agrees_with_scipys_riccati_solver() {
+    let fixture: Value = serde_json::from_str(include_str!("fixtures/lqr-reference.json")).expect("fixture");
+    for case in fixture["cases"].as_array().expect("cases") {
+        let mut scenario = case["scenario"].clone();
+        scenario["simulation"] = Value::Bool(false);
+        let text = scenario.to_string();
+        let a = analyze_text(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let control = a.control.expect("control");
+        let reference: Vec<Vec<f64>> = serde_json::from_value(case["K"].clone()).expect("K");
+        let (got, want) = (matrix(&control.K), matrix(&reference));
+        // scipy's own residual bounds how well K is determined
+        let tolerance = (1e4 * case["residual"].as_f64().expect("residual")).max(1e-8);
+        let error = (&got - &want).norm() / want.norm();
+        assert!(error < tolerance, "{text}: K differs by {error:e} (tolerance {tolerance:e}, method {})", control.method);
+        assert!(control.residual.expect("residual") < 1e-10, "{text}");
+    }
+}
+
+#[test]
+fn without_spillover_the_loop_separates_into_control_and_estimation() {
+    for json in [feedback(), format!(r#"{{"actuators": {PATCH}, "modes": 10, "control": {{"kind": "lqr"}}}}"#)] {
+        let a = run(&json);
+        let l = Loop::of(&json, &a);
+        let (an, bn, cn) = l.abc(l.n);
+        let omega = l.omega();
+        let mut separate = eigenvalues(&(&an - &bn * &l.k), &omega);
+        separate.extend(eigenvalues(&(&an - &l.f * &cn), &omega));
+        let control = a.control.expect("control");
+        same_spectrum(&control.closed_loop_eigenvalues, &separate, 1e-8);
+        // and the whole loop, taken as one matrix, has the same spectrum
+        same_spectrum(&control.closed_loop_eigenvalues, &eigenvalues(&l.matrix(), &[omega.clone(), omega].concat()), 1e-7);
+        assert!(control.stable && control.spillover_modes.is_empty());
+    }
+}
+
+#[test]
+fn the_whole_loop_with_spillover_is_exact_and_its_verdict_independent() {
+    for (modes, stable) in [(4, true), (2, false)] {
+        let json = spillover(modes);
+        let a = run(&json);
+        let l = Loop::of(&json, &a);
+        let omega = l.omega();
+        let reference = eigenvalues(&l.matrix(), &[omega.clone(), omega[..modes].to_vec()].concat());
+        let control = a.control.as_ref().expect("control");
+        assert_eq!(control.closed_loop_eigenvalues.len(), 2 * 12 + 2 * modes);
+        same_spectrum(&control.closed_loop_eigenvalues, &reference, 1e-8);
+        let rightmost = reference.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(control.stable, stable, "{json}");
+        assert!(relative(-control.slowest_decay_rate, rightmost) < 1e-4, "{} vs {rightmost}", control.slowest_decay_rate);
+        // the modes named: exactly the plant modes beyond N whose eigenvalue
+        // near i omega_l has moved right, in the independent spectrum
+        let named: Vec<usize> = control.spillover_modes.iter().map(|m| m.mode).collect();
+        let expected: Vec<usize> = (modes..12)
+            .filter(|&l| {
+                let near = reference.iter().min_by(|a, b| (**a - C64::new(0.0, omega[l])).norm().total_cmp(&(**b - C64::new(0.0, omega[l])).norm()));
+                near.expect("a value").re > 0.0
+            })
+            .map(|l| l + 1)
+            .collect();
+        assert_eq!(named, expected, "{json}");
+        assert_eq!(named.is_empty(), stable);
+        if !stable {
+            let sim = a.simulation.as_ref().expect("an unstable loop is simulated, not refused");
+            let energy = &sim.control.as_ref().expect("series").energy;
+            assert!(energy[energy.len() - 1] > 10.0 * energy[0], "the unstable loop's energy grows");
+        }
+    }
+}
+
+/// The loop as one linear ODE built here: plant (P modes), observer (N), the
+/// exosystem of the force a sin(omega t): z' = A z + B (u_ext - K z_hat),
+/// z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F (C z - C_N z_hat).
+fn loop_ode(l: &Loop, omega: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let total = l.plant.modes();
+    let m = l.matrix();
+    let d = m.nrows() + 2;
+    let mut ode = vec![vec![0.0; d]; d];
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            ode[i][j] = m[(i, j)];
+        }
+    }
+    for j in 0..total {
+        ode[2 * j + 1][d - 2] = l.plant.b[j][0];
+    }
+    for j in 0..l.n {
+        ode[2 * total + 2 * j + 1][d - 2] = l.plant.b[j][0];
+    }
+    ode[d - 2][d - 1] = omega;
+    ode[d - 1][d - 2] = -omega;
+    let mut x0 = vec![0.1; 2 * total];
+    x0.extend(vec![0.0; 2 * l.n]);
+    x0.extend([0.0, 1.0]);
+    (ode, x0)
+}
+
+#[test]
+fn the_loops_simulation_agrees_with_runge_kutta() {
+    for json in [
+        format!(r#"{{"actuators": {PATCH}, "control": {{"kind": "lqr"}}, "simulation": {{"horizon": 4, "samples": 401}}}}"#),
+        format!(r#"{{"modes": 4, "actuators": {PATCH}, "observer": {{"gamma": 3e3}}, "control": {{"kind": "lqr", "state_weight": 10, "input_weight": 0.1}}, "simulation": {{"plant_modes": 8, "horizon": 2, "samples": 201}}}}"#),
+    ] {
+        let a = run(&json);
+        let l = Loop::of(&json, &a);
+        let sim = a.simulation.as_ref().expect("simulation");
+        let series = sim.control.as_ref().expect("series");
+        let (ode, x0) = loop_ode(&l, 4.0);
+        let times: Vec<f64> = sim.t.iter().copied().step_by(20).collect();
+        let reference = dopri(&ode, &x0, &times, 1e-13);
+        let total = l.plant.modes();
+        for (i, x) in reference.iter().enumerate() {
+            let k = 20 * i;
+            let energy: f64 = (0..total).map(|j| l.plant.lambda[j] * x[2 * j] * x[2 * j] + x[2 * j + 1] * x[2 * j + 1]).sum();
+            assert!(relative(series.energy[k], energy) < 1e-8, "{json}: energy at t = {}: {} vs {energy}", sim.t[k], series.energy[k]);
+            for j in 0..l.n {
+                let (q, q_hat) = (x[2 * j], x[2 * total + 2 * j]);
+                assert!((sim.q[j][k] - q).abs() < 1e-8 * (1.0 + q.abs()), "q_{}", j + 1);
+                assert!((sim.q_hat[j][k] - q_hat).abs() < 1e-8 * (1.0 + q_hat.abs()), "q_hat_{}", j + 1);
+            }
+            // u = u_ext - K z_hat, through every input
+            for (input, u) in series.u.iter().enumerate() {
+                let external = if input == 0 { (4.0 * sim.t[k]).sin() } else { 0.0 };
+                let feedback: f64 = (0..2 * l.n).map(|c| l.k[(input, c)] * x[2 * total + c]).sum();
+                let want = external - feedback;
+                assert!((u[k] - want).abs() < 1e-8 * (1.0 + want.abs()), "u_{input} at t = {}: {} vs {want}", sim.t[k], u[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_zero_gain_leaves_the_plant_open_loop() {
+    let k = vec![vec![0.0; 12]];
+    let json = format!(r#"{{"control": {{"kind": "gain", "K": {}}}}}"#, serde_json::to_string(&k).expect("K"));
+    let a = run(&json);
+    let control = a.control.as_ref().expect("control");
+    let mut expected: Vec<C64> = a.eigenvalues[..6].iter().flat_map(|l| [C64::new(0.0, l.sqrt()), C64::new(0.0, -l.sqrt())]).collect();
+    expected.extend(a.observer.error_eigenvalues.iter().map(|z| C64::new(z[0], z[1])));
+    same_spectrum(&control.closed_loop_eigenvalues, &expected, 1e-9);
+    assert!(!control.stable, "an undamped plant is not asymptotically stable");
+    assert_eq!((control.residual, control.method), (None, "given"));
+    let series = a.simulation.as_ref().and_then(|s| s.control.as_ref()).expect("series");
+    for (e, o) in series.energy.iter().zip(&series.open_loop_energy) {
+        assert!(relative(*e, *o) < 1e-9, "{e} vs {o}");
+    }
+}
+
+#[test]
+fn theorem_1_holds_inside_the_loop() {
+    let a = run(&feedback());
+    let v = &a.simulation.as_ref().expect("simulation").lyapunov;
+    for k in 1..v.len() {
+        assert!(v[k] <= v[k - 1] * (1.0 + 1e-12), "V rose at sample {k}");
+    }
+    // and the feedback calms the beam: its energy ends far below the open loop's
+    let series = a.simulation.as_ref().and_then(|s| s.control.as_ref()).expect("series");
+    assert!(series.energy[series.energy.len() - 1] < 0.2 * series.open_loop_energy[series.open_loop_energy.len() - 1]);
+}
+
+#[test]
+fn an_unstable_loop_is_refused_only_where_its_simulation_would_overflow() {
+    let json = spillover(2).replace(r#""plant_modes": 12"#, r#""plant_modes": 12, "horizon": 1e4, "samples": 2001"#);
+    let e = analyze_text(&json).expect_err("overflow");
+    assert_eq!(e.field, "control", "{e}");
+    assert!(e.message.contains("unstable"), "{e}");
+    // without the simulation it is a result
+    let json = spillover(2).replace(r#""simulation": {"plant_modes": 12}"#, r#""simulation": false"#);
+    let a = analyze_text(&json).expect("a result");
+    assert_eq!(a.control.expect("control").closed_loop_eigenvalues.len(), 8, "without a simulation the plant is the model: 2 N + 2 N");
+}
+
+#[test]
+fn a_mode_no_input_moves_is_left_undamped_and_reported() {
+    // the shaker at l/2, every even mode's node, and no patches: the LQR
+    // cannot touch them (here modes 1, 4, 6: the mass and spring move the
+    // others' frequencies between them)
+    let json = r#"{"beam": {"l0": 0.9375}, "simulation": false, "control": {"kind": "lqr"}}"#;
+    let a = run(json);
+    let control = a.control.as_ref().expect("control");
+    let nodes: Vec<usize> = a.modes.iter().filter(|m| m.kind == "node").map(|m| m.index).collect();
+    assert!(!nodes.is_empty());
+    assert_eq!(control.uncontrollable_modes, nodes);
+    for &j in &nodes {
+        let omega = a.eigenvalues[j - 1].sqrt();
+        assert!(control.closed_loop_eigenvalues.iter().any(|z| z[0] == 0.0 && relative(z[1].abs(), omega) < 1e-12));
+        assert!(control.K.iter().all(|row| row[2 * j - 2] == 0.0 && row[2 * j - 1] == 0.0));
+    }
+    assert!(!control.stable);
+}
+
+#[test]
+fn bad_feedback_is_refused_naming_the_field() {
+    for (json, field) in [
+        (r#"{"control": {"kind": "pid"}}"#, "control.kind"),
+        (r#"{"control": {"kind": "lqr", "state_weight": 0}}"#, "control.state_weight"),
+        (r#"{"control": {"kind": "lqr", "input_weight": [1, 2]}}"#, "control.input_weight"),
+        (r#"{"control": {"kind": "lqr", "input_weight": -1}}"#, "control.input_weight[0]"),
+        (r#"{"control": {"kind": "lqr", "K": [[0]]}}"#, "control.K"),
+        (r#"{"control": {"kind": "gain"}}"#, "control.K"),
+        (r#"{"control": {"kind": "gain", "K": [[0, 0]]}}"#, "control.K[0]"),
+        (r#"{"control": {"kind": "gain", "K": [[0,0,0,0,0,0,0,0,0,0,0,"x"]]}}"#, "control.K[0][11]"),
+        (r#"{"modes": 61, "control": {"kind": "lqr"}}"#, "control"),
+        (r#"{"control": 3}"#, "control"),
+    ] {
+        let e = analyze_text(json).expect_err(json);
+        assert_eq!(e.field, field, "{json}: {e}");
+    }
+}
