@@ -42,6 +42,8 @@ fn main() {
         ("analysis: paper preset, K = 2001", scenario("{}")),
         ("analysis: N = 50, K = 10^4", scenario(r#"{"modes": 50, "simulation": {"samples": 10000}}"#)),
         ("analysis: spillover N = 6, plant 30, K = 2001", scenario(r#"{"simulation": {"plant_modes": 30}}"#)),
+        ("analysis: feedback (LQR), paper preset, K = 2001", scenario(r#"{"observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 100, "input_weight": 0.01}}"#)),
+        ("analysis: feedback with spillover N = 4, plant 12, K = 2001", scenario(r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 12}}"#)),
         ("analysis: N = 500, no simulation, no dense matrices", scenario(r#"{"modes": 500, "simulation": false, "output": {"galerkin": false}}"#)),
     ];
     let beam = Beam::paper();
@@ -74,6 +76,15 @@ fn main() {
         let name = "design: Riccati for N = 50 by the sign function (fallback)";
         median_time(name, || {
             black_box(beam_observer::kalman::lqe_by_sign_function(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
+        });
+    }
+    let name = "control: LQR Riccati for N = 50, two inputs (secular equation)";
+    if run(name) {
+        let model50 = Model::new(&beam, 50);
+        let patch = [beam_observer::scenario::Actuator::PiezoPatch { from: 0.2, to: 0.9 }];
+        let galerkin50 = beam_observer::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &patch);
+        median_time(name, || {
+            black_box(beam_observer::lqr::lqr(&galerkin50, 1.0, &[1.0, 1.0]).expect("lqr"));
         });
     }
     for (name, s) in &cases {

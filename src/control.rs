@@ -8,8 +8,8 @@
 //! [x_hat  ]  = [ F_x C_P   J_N - B_N K_x - F_x C_N  ] [x_hat  ] + [B_N] u_ext.
 //! ```
 //!
-//! Without spillover (plant_modes = N) its spectrum is eig(A - BK) ∪ eig(A
-//! - FC) (separation), both known to full relative accuracy (the LQR's
+//! Without spillover (plant_modes = N) its spectrum is eig(A - BK) ∪
+//! eig(A - FC) (separation), both known to full relative accuracy (the LQR's
 //! secular roots, the observer's). With spillover the loop is taken whole:
 //! a dense Schur decomposition locates its roots, and each plant mode l
 //! beyond N, whose open-loop eigenvalue i omega_l the feedback moves, is
