@@ -7,7 +7,10 @@
 // keeps the keyboard focus on the control the user used, or moves it to
 // the one that replaced it.
 
-import { PRESETS, addActuator, addSensor, formatField, getPath, presetOf, removeActuator, removeSensor, setPath, signalOfKind, stepped, withKalman, withSimulation } from "./state.js";
+import {
+  PRESETS, addActuator, addSensor, formatField, getPath, presetOf, removeActuator, removeSensor, setPath, signalOfKind, stepped, withControl, withKalman,
+  withSimulation,
+} from "./state.js";
 import { element } from "./views.js";
 
 // [key, symbol, unit, name, {min, integer}]
@@ -95,6 +98,7 @@ export class Controls {
       this.errorSlot("design.kalman"),
       this.errorSlot("design"),
     ]));
+    c.append(this.section("control", "Control (feedback u = u_ext − K ẑ)", this.controlFields(scenario)));
     const sim = scenario.simulation;
     c.append(this.section("simulation", "Simulation", [
       this.toggle("simulation-toggle", "simulate plant and observer", Boolean(sim), (on) => this.handlers.onScenario(withSimulation(this.scenario, on), "simulation-toggle")),
@@ -113,6 +117,76 @@ export class Controls {
       if (section) section.open = true;
       target.focus({ preventScroll: false });
     }
+  }
+
+  /**
+   * The feedback: off, the LQR (its two weights on log sliders beside their
+   * fields; one field per input when the weights are per input) or a gain
+   * K given as JSON rows (the LQR's K of the last result to start from).
+   */
+  controlFields(scenario) {
+    const control = scenario.control;
+    const kind = control ? control.kind : "off";
+    const select = element("select", { "data-role": "control-kind", "data-focus": "control-kind", "aria-label": "feedback" },
+      element("option", { value: "off", text: "off (observer only)" }),
+      element("option", { value: "lqr", text: "LQR (weights)" }),
+      element("option", { value: "gain", text: "own gain K" }));
+    select.value = kind;
+    select.addEventListener("change", () => {
+      const gain = this.handlers.lastGain ? this.handlers.lastGain() : null;
+      this.handlers.onScenario(withControl(this.scenario, select.value, gain), "control-kind");
+    });
+    const fields = [element("div", { class: "bo-row" }, element("label", { class: "bo-inline" }, "Feedback ", select))];
+    if (kind === "lqr") {
+      fields.push(this.logSlider("control.state_weight", "s", "state weight s of the LQR cost on the energy E(z)"));
+      if (Array.isArray(control.input_weight)) {
+        const names = ["shaker force", ...scenario.actuators.map((_, i) => `piezo patch ${i + 1}`)];
+        control.input_weight.forEach((_, i) => fields.push(this.number(`control.input_weight[${i}]`, `r${i}`, "", `input weight of the ${names[i] || `input ${i}`}`, { min: 0 })));
+      } else fields.push(this.logSlider("control.input_weight", "r", "input weight r of the LQR cost on every input"));
+      fields.push(element("p", { class: "bo-note", text: "cost ∫ s·E(z) + r·|u|² dt; a larger s/r is a stronger feedback" }));
+    } else if (kind === "gain") fields.push(this.gainField(scenario));
+    fields.push(this.errorSlot("control"));
+    return fields;
+  }
+
+  /** A number field with a log10 slider beside it (1e-6 … 1e6). */
+  logSlider(path, symbol, name) {
+    const field = this.number(path, symbol, "", name, { min: 0 });
+    const input = field.querySelector("input");
+    const value = getPath(this.scenario, path);
+    const slider = element("input", {
+      type: "range", min: "-6", max: "6", step: "0.1", "data-log-path": path, "data-focus": `${path}-slider`, "aria-label": `${name}, log scale`,
+    });
+    slider.value = String(value > 0 ? Math.log10(value) : 0);
+    slider.addEventListener("input", () => {
+      const v = Number((10 ** Number(slider.value)).toPrecision(2));
+      input.value = formatField(v);
+      this.handlers.onNumber(path, v);
+    });
+    return element("div", { class: "bo-weight" }, field, slider);
+  }
+
+  /** K as JSON rows: one per input (the force, then each patch), 2N numbers each. */
+  gainField(scenario) {
+    const id = `${this.prefix}-control_K`;
+    const inputs = 1 + scenario.actuators.length;
+    const label = `gain K: ${inputs} row(s) (the force, then each piezo patch) of 2N = ${2 * scenario.modes} numbers, order q₁, p₁, q₂, …`;
+    const area = element("textarea", { id, rows: String(Math.min(6, inputs + 1)), spellcheck: "false", "data-gain": "", "data-focus": "control.K", "aria-label": label, "aria-describedby": this.errorId("control.K") });
+    area.value = JSON.stringify(scenario.control.K);
+    area.addEventListener("input", () => {
+      let value;
+      try {
+        value = JSON.parse(area.value);
+      } catch {
+        value = null;
+      }
+      if (!(Array.isArray(value) && value.every((row) => Array.isArray(row) && row.every((v) => typeof v === "number")))) {
+        this.handlers.onInvalid("control.K", "control.K: must be a JSON list of rows of numbers, e.g. [[0, 0, …]]");
+        return;
+      }
+      this.handlers.onNumber("control.K", value);
+    });
+    return element("div", { class: "bo-field bo-gain" }, element("label", { for: id, class: "bo-symbol", text: "K", title: label }), area, this.errorSlot("control.K"));
   }
 
   /** A sensor was added: its first field takes the focus. */
@@ -237,6 +311,12 @@ export class Controls {
       const text = formatField(getPath(scenario, input.dataset.path));
       if (input.value !== text) input.value = text;
     }
+    for (const slider of this.container.querySelectorAll("input[data-log-path]")) {
+      const v = getPath(scenario, slider.dataset.logPath);
+      if (slider !== document.activeElement && typeof v === "number" && v > 0) slider.value = String(Math.log10(v));
+    }
+    const gain = this.container.querySelector("textarea[data-gain]");
+    if (gain && gain !== document.activeElement && scenario.control && scenario.control.K) gain.value = JSON.stringify(scenario.control.K);
     const presets = this.container.querySelector('[data-role="preset"]');
     if (presets) presets.value = presetOf(scenario);
   }

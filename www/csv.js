@@ -19,6 +19,11 @@ export function seriesColumns(analysis) {
   s.q_hat.forEach((v, j) => columns.push(column(`q_hat_${j + 1}`, v)));
   s.y.forEach((v, k) => columns.push(column(`y_${k + 1}`, v)));
   s.y_hat.forEach((v, k) => columns.push(column(`y_hat_${k + 1}`, v)));
+  // with feedback: the applied inputs and the plant's energy with and without it
+  if (s.energy) {
+    s.u.forEach((v, i) => columns.push(column(`u_${i}`, v)));
+    columns.push(column("energy", s.energy), column("open_loop_energy", s.open_loop_energy));
+  }
   return columns;
 }
 

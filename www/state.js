@@ -52,6 +52,36 @@ export const PRESETS = {
       return s;
     },
   },
+  feedback: {
+    label: "Feedback: LQR on the observer's estimate",
+    make() {
+      const s = paperScenario();
+      s.observer.gamma = [3e5];
+      s.control = { kind: "lqr", state_weight: 100, input_weight: 0.01 };
+      return s;
+    },
+  },
+  spillover_stable: {
+    label: "Feedback with spillover: stays stable (N = 4, plant 12)",
+    make() {
+      const s = paperScenario();
+      s.modes = 4;
+      s.actuators = [{ kind: "piezo_patch", from: 0.2, to: 0.9 }];
+      s.input.torques = [{ kind: "zero" }];
+      s.observer.gamma = [3e5];
+      s.control = { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 };
+      s.simulation.plant_modes = 12;
+      return s;
+    },
+  },
+  spillover_unstable: {
+    label: "Feedback with spillover: destabilised (N = 2, plant 12)",
+    make() {
+      const s = PRESETS.spillover_stable.make();
+      s.modes = 2;
+      return s;
+    },
+  },
 };
 
 /** A deep copy of a JSON value. */
@@ -186,7 +216,20 @@ export function withNumber(scenario, path, value) {
     const plant = s.simulation.plant_modes;
     if (plant === undefined || plant === scenario.modes || plant < value) s.simulation.plant_modes = value;
   }
-  return s;
+  return path === "modes" ? fitGain(s) : s;
+}
+
+/**
+ * A given gain K reshaped to the scenario (one row per input, 2N columns):
+ * rows and columns kept where they still exist, zeros where they are new.
+ */
+export function fitGain(scenario) {
+  const c = scenario.control;
+  if (!c || c.kind !== "gain" || !Array.isArray(c.K) || !Number.isInteger(scenario.modes) || scenario.modes < 1) return scenario;
+  const inputs = 1 + scenario.actuators.length;
+  const width = 2 * scenario.modes;
+  c.K = Array.from({ length: inputs }, (_, i) => Array.from({ length: width }, (_, j) => (Array.isArray(c.K[i]) && typeof c.K[i][j] === "number" ? c.K[i][j] : 0)));
+  return scenario;
 }
 
 /** The Kalman comparison's settings when it is switched on. */
@@ -195,6 +238,30 @@ const KALMAN_DEFAULTS = { process: 1, measurement: 1e-8, seed: 1 };
 const isObject = (v) => typeof v === "object" && v !== null && !Array.isArray(v);
 const SIGNAL_KINDS = ["zero", "sine", "step"];
 const SENSOR_KINDS = ["displacement", "strain", "strain_patch"];
+const CONTROL_KINDS = ["lqr", "gain"];
+
+/** The LQR's weights when the feedback is switched on. */
+export const LQR_DEFAULTS = { state_weight: 1, input_weight: 1 };
+
+/**
+ * The feedback switched off (kind "off"), to the LQR (its weights kept, or
+ * the defaults) or to a given gain: `gain` (inputs x 2N) when its shape
+ * fits, else zeros of the right shape.
+ */
+export function withControl(scenario, kind, gain) {
+  const s = clone(scenario);
+  const before = s.control;
+  if (kind === "off") delete s.control;
+  else if (kind === "lqr") {
+    s.control = before && before.kind === "lqr" ? before : { kind: "lqr", ...LQR_DEFAULTS };
+  } else {
+    const inputs = 1 + s.actuators.length;
+    const width = 2 * s.modes;
+    const fits = Array.isArray(gain) && gain.length === inputs && gain.every((row) => Array.isArray(row) && row.length === width);
+    s.control = { kind: "gain", K: fits ? clone(gain).map((row) => row.map((v) => Number(v.toPrecision(6)))) : Array.from({ length: inputs }, () => new Array(width).fill(0)) };
+  }
+  return s;
+}
 
 /**
  * Where a partial scenario has a shape the controls cannot show (a list
@@ -231,6 +298,13 @@ export function unrenderable(partial) {
   if (sim !== undefined && sim !== null && typeof sim !== "boolean" && !isObject(sim)) return "simulation";
   if (isObject(sim)) for (const [k, v] of Object.entries(sim)) if (k !== "field" && v !== null && typeof v !== "number") return `simulation.${k}`;
   if (partial.design && partial.design.kalman !== undefined && typeof partial.design.kalman !== "boolean" && !isObject(partial.design.kalman)) return "design.kalman";
+  const control = partial.control;
+  if (control !== undefined && control !== null) {
+    if (!isObject(control) || !CONTROL_KINDS.includes(control.kind)) return "control";
+    const w = control.input_weight;
+    if (control.kind === "lqr" && !(numberOrList(w) && (control.state_weight === undefined || typeof control.state_weight === "number"))) return "control";
+    if (control.kind === "gain" && control.K !== undefined && !(Array.isArray(control.K) && control.K.every((row) => Array.isArray(row)))) return "control.K";
+  }
   return null;
 }
 
@@ -381,14 +455,17 @@ export function addActuator(scenario) {
   const l = s.beam.l;
   s.actuators.push({ kind: "piezo_patch", from: Number((0.16 * l).toFixed(4)), to: Number((0.27 * l).toFixed(4)) });
   s.input.torques.push({ kind: "zero" });
-  return s;
+  if (s.control && Array.isArray(s.control.input_weight)) s.control.input_weight.push(s.control.input_weight[0]);
+  return fitGain(s);
 }
 
 export function removeActuator(scenario, index) {
   const s = clone(scenario);
   s.actuators.splice(index, 1);
   s.input.torques.splice(index, 1);
-  return s;
+  if (s.control && Array.isArray(s.control.input_weight)) s.control.input_weight.splice(index + 1, 1);
+  if (s.control && s.control.kind === "gain" && Array.isArray(s.control.K)) s.control.K.splice(index + 1, 1);
+  return fitGain(s);
 }
 
 /** A signal of the given kind, keeping what carries over. */

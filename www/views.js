@@ -22,7 +22,7 @@ function element(tag, attributes = {}, ...children) {
 
 export { element };
 
-const NO_SIMULATION = "not simulated: switch the simulation on (Simulation) to see this";
+export const NO_SIMULATION = "not simulated: switch the simulation on (Simulation) to see this";
 
 /** lambda_j (points), lambda_n^0 (dashes) and kappa/m on a log axis. */
 export class EigenvaluePlot {

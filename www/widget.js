@@ -21,6 +21,7 @@ import {
   DESIGN_AIDS_MODES, addSensor, clone, completeScenario as complete, decodeHash, encodeHash, fieldOfError, requestFor, summaryOf,
   unknownFieldOf, unrenderable, withNumber, withSimulation, withoutPath,
 } from "./state.js";
+import { ClosedLoopPlot, ControlEnergyPlot } from "./control-views.js";
 import { BeamAnimation, Diagnosis, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
 import { formatValue } from "./scale.js";
 
@@ -133,6 +134,8 @@ export class Widget {
       },
       onScenario: (s, focus) => this.change(complete(s), { render: true, focus }),
       onInvalid: (path, message) => this.invalid(path, message),
+      // the LQR's K of the figures shown, to start an own gain from
+      lastGain: () => (this.current && this.analysis && this.analysis.control ? this.analysis.control.K : null),
     });
     const save = (name, blob) => download(this.root, `${this.name}-${name}`, blob);
     this.table = new ModeTable(panel("table"));
@@ -143,6 +146,8 @@ export class Widget {
       s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
       this.change(s, { render: true, focus: "observer.gamma[0]" });
     });
+    this.closedLoop = new ClosedLoopPlot(panel("closed-loop"), save);
+    this.controlEnergy = new ControlEnergyPlot(panel("control-energy"), save);
     this.modeError = new ModeErrorPlot(panel("mode-error"), save);
     this.eigen = new EigenvaluePlot(panel("eigenvalues"), save);
     this.shapes = new ShapePlot(panel("shapes"), save);
@@ -150,7 +155,7 @@ export class Widget {
     this.tuning = new TuningPlot(panel("tuning"), save);
     this.placement = new PlacementMap(panel("placement"), (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }), save);
     this.kalman = new KalmanPlot(panel("kalman"), save);
-    this.plots = [this.error.plot, this.modeError.plot, this.eigen.plot, this.shapes.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
+    this.plots = [this.error.plot, this.closedLoop.plot, this.controlEnergy.plot, this.modeError.plot, this.eigen.plot, this.shapes.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
   }
 
   tool(text, name, onClick, role) {
@@ -336,7 +341,8 @@ export class Widget {
     this.markCurrent(true);
     const a = result.analysis;
     this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${a.modes.length} modes, error spectrum by ${a.observer.method} solver)`;
-    this.announce(`Computed: ${a.modes.length} modes, ${a.observability.observable ? "observable" : "not observable"}, slowest error decay ${formatValue(a.observer.slowest_decay_rate)} 1/s.`);
+    const loop = a.control ? ` Feedback: ${a.control.stable ? "stable" : "not stable"}, ${a.control.slowest_decay_rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(a.control.slowest_decay_rate))} 1/s.` : "";
+    this.announce(`Computed: ${a.modes.length} modes, ${a.observability.observable ? "observable" : "not observable"}, slowest error decay ${formatValue(a.observer.slowest_decay_rate)} 1/s.${loop}`);
     this.root.dataset.state = "ready";
     this.root.dispatchEvent(new CustomEvent("analysis", { detail: this.analysis }));
     this.report(summaryOf(result.analysis, result.ms));
@@ -358,6 +364,8 @@ export class Widget {
         this.diagnosis.show(a, DESIGN_AIDS_MODES);
         this.error.show(a);
       },
+      () => this.closedLoop.show(a),
+      () => this.controlEnergy.show(a),
       () => this.modeError.show(a),
       () => this.eigen.show(a),
       () => this.shapes.show(a, s),

@@ -3,6 +3,7 @@
 // tests/e2e/artifacts/. Fails on any console error or failed request.
 
 import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
+import { controlTests } from "./control.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
@@ -42,8 +43,12 @@ async function canvasColours(page) {
   }));
 }
 
+/** A fingerprint of each figure's canvas, by its panel's role. */
 async function canvasHashes(page) {
-  return page.$$eval(".bo-plot canvas", (canvases) => canvases.map((c) => c.toDataURL().length + ":" + c.toDataURL().slice(-64)));
+  return page.$$eval(".bo-panel", (panels) => Object.fromEntries(panels.filter((p) => p.querySelector("canvas")).map((p) => {
+    const url = p.querySelector("canvas").toDataURL();
+    return [p.dataset.role, url.length + ":" + url.slice(-64)];
+  })));
 }
 
 async function fill(page, path, value) {
@@ -66,9 +71,10 @@ await test("every plot canvas has been drawn", async () => {
   const page = await newPage();
   await page.waitForTimeout(300);
   const colours = await canvasColours(page);
-  assert.equal(colours.length, 8);
-  // the Kalman comparison (canvas 7) is hidden until switched on
-  colours.slice(0, 7).forEach((n, i) => assert.ok(n > 3, `canvas ${i} looks blank (${n} colours)`));
+  assert.equal(colours.length, 10);
+  // the feedback's figures (canvases 1, 2) and the Kalman comparison (9)
+  // are hidden until switched on
+  colours.forEach((n, i) => assert.ok([1, 2, 9].includes(i) || n > 3, `canvas ${i} looks blank (${n} colours)`));
   await page.close();
 });
 
@@ -90,9 +96,9 @@ await test("changing the number of modes and gamma updates table and plots", asy
   await ready(page);
   await page.waitForTimeout(200);
   const after = await canvasHashes(page);
-  assert.notDeepEqual(after.slice(0, 4), before.slice(0, 4));
-  assert.ok(after[0] !== before[0], "eigenvalue plot redrawn for N = 9");
-  assert.ok(after[2] !== before[2], "error plot redrawn for the new gain");
+  assert.ok(after.eigenvalues !== before.eigenvalues, "eigenvalue plot redrawn for N = 9");
+  assert.ok(after.error !== before.error, "error plot redrawn for the new gain");
+  assert.ok(after["mode-error"] !== before["mode-error"], "mode error plot redrawn");
   await page.screenshot({ path: `${artifacts}nine-modes-gamma-30.png`, fullPage: true });
   await page.close();
 });
@@ -135,7 +141,10 @@ await test("an invalid value shows the inline message and keeps the plots", asyn
   const message = await page.textContent('[data-error-for="beam.l0"]');
   assert.match(message, /^beam\.l0: must lie strictly between 0 and l/);
   assert.deepEqual(await tableLambdas(page), lambdasBefore);
-  assert.deepEqual((await canvasHashes(page)).slice(0, 4), before.slice(0, 4));
+  // every figure kept as it was (the beam animation runs on)
+  const { beam: _, ...kept } = await canvasHashes(page);
+  const { beam: __, ...was } = before;
+  assert.deepEqual(kept, was, "every figure kept as it was");
   await page.screenshot({ path: `${artifacts}invalid-l0.png`, fullPage: true });
   await fill(page, "beam.l0", "");
   assert.match(await page.textContent('[data-error-for="beam.l0"]'), /must be a finite number/);
@@ -229,6 +238,7 @@ await test("two widgets embed on one page", async () => {
 });
 
 await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
+await controlTests({ test, newPage, ready, artifacts, fill });
 
 await browser.close();
 server.kill();

@@ -1,0 +1,114 @@
+// Observer-based feedback in the page (issue 14): a student switches the
+// feedback on and sees the beam calm down, drops observer modes and sees
+// spillover destabilise the loop, moves the LQR's weights, writes a gain of
+// their own; the figures always show the current loop or say why not.
+
+import assert from "node:assert/strict";
+
+export async function controlTests({ test, newPage, ready, artifacts, fill }) {
+  const figure = (page, role) => page.locator(`[data-role="${role}"] .bo-plot`).first();
+  const verdict = (page) => page.textContent('[data-role="control-verdict"]');
+  const analysis = (page, pick) => page.evaluate(pick, null);
+  const preset = async (page, id) => {
+    await page.selectOption('[data-role="preset"]', id);
+    await page.waitForFunction(() => document.querySelector(".bo-widget").dataset.state !== "ready");
+    await ready(page);
+  };
+
+  await test("feedback on: the verdict, the loop's eigenvalues and the beam calming down", async () => {
+    const page = await newPage();
+    assert.equal(await page.isVisible('[data-role="closed-loop"]'), false, "hidden while the feedback is off");
+    await preset(page, "feedback");
+    assert.match(await verdict(page), /^Stable: every one of the loop's 24 eigenvalues has Re < 0/);
+    for (const role of ["closed-loop", "control-energy"]) assert.equal(await figure(page, role).getAttribute("data-state"), "drawn", role);
+    const [last, open] = await analysis(page, () => {
+      const s = document.querySelector(".bo-widget").beamObserver.analysis.simulation;
+      return [s.energy[s.energy.length - 1], s.open_loop_energy[s.open_loop_energy.length - 1]];
+    });
+    assert.ok(last < 0.2 * open, `the energy ends at ${last}, without feedback at ${open}`);
+    assert.equal(await page.inputValue('[data-role="control-kind"]'), "lqr");
+    await page.locator('[data-role="closed-loop"]').screenshot({ path: `${artifacts}control-feedback.png` });
+    await page.close();
+  });
+
+  await test("dropping observer modes lets spillover destabilise the loop, and the verdict names the modes", async () => {
+    const page = await newPage();
+    await preset(page, "spillover_stable");
+    assert.match(await verdict(page), /^Stable/);
+    assert.match(await verdict(page), /modes 5–12, which the observer does not model, all stay in the left half plane/);
+    await fill(page, "modes", 2);
+    await page.waitForFunction(() => /Unstable/.test(document.querySelector('[data-role="control-verdict"]').textContent));
+    await ready(page);
+    const text = await verdict(page);
+    const spilled = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control.spillover_modes.map((m) => m.mode));
+    assert.ok(spilled.length > 0 && spilled.every((m) => m > 2), String(spilled));
+    assert.ok(text.includes(spilled.length > 1 ? `modes ${spilled.slice(0, -1).join(", ")} and ${spilled[spilled.length - 1]}` : `mode ${spilled[0]}`), text);
+    assert.equal(await page.inputValue('[data-role="preset"]'), "spillover_unstable", "the same scenario as the preset");
+    const [last, first] = await analysis(page, () => {
+      const s = document.querySelector(".bo-widget").beamObserver.analysis.simulation;
+      return [s.energy[s.energy.length - 1], s.energy[0]];
+    });
+    assert.ok(last > 10 * first, "the unstable loop's energy grows in the figure's data");
+    await page.locator('[data-role="closed-loop"]').screenshot({ path: `${artifacts}control-spillover.png` });
+    await page.close();
+  });
+
+  await test("the LQR's log slider sets its weight, the field follows, the gain is recomputed", async () => {
+    const page = await newPage();
+    await page.selectOption('[data-role="control-kind"]', "lqr");
+    await ready(page);
+    const before = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control.K[0][0]);
+    await page.locator('input[data-log-path="control.state_weight"]').fill("2");
+    await page.waitForFunction(() => document.querySelector('[data-path="control.state_weight"]').value === "100");
+    await ready(page);
+    const [after, weight] = await analysis(page, () => {
+      const w = document.querySelector(".bo-widget").beamObserver;
+      return [w.analysis.control.K[0][0], w.getScenario().control.state_weight];
+    });
+    assert.equal(weight, 100);
+    assert.notEqual(after, before);
+    // typing in the field moves the slider
+    await fill(page, "control.state_weight", "1e-4");
+    await page.waitForFunction(() => document.querySelector('input[data-log-path="control.state_weight"]').value === "-4");
+    await page.close();
+  });
+
+  await test("an own gain starts from the LQR's K; a K of the wrong shape is refused naming control.K and the figures say they are old", async () => {
+    const page = await newPage();
+    await preset(page, "feedback");
+    const k = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control.K);
+    await page.selectOption('[data-role="control-kind"]', "gain");
+    await ready(page);
+    const given = JSON.parse(await page.inputValue("textarea[data-gain]"));
+    assert.equal(given.length, k.length);
+    given[0].forEach((v, j) => assert.ok(Math.abs(v - k[0][j]) <= 1e-5 * Math.abs(k[0][j]), `K[0][${j}]`));
+    assert.match(await verdict(page), /K is the gain given/);
+    assert.match(await verdict(page), /^Stable/, "the LQR's own gain, rounded, still stabilises");
+    await page.locator("textarea[data-gain]").fill("[[1, 2]]");
+    await ready(page, ["refused"]);
+    assert.match(await page.textContent('[data-error-for="control.K[0]"], [data-error-for="control.K"]'), /control\.K/);
+    assert.ok(await page.isVisible('[data-role="stale"]'));
+    await page.locator("textarea[data-gain]").fill("[[1, 2");
+    await page.waitForFunction(() => /JSON list/.test(document.querySelector('[data-error-for="control.K"]').textContent));
+    // N changes: the gain is reshaped (kept where it exists), not refused
+    await page.locator("textarea[data-gain]").fill(JSON.stringify(given));
+    await ready(page);
+    await fill(page, "modes", 4);
+    await ready(page);
+    const reshaped = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.getScenario().control.K);
+    assert.deepEqual(reshaped.map((r) => r.length), [8]);
+    assert.deepEqual(reshaped[0], given[0].slice(0, 8));
+    await page.close();
+  });
+
+  await test("feedback off hides the loop's figures again", async () => {
+    const page = await newPage();
+    await preset(page, "feedback");
+    await page.selectOption('[data-role="control-kind"]', "off");
+    await ready(page);
+    assert.equal(await page.isVisible('[data-role="closed-loop"]'), false);
+    assert.equal(await page.isVisible('[data-role="control-energy"]'), false);
+    assert.equal(await figure(page, "closed-loop").getAttribute("data-reason"), "feedback is off (Control)");
+    await page.close();
+  });
+}
