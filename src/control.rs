@@ -50,6 +50,9 @@ pub struct ControlReport {
     pub K: Vec<Vec<f64>>,
     /// [re, im] of the whole loop: 2 plant_modes + 2N
     pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// [re, im] of the same loop without feedback (K = 0): the plant's +-i
+    /// omega_j, two per plant mode, then the observer's error eigenvalues
+    pub open_loop_eigenvalues: Vec<[f64; 2]>,
     /// -max re
     pub slowest_decay_rate: f64,
     /// every closed-loop eigenvalue has re < 0
@@ -106,6 +109,13 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     let report = ControlReport {
         K: (0..gain.nrows()).map(|i| gain.row(i).iter().copied().collect()).collect(),
         closed_loop_eigenvalues: eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+        open_loop_eigenvalues: (0..plant.modes())
+            .flat_map(|j| {
+                let omega = plant.lambda[j].sqrt();
+                [[0.0, omega], [0.0, -omega]]
+            })
+            .chain(observer.error_eigenvalues.iter().map(|z| [z.re, z.im]))
+            .collect(),
         slowest_decay_rate: slowest,
         stable: eigenvalues.iter().all(|z| z.re < 0.0),
         spillover_modes,

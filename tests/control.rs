@@ -260,6 +260,7 @@ fn a_zero_gain_leaves_the_plant_open_loop() {
     let mut expected: Vec<C64> = a.eigenvalues[..6].iter().flat_map(|l| [C64::new(0.0, l.sqrt()), C64::new(0.0, -l.sqrt())]).collect();
     expected.extend(a.observer.error_eigenvalues.iter().map(|z| C64::new(z[0], z[1])));
     same_spectrum(&control.closed_loop_eigenvalues, &expected, 1e-9);
+    same_spectrum(&control.open_loop_eigenvalues, &expected, 1e-12);
     assert!(!control.stable, "an undamped plant is not asymptotically stable");
     assert_eq!((control.residual, control.method), (None, "given"));
     let series = a.simulation.as_ref().and_then(|s| s.control.as_ref()).expect("series");

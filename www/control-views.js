@@ -65,7 +65,8 @@ export class ControlEnergyPlot {
 
 /**
  * The loop's eigenvalues with Im >= 0 (the others mirror them): the
- * open-loop plant's iω_j (dashes on the axis), the closed loop's (dots),
+ * open loop's (K = 0: the plant's iω_j on the axis and the observer's error
+ * eigenvalues, dashes), the closed loop's (dots),
  * the spillover modes' (red). The view spans the oscillatory eigenvalues;
  * real ones further left are counted in the text (zoom out to see them).
  */
@@ -89,7 +90,7 @@ export class ClosedLoopPlot {
     }
     const n = analysis.observer.error_eigenvalues.length / 2;
     const plant = (c.closed_loop_eigenvalues.length - 2 * n) / 2;
-    const omegas = analysis.modes.slice(0, plant).map((m) => m.omega);
+    const open = c.open_loop_eigenvalues.filter(([, im]) => im >= 0);
     const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0);
     const spilled = c.spillover_modes.map((m) => m.closed_loop);
     const oscillatory = upper.filter(([, im]) => im > 0);
@@ -100,7 +101,7 @@ export class ClosedLoopPlot {
     const beyond = upper.filter(([re]) => re < left - pad).length;
     this.plot.set({
       series: [
-        { label: "open loop (plant iωⱼ)", symbol: "s", x: omegas.map(() => 0), y: omegas, mode: "points", marker: "dash", color: COLORS[8] },
+        { label: "open loop (K = 0)", symbol: "s", x: open.map(([re]) => re), y: open.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
         { label: "closed loop", symbol: "s", x: upper.map(([re]) => re), y: upper.map(([, im]) => im), mode: "points", color: COLORS[0] },
         ...(spilled.length ? [{ label: "spillover (moved right)", symbol: "s", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", color: SPILLOVER }] : []),
       ],

@@ -33,6 +33,10 @@ export interface Scenario {
     placement?: boolean | { points?: number };
     kalman?: boolean | { process?: number; measurement?: number | number[]; seed?: number };
   };
+  /** Observer-based feedback u = u_ext - K z_hat (docs/scenario.md). */
+  control?:
+    | { kind: "lqr"; state_weight?: number; input_weight?: number | number[] }
+    | { kind: "gain"; K: number[][] };
 }
 
 export interface ModeReport {
@@ -54,6 +58,8 @@ export interface SimulationResult {
   q: Float64Array[]; p: Float64Array[]; q_hat: Float64Array[]; p_hat: Float64Array[];
   y: Float64Array[]; y_hat: Float64Array[];
   field?: { x: Float64Array; t: Float64Array; w: Float64Array[]; w_hat: Float64Array[] };
+  /** with `control`: the applied inputs, the plant's energy with and without feedback */
+  u?: Float64Array[]; energy?: Float64Array; open_loop_energy?: Float64Array;
 }
 
 /** The analysis of contract.md. */
@@ -84,6 +90,12 @@ export interface Analysis {
     L: number[][]; error_eigenvalues: [number, number][]; slowest_decay_rate: number;
     residual: number; method: "secular" | "sign";
     simulation?: { seed: number; error_norm2: number[]; paper_error_norm2: number[]; noise: number[][] };
+  };
+  control?: {
+    K: number[][]; closed_loop_eigenvalues: [number, number][]; open_loop_eigenvalues: [number, number][];
+    slowest_decay_rate: number; stable: boolean;
+    spillover_modes: { mode: number; open_loop: [number, number]; closed_loop: [number, number]; shift: number }[];
+    residual: number | null; method: "secular" | "sign" | "given"; uncontrollable_modes: number[];
   };
   notes: string[];
 }

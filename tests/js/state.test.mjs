@@ -150,3 +150,38 @@ test("a partial scenario is completed for the controls", async () => {
   assert.equal(spill.simulation.horizon, 20);
   assert.deepEqual(completeScenario({ initial: { q: 0.5 } }).initial, { q: 0.5, p: 0.1, q_hat: 0, p_hat: 0 });
 });
+
+test("the feedback switches between off, the LQR and a given gain of the scenario's shape", async () => {
+  const { withControl, fitGain, removeActuator, unrenderable } = await import("../../www/state.js");
+  const lqr = withControl(paperScenario(), "lqr");
+  assert.deepEqual(lqr.control, { kind: "lqr", state_weight: 1, input_weight: 1 });
+  assert.deepEqual(withControl({ ...lqr, control: { kind: "lqr", state_weight: 7, input_weight: 2 } }, "lqr").control.state_weight, 7, "weights kept");
+  assert.equal(withControl(lqr, "off").control, undefined);
+  // a gain: the last K when it fits (rounded to 6 digits), else zeros
+  const k = [Array.from({ length: 12 }, (_, j) => 1 / (j + 3))];
+  const given = withControl(lqr, "gain", k);
+  assert.equal(given.control.K[0][0], Number((1 / 3).toPrecision(6)));
+  assert.deepEqual(withControl(lqr, "gain", [[1, 2]]).control.K, [new Array(12).fill(0)]);
+  // N and the patches reshape it: kept where it exists, zeros where new
+  const eight = withNumber(given, "modes", 4);
+  assert.deepEqual(eight.control.K, [given.control.K[0].slice(0, 8)]);
+  const patched = addActuator(eight);
+  assert.deepEqual(patched.control.K.map((r) => r.length), [8, 8]);
+  assert.deepEqual(patched.control.K[1], new Array(8).fill(0));
+  assert.deepEqual(removeActuator(patched, 0).control.K, eight.control.K);
+  assert.equal(fitGain(paperScenario()).control, undefined);
+  // shapes the controls cannot show
+  assert.equal(unrenderable({ control: 3 }), "control");
+  assert.equal(unrenderable({ control: { kind: "pid" } }), "control");
+  assert.equal(unrenderable({ control: { kind: "gain", K: 5 } }), "control.K");
+  assert.equal(unrenderable({ control: { kind: "lqr", input_weight: [1, 2] } }), null);
+});
+
+test("the feedback presets: without spillover, with spillover kept stable, and one mode pair fewer", () => {
+  const stable = PRESETS.spillover_stable.make();
+  const unstable = PRESETS.spillover_unstable.make();
+  assert.equal(stable.simulation.plant_modes, 12);
+  assert.equal(stable.modes, 4);
+  assert.deepEqual({ ...unstable, modes: 4 }, stable, "they differ in N only");
+  assert.equal(PRESETS.feedback.make().control.kind, "lqr");
+});
