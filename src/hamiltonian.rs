@@ -139,6 +139,65 @@ impl Secular<'_> {
     }
 }
 
+/// Mode j's block of the stable eigenvector of root k, in what both
+/// callers' closed forms need.
+pub struct Column {
+    pub j: usize,
+    /// the stable root mu of zeta_k = mu^2 = -lambda_k + delta_k
+    pub mu: C64,
+    pub zeta: C64,
+    /// (v_j . u) / (v_k . u) * delta_k / offset: the column scaled so that
+    /// mode k's own block is the caller's normalised one
+    pub weight: C64,
+    /// zeta_k + lambda_j = lambda_j - lambda_k + delta_k
+    pub offset: C64,
+}
+
+impl Secular<'_> {
+    /// The stabilising Riccati solution X = X2 X1^-1 (symmetrised) and the
+    /// 2N stable eigenvalues (two per mode, Im >= 0 first), from the roots
+    /// and each caller's closed form of the eigenvectors' blocks: `block`
+    /// gives ([v1 rows q_j, p_j], [v2 rows q_j, p_j]); None where the
+    /// iteration does not converge cleanly or a root is not stable.
+    pub fn riccati(&self, block: impl Fn(&Column) -> ([C64; 2], [C64; 2])) -> Option<(DMatrix<f64>, Vec<C64>)> {
+        let n = self.lambda.len();
+        let delta = self.roots()?;
+        let mut x1 = DMatrix::zeros(2 * n, 2 * n);
+        let mut x2 = DMatrix::zeros(2 * n, 2 * n);
+        let mut eigenvalues = Vec::with_capacity(2 * n);
+        for k in 0..n {
+            let mu = stable_root(self.lambda[k], delta[k]);
+            if mu.re.is_nan() || mu.re >= 0.0 {
+                return None;
+            }
+            eigenvalues.push(mu.conj());
+            eigenvalues.push(mu);
+            let u = self.anchored(k, delta[k])?.u;
+            let projection = |j: usize| -> C64 { self.vectors[j].iter().zip(u.iter()).map(|(&v, &us)| v * us).sum() };
+            let own = projection(k);
+            if own == C64::new(0.0, 0.0) {
+                return None;
+            }
+            let zeta = C64::new(-self.lambda[k], 0.0) + delta[k];
+            for j in 0..n {
+                let offset = C64::new(self.lambda[j] - self.lambda[k], 0.0) + delta[k];
+                let weight = projection(j) / own * (delta[k] / offset);
+                let (v1, v2) = block(&Column { j, mu, zeta, weight, offset });
+                for (row, (p, q)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
+                    x1[(row, 2 * k)] = p.re;
+                    x1[(row, 2 * k + 1)] = p.im;
+                    x2[(row, 2 * k)] = q.re;
+                    x2[(row, 2 * k + 1)] = q.im;
+                }
+            }
+        }
+        // X = X2 X1^-1: X1^T X^T = X2^T
+        let transposed = x1.transpose().lu().solve(&x2.transpose())?;
+        let x = (&transposed + transposed.transpose()) * 0.5;
+        x.iter().all(|v| v.is_finite()).then_some((x, eigenvalues))
+    }
+}
+
 /// The stable mu (Re < 0) of zeta = mu^2 = -lambda + delta, as -(i omega +
 /// tau) with tau = delta / (i omega (1 + sqrt(1 - delta / lambda))) carried
 /// without cancellation.

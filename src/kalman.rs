@@ -51,7 +51,7 @@
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
-use crate::hamiltonian::{Secular, Weight, stable_root};
+use crate::hamiltonian::{Secular, Weight};
 use crate::observer::error_matrix;
 use crate::simulate::error_energy;
 use nalgebra::{Complex, DMatrix, DVector};
@@ -321,47 +321,15 @@ impl Balanced {
 /// from the secular equation (module doc, [`crate::hamiltonian`]); None
 /// where Aberth's iteration does not converge cleanly.
 fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
-    let n = lambda.len();
-    let secular = Secular { lambda, vectors: c, weight: Weight::Constant(process), diagonal: measurement };
     // M is positive definite for real zeta, so no root is real
-    let delta = secular.roots()?;
+    let secular = Secular { lambda, vectors: c, weight: Weight::Constant(process), diagonal: measurement };
     let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
     let q = process;
-    let mut x1 = DMatrix::zeros(2 * n, 2 * n);
-    let mut x2 = DMatrix::zeros(2 * n, 2 * n);
-    let mut eigenvalues = Vec::with_capacity(2 * n);
-    for k in 0..n {
-        // mu^2 = -lambda_k + delta, mu the stable root with Im < 0
-        let mu = stable_root(lambda[k], delta[k]);
-        if mu.re.is_nan() || mu.re >= 0.0 {
-            return None;
-        }
-        eigenvalues.push(mu.conj());
-        eigenvalues.push(mu);
-        let u = secular.anchored(k, delta[k])?.u;
-        let projection = |j: usize| -> C64 { c[j].iter().zip(u.iter()).map(|(&cs, &us)| cs * us).sum() };
-        let own = projection(k);
-        if own == C64::new(0.0, 0.0) {
-            return None;
-        }
-        // the column scaled by -delta_k / (c_k^T u) so that v1_k = [mu / omega_k; 1]
-        for j in 0..n {
-            let offset = C64::new(lambda[j] - lambda[k], 0.0) + delta[k];
-            let weight = projection(j) / own * (delta[k] / offset);
-            let v1 = [weight * mu / omega[j], weight];
-            let v2 = [weight * (q * omega[j]) / offset, -weight * q * mu / offset];
-            for (row, (x, y)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
-                x1[(row, 2 * k)] = x.re;
-                x1[(row, 2 * k + 1)] = x.im;
-                x2[(row, 2 * k)] = y.re;
-                x2[(row, 2 * k + 1)] = y.im;
-            }
-        }
-    }
-    // P = X2 X1^-1: X1^T P^T = X2^T
-    let p_transposed = x1.transpose().lu().solve(&x2.transpose())?;
-    let p = (&p_transposed + p_transposed.transpose()) * 0.5;
-    p.iter().all(|v| v.is_finite()).then_some((p, eigenvalues))
+    // the column scaled by -delta_k / (c_k^T u) so that v1_k = [mu / omega_k; 1]
+    secular.riccati(|col| {
+        let (w, mu, o) = (col.weight, col.mu, omega[col.j]);
+        ([w * mu / o, w], [w * (q * o) / col.offset, -w * q * mu / col.offset])
+    })
 }
 
 /// The error matrix A - LC for a full 2N x S gain.

@@ -32,7 +32,7 @@
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
-use crate::hamiltonian::{Secular, Weight, stable_root};
+use crate::hamiltonian::{Secular, Weight};
 use crate::kernel::oscillator_scale;
 use nalgebra::{Complex, DMatrix};
 
@@ -111,45 +111,14 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
 /// mode, Im >= 0 first) from the secular equation (module doc); None where
 /// the iteration does not converge cleanly.
 fn secular(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
-    let n = lambda.len();
     let secular = Secular { lambda, vectors: b, weight: Weight::Energy(s), diagonal: r };
-    let delta = secular.roots()?;
     let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
-    let mut x1 = DMatrix::zeros(2 * n, 2 * n);
-    let mut x2 = DMatrix::zeros(2 * n, 2 * n);
-    let mut eigenvalues = Vec::with_capacity(2 * n);
-    for k in 0..n {
-        let mu = stable_root(lambda[k], delta[k]);
-        if mu.re.is_nan() || mu.re >= 0.0 {
-            return None;
-        }
-        eigenvalues.push(mu.conj());
-        eigenvalues.push(mu);
-        let zeta = C64::new(-lambda[k], 0.0) + delta[k];
-        let u = secular.anchored(k, delta[k])?.u;
-        let projection = |j: usize| -> C64 { b[j].iter().zip(u.iter()).map(|(&bs, &us)| bs * us).sum() };
-        let own = projection(k);
-        if own == C64::new(0.0, 0.0) {
-            return None;
-        }
-        // the column scaled by -delta_k / (b_k . u), so that v1_k = [omega_k; mu]
-        for j in 0..n {
-            let offset = C64::new(lambda[j] - lambda[k], 0.0) + delta[k];
-            let weight = projection(j) / own * (delta[k] / offset);
-            let v1 = [weight * omega[j], weight * mu];
-            let v2 = [-s * weight / offset * (2.0 * mu * omega[j]), -s * weight / offset * (zeta - lambda[j])];
-            for (row, (p, q)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
-                x1[(row, 2 * k)] = p.re;
-                x1[(row, 2 * k + 1)] = p.im;
-                x2[(row, 2 * k)] = q.re;
-                x2[(row, 2 * k + 1)] = q.im;
-            }
-        }
-    }
-    // X = X2 X1^-1: X1^T X^T = X2^T
-    let transposed = x1.transpose().lu().solve(&x2.transpose())?;
-    let x = (&transposed + transposed.transpose()) * 0.5;
-    x.iter().all(|v| v.is_finite()).then_some((x, eigenvalues))
+    // the column scaled by -delta_k / (b_k . u), so that v1_k = [omega_k; mu]
+    secular.riccati(|col| {
+        let (w, mu, o) = (col.weight, col.mu, omega[col.j]);
+        let v2 = -s * w / col.offset;
+        ([w * o, w * mu], [v2 * (2.0 * mu * o), v2 * (col.zeta - lambda[col.j])])
+    })
 }
 
 /// The control problem in balanced coordinates: A = J skew, B in the p
