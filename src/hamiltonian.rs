@@ -23,6 +23,10 @@
 //! term. The stable mu of each root, and the null vector u = R_a^-1 v_a of
 //! M there, give the Riccati solution's eigenvectors in closed form (each
 //! caller's own, as the two problems' vectors differ).
+//!
+//! Where the secular iteration does not settle, both fall back on the
+//! scaled sign function of the filter form ([`filter_riccati`]; the
+//! regulator passes its dual).
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -206,4 +210,78 @@ pub fn stable_root(lambda: f64, delta: C64) -> C64 {
     let one = C64::new(1.0, 0.0);
     let tau = delta / (C64::new(0.0, omega) * (one + (one - delta / lambda).sqrt()));
     -(C64::new(0.0, omega) + tau)
+}
+
+/// The stabilising solution of A P + P A^T - P C^T R^-1 C P + W = 0 (all in
+/// the coordinates given), by the scaled sign function of the Hamiltonian
+/// H = [[A^T, -C^T R^-1 C], [-W, -A]] and Newton polishing.
+pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let s = c.transpose() * r_inv * c;
+    let mut h = DMatrix::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(&a.transpose());
+    h.view_mut((0, n), (n, n)).copy_from(&(-&s));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-w));
+    h.view_mut((n, n), (n, n)).copy_from(&(-a));
+    let mut z = h;
+    for _ in 0..100 {
+        let inverse = z.clone().try_inverse()?;
+        // Frobenius-norm scaling: |c| = sqrt(||Z^-1|| / ||Z||), suited to
+        // the beam's eigenvalues spread over decades near the imaginary axis
+        let scale = (inverse.norm() / z.norm()).sqrt();
+        let scale = if scale.is_finite() && scale > 0.0 { scale } else { 1.0 };
+        let next = (&z * scale + inverse / scale) * 0.5;
+        let change = (&next - &z).norm() / next.norm();
+        z = next;
+        if change < 1e-13 {
+            break;
+        }
+    }
+    // [Z12; Z22 + I] P = -[Z11 + I; Z21], least squares
+    let identity = DMatrix::<f64>::identity(n, n);
+    let mut lhs = DMatrix::zeros(2 * n, n);
+    lhs.view_mut((0, 0), (n, n)).copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((n, 0), (n, n)).copy_from(&(z.view((n, n), (n, n)) + &identity));
+    let mut rhs = DMatrix::zeros(2 * n, n);
+    rhs.view_mut((0, 0), (n, n)).copy_from(&(-(z.view((0, 0), (n, n)) + &identity)));
+    rhs.view_mut((n, 0), (n, n)).copy_from(&(-z.view((n, 0), (n, n))));
+    let normal = lhs.transpose() * &lhs;
+    let mut p = normal.cholesky()?.solve(&(lhs.transpose() * rhs));
+    p = (&p + p.transpose()) * 0.5;
+    // Newton (Kleinman) polishing where the sign function left a residual:
+    // (A - P S) X + X (A - P S)^T = -(W + P S P), solved densely (small n)
+    for _ in 0..3 {
+        if riccati_residual(a, c, r_inv, w, &p) < 1e-12 {
+            break;
+        }
+        let closed = a - &p * &s;
+        let rhs = -(w + &p * &s * &p);
+        match lyapunov(&closed, &rhs) {
+            Some(x) => p = (&x + x.transpose()) * 0.5,
+            None => break,
+        }
+    }
+    p.iter().all(|v| v.is_finite()).then_some(p)
+}
+
+/// X with M X + X M^T = Y, by the Kronecker form (small n only).
+fn lyapunov(m: &DMatrix<f64>, y: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = m.nrows();
+    if n > 20 {
+        return None;
+    }
+    let identity = DMatrix::<f64>::identity(n, n);
+    let k = identity.kronecker(m) + m.kronecker(&identity);
+    let vec_y = DVector::from_column_slice(y.as_slice());
+    let x = k.lu().solve(&vec_y)?;
+    Some(DMatrix::from_column_slice(n, n, x.as_slice()))
+}
+
+/// The residual of the filter Riccati equation, relative to its terms.
+pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
+    let ap = a * p;
+    let pa = p * a.transpose();
+    let quadratic = p * c.transpose() * r_inv * c * p;
+    let residual = &ap + &pa - &quadratic + w;
+    residual.norm() / (ap.norm() + pa.norm() + quadratic.norm() + w.norm())
 }

@@ -25,7 +25,7 @@
 //! eigenvalues (those of A - BK) are the stable mu, to full relative
 //! accuracy. Where the iteration does not settle (real roots, near-repeated
 //! eigenvalues) or X's residual is above 1e-11, the matrix sign function of
-//! the dual filter problem takes over (`kalman::filter_riccati`). A mode no
+//! the dual filter problem takes over (`hamiltonian::filter_riccati`). A mode no
 //! input moves (b_j = 0: the shaker on its node, no patch there) has no
 //! stabilising solution; it is left out of the design (its rows of K are
 //! zero) and keeps its eigenvalues +-i omega_j, which the analysis reports.
@@ -162,7 +162,7 @@ impl Balanced {
     /// B^T) P + Q = 0 is the filter equation of (A^T, B^T, Q); the
     /// eigenvalues of A - BK by a dense Schur decomposition.
     fn by_sign_function(&self) -> Option<(DMatrix<f64>, Vec<C64>)> {
-        let x = crate::kalman::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
+        let x = crate::hamiltonian::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
         let closed = &self.a - &self.b * self.gain(&x);
         let mut all = crate::observer::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
         all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)));
