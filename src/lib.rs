@@ -116,10 +116,10 @@ impl Model {
         };
         if let (Some(f), Some(spec)) = (&feedback, &scenario.simulation) {
             let growth = -f.report.slowest_decay_rate;
-            if growth * spec.horizon > 690.0 {
+            if growth * spec.horizon > crate::limits::MAX_GROWTH_EXPONENT {
                 return Err(InputError::new(
                     "control",
-                    format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {} s its state would grow by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", spec.horizon, growth * spec.horizon),
+                    format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {} s its state would grow by e^{:.0} and its energy by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", spec.horizon, growth * spec.horizon, 2.0 * growth * spec.horizon),
                 ));
             }
         }

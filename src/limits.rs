@@ -45,6 +45,11 @@ pub const POLISH_ITERATIONS: usize = 60;
 /// (from the first-order guess it settles in one or two steps).
 pub const REST_MODE_ITERATIONS: usize = 8;
 
+/// The largest growth e^x an unstable feedback loop's state may show over
+/// the horizon (its energy grows by e^2x, and a double ends near e^709;
+/// what is left covers the initial energy and the stiff modes' lambda_j).
+pub const MAX_GROWTH_EXPONENT: f64 = 300.0;
+
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
 /// The memory budget: numbers one analysis holds.

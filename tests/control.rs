@@ -287,6 +287,27 @@ fn an_unstable_loop_is_refused_only_where_its_simulation_would_overflow() {
     let e = analyze_text(&json).expect_err("overflow");
     assert_eq!(e.field, "control", "{e}");
     assert!(e.message.contains("unstable"), "{e}");
+    // the energy is the state squared: a growth of e^400 in the state would
+    // overflow it, so the refusal comes before computing, not from an
+    // overflowed series; just inside, every number is finite
+    let growth = 0.178_147;
+    for (exponent, refused) in [(400.0, true), (290.0, false)] {
+        let horizon = exponent / growth;
+        let json = spillover(2).replace(r#""plant_modes": 12"#, &format!(r#""plant_modes": 12, "horizon": {horizon}, "samples": 4001"#));
+        match analyze_text(&json) {
+            Err(e) => {
+                assert!(refused, "e^{exponent}: {e}");
+                assert_eq!(e.field, "control");
+                assert!(e.message.contains("unstable (it grows at"), "refused a priori, not after overflowing: {e}");
+            }
+            Ok(a) => {
+                assert!(!refused, "e^{exponent} was simulated");
+                let series = a.simulation.as_ref().and_then(|s| s.control.as_ref()).expect("series");
+                assert!(series.energy.iter().all(|e| e.is_finite()));
+                assert!(series.energy[series.energy.len() - 1] > 1e200, "it did grow");
+            }
+        }
+    }
     // without the simulation it is a result
     let json = spillover(2).replace(r#""simulation": {"plant_modes": 12}"#, r#""simulation": false"#);
     let a = analyze_text(&json).expect("a result");
