@@ -10,6 +10,7 @@
 
 import { extent, formatTicks, formatValue, makeScale } from "./scale.js";
 import { SvgContext } from "./svg.js";
+import { drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
 
 export const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"];
 
@@ -293,7 +294,7 @@ export class Plot {
     }
     ctx.restore();
     if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame);
-    drawLegend(ctx, legend);
+    drawLegend(ctx, legend, MARGIN.top, LEGEND_ROW);
   }
 
   /** The figure as an SVG document (the same drawing as the canvas). */
@@ -458,87 +459,6 @@ export class Plot {
   }
 }
 
-/** Viridis-like colour for t in [0, 1]. */
-export function heatColour(t) {
-  const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
-  const u = Math.min(1, Math.max(0, t)) * (stops.length - 1);
-  const k = Math.min(stops.length - 2, Math.floor(u));
-  const f = u - k;
-  const c = stops[k].map((a, i) => Math.round(a + f * (stops[k + 1][i] - a)));
-  return `rgb(${c[0]},${c[1]},${c[2]})`;
-}
-
-/** Rows j = 1..n of cells centred on h.x, coloured by h.colour(value). */
-function drawHeat(ctx, h, x, y, frame) {
-  const n = h.x.length;
-  for (let j = 0; j < h.values.length; j++) {
-    const top = Math.max(frame.top, Math.min(y(j + 1.5), y(j + 0.5)));
-    const bottom = Math.min(frame.bottom, Math.max(y(j + 1.5), y(j + 0.5)));
-    if (bottom <= top) continue;
-    for (let i = 0; i < n; i++) {
-      const left = Math.max(frame.left, x(i === 0 ? h.x[0] : 0.5 * (h.x[i - 1] + h.x[i])));
-      const right = Math.min(frame.right, x(i === n - 1 ? h.x[n - 1] : 0.5 * (h.x[i] + h.x[i + 1])));
-      if (right <= left) continue;
-      ctx.fillStyle = h.colour(h.values[j][i]);
-      ctx.fillRect(left, top, right - left + 0.5, bottom - top + 0.5);
-    }
-  }
-}
-
-/** The heat map's colour bar right of the frame, with its log ticks. */
-function drawColorbar(ctx, h, frame) {
-  const { from, to, label } = h.scale;
-  const x0 = frame.right + 10;
-  const w = 10;
-  const steps = 40;
-  for (let k = 0; k < steps; k++) {
-    const v = 10 ** (Math.log10(from) + ((Math.log10(to) - Math.log10(from)) * (k + 0.5)) / steps);
-    ctx.fillStyle = h.colour(v);
-    const y0 = frame.bottom - ((k + 1) * (frame.bottom - frame.top)) / steps;
-    ctx.fillRect(x0, y0, w, (frame.bottom - frame.top) / steps + 0.5);
-  }
-  ctx.strokeStyle = "#444";
-  ctx.strokeRect(x0, frame.top, w, frame.bottom - frame.top);
-  ctx.font = "10px system-ui, sans-serif";
-  ctx.fillStyle = "#333";
-  ctx.textAlign = "left";
-  ctx.textBaseline = "middle";
-  const decades = [];
-  for (let e = Math.ceil(Math.log10(from)); e <= Math.floor(Math.log10(to)); e++) decades.push(10 ** e);
-  formatTicks(decades, true).forEach((text, i) => {
-    const t = (Math.log10(decades[i]) - Math.log10(from)) / (Math.log10(to) - Math.log10(from));
-    ctx.fillText(text, x0 + w + 3, frame.bottom - t * (frame.bottom - frame.top));
-  });
-  ctx.textAlign = "right";
-  ctx.textBaseline = "bottom";
-  ctx.fillText(label, x0 + w + 24, frame.top - 6);
-}
-
-function drawLegend(ctx, legend) {
-  ctx.font = "11px system-ui, sans-serif";
-  legend.rows.forEach((row, r) => {
-    const y = MARGIN.top + r * LEGEND_ROW + 6;
-    for (const e of row) {
-      ctx.strokeStyle = e.color;
-      ctx.fillStyle = e.color;
-      ctx.lineWidth = 1.5;
-      ctx.setLineDash(e.dash || []);
-      if (e.marker) drawMarker(ctx, e.marker, e.at + 14, y);
-      else {
-        ctx.beginPath();
-        ctx.moveTo(e.at + 4, y);
-        ctx.lineTo(e.at + 24, y);
-        ctx.stroke();
-      }
-      ctx.setLineDash([]);
-      ctx.fillStyle = "#111";
-      ctx.textAlign = "left";
-      ctx.textBaseline = "middle";
-      ctx.fillText(e.label, e.at + 30, y);
-    }
-  });
-}
-
 /** Indices around the first x >= target in an ascending array. */
 function nearIndices(xs, target) {
   let lo = 0;
@@ -551,69 +471,4 @@ function nearIndices(xs, target) {
   const out = [];
   for (let i = Math.max(0, lo - 2); i <= Math.min(xs.length - 1, lo + 2); i++) out.push(i);
   return out;
-}
-
-/** A polyline, min/max-decimated to the pixel columns for long series. */
-function drawLine(ctx, s, x, y, logY) {
-  const n = Math.min(s.x.length, s.y.length);
-  ctx.beginPath();
-  let started = false;
-  let column = null;
-  let lo = 0;
-  let hi = 0;
-  const flush = () => {
-    if (column === null) return;
-    if (!started) {
-      ctx.moveTo(column, lo);
-      started = true;
-    } else ctx.lineTo(column, lo);
-    if (hi !== lo) ctx.lineTo(column, hi);
-  };
-  for (let i = 0; i < n; i++) {
-    const v = s.y[i];
-    if (!Number.isFinite(v) || (logY && !(v > 0))) {
-      flush();
-      column = null;
-      if (started) ctx.stroke();
-      ctx.beginPath();
-      started = false;
-      continue;
-    }
-    const px = Math.round(x(s.x[i]));
-    const py = y(v);
-    if (px !== column) {
-      flush();
-      column = px;
-      lo = py;
-      hi = py;
-    } else {
-      lo = Math.min(lo, py);
-      hi = Math.max(hi, py);
-    }
-  }
-  flush();
-  if (started) ctx.stroke();
-}
-
-/** One marker: a filled circle, or a short horizontal dash. */
-function drawMarker(ctx, marker, px, py) {
-  ctx.beginPath();
-  if (marker === "dash") {
-    ctx.moveTo(px - 5, py);
-    ctx.lineTo(px + 5, py);
-    ctx.stroke();
-  } else {
-    ctx.arc(px, py, 3, 0, 2 * Math.PI);
-    ctx.fill();
-  }
-}
-
-function drawPoints(ctx, s, x, y, marker) {
-  const n = Math.min(s.x.length, s.y.length);
-  for (let i = 0; i < n; i++) {
-    const px = x(s.x[i]);
-    const py = y(s.y[i]);
-    if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
-    drawMarker(ctx, marker, px, py);
-  }
 }

@@ -6,7 +6,8 @@
 // Kalman comparison and the mode table (rendered a screenful at a time).
 // Each figure has a text alternative with its key numbers.
 
-import { COLORS, Plot, heatColour } from "./plot.js";
+import { heatColour } from "./marks.js";
+import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
 
 function element(tag, attributes = {}, ...children) {
