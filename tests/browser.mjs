@@ -60,6 +60,12 @@ export class Suite {
   }
 
   async test(name, body) {
+    // TEST_ONLY=regex runs the matching tests alone (while developing); the summary then
+    // starts with "partial run", which the test script does not take for a pass
+    if (process.env.TEST_ONLY && !new RegExp(process.env.TEST_ONLY).test(name)) {
+      this.notRun = (this.notRun || 0) + 1;
+      return;
+    }
     const started = Date.now();
     try {
       await body();
@@ -74,7 +80,8 @@ export class Suite {
     for (const r of this.results) console.log(r);
     if (this.problems.length) console.log("console errors or failed requests:\n  " + this.problems.join("\n  "));
     const failed = this.results.filter((r) => r.startsWith("FAIL")).length;
-    console.log(`${this.results.length - failed} passed, ${failed} failed, ${this.problems.length} page problems; screenshots in tests/${this.name}/artifacts/`);
+    const partial = this.notRun ? `partial run (TEST_ONLY, ${this.notRun} not run): ` : "";
+    console.log(`${partial}${this.results.length - failed} passed, ${failed} failed, ${this.problems.length} page problems; screenshots in tests/${this.name}/artifacts/`);
     return failed || this.problems.length || this.results.length === 0 ? 1 : 0;
   }
 }

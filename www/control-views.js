@@ -66,39 +66,44 @@ export class ControlEnergyPlot {
 /**
  * The loop's eigenvalues with Im >= 0 (the others mirror them): the
  * open loop's (K = 0: the plant's iω_j on the axis and the observer's error
- * eigenvalues, dashes), the closed loop's (dots),
- * the spillover modes' (red). The view spans the oscillatory eigenvalues;
- * real ones further left are counted in the text (zoom out to see them).
+ * eigenvalues, dashes), the closed loop's (dots), the spillover modes'
+ * (red). Re s is on a signed log axis by default: a spillover mode moves
+ * right by a hundredth of what the damped modes move left, and only a log
+ * axis shows both; it spans every eigenvalue. On the linear axis the view
+ * spans the oscillatory eigenvalues, and real ones further left are
+ * counted in the text (zoom out to see them).
  */
 export class ClosedLoopPlot {
   constructor(container, onExport) {
     this.plot = new Plot(container, {
       title: "Closed-loop eigenvalues (upper half plane)", name: "closed-loop", xLabel: "Re s (1/s)", yLabel: "Im s (rad/s)",
       x: { symbol: "Re s", unit: "1/s" }, y: { symbol: "Im s", unit: "rad/s" }, onExport,
+      symlogX: true, symlogToggle: true, onAxis: () => this.analysis && this.show(this.analysis),
     });
     this.text = element("p", { class: "bo-why", "data-role": "control-verdict", "aria-live": "polite" });
     container.append(this.text);
     this.container = container;
+    this.analysis = null;
   }
 
   show(analysis) {
     const c = analysis.control;
     this.container.hidden = !c;
+    this.analysis = c ? analysis : null;
     if (!c) {
       this.text.textContent = "";
       return this.plot.empty("feedback is off (Control)");
     }
-    const n = analysis.observer.error_eigenvalues.length / 2;
-    const plant = (c.closed_loop_eigenvalues.length - 2 * n) / 2;
     const open = c.open_loop_eigenvalues.filter(([, im]) => im >= 0);
     const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0);
     const spilled = c.spillover_modes.map((m) => m.closed_loop);
+    const symlog = this.plot.options.symlogX;
     const oscillatory = upper.filter(([, im]) => im > 0);
-    const res = (oscillatory.length ? oscillatory : upper).map(([re]) => re);
+    const res = (symlog || !oscillatory.length ? upper : oscillatory).map(([re]) => re);
     const left = Math.min(...res, 0);
     const right = Math.max(...res, 0);
     const pad = 0.08 * (right - left || 1);
-    const beyond = upper.filter(([re]) => re < left - pad).length;
+    const beyond = symlog ? 0 : upper.filter(([re]) => re < left - pad).length;
     this.plot.set({
       series: [
         { label: "open loop (K = 0)", symbol: "s", x: open.map(([re]) => re), y: open.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
@@ -106,9 +111,23 @@ export class ClosedLoopPlot {
         ...(spilled.length ? [{ label: "spillover (moved right)", symbol: "s", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", color: SPILLOVER }] : []),
       ],
       vlines: [{ x: 0, color: "#999" }],
-      xRange: [left - pad, right + pad],
+      xRange: [left, right],
+      xPad: 0.06,
+      xLinearWithin: linearPart(upper.map(([re]) => re)),
     });
     this.text.textContent = verdictOf(analysis) + (beyond ? ` ${beyond} real eigenvalue${beyond > 1 ? "s lie" : " lies"} further left, outside the view (zoom out).` : "");
     this.plot.describe(this.text.textContent);
   }
+}
+
+/**
+ * The linear part ±c of the signed log Re axis: the smallest |Re| of an
+ * eigenvalue off the axis (so that the closest one to the axis, often a
+ * spillover mode, stands clear of it), at least 1e-9 of the largest.
+ */
+export function linearPart(res) {
+  const sizes = res.map(Math.abs).filter((a) => a > 0 && Number.isFinite(a));
+  if (!sizes.length) return 1;
+  const largest = Math.max(...sizes);
+  return Math.max(Math.min(...sizes), 1e-9 * largest);
 }

@@ -8,7 +8,7 @@
 // with a one-line reason when there is nothing current to show. HiDPI and
 // resizing are handled here once.
 
-import { extent, formatTicks, formatValue, makeScale } from "./scale.js";
+import { extent, formatTick, formatValue, makeScale, makeSymlogScale } from "./scale.js";
 import { SvgContext } from "./svg.js";
 import { drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
 
@@ -32,8 +32,11 @@ export class Plot {
   /**
    * @param {HTMLElement} container where the figure goes
    * @param {{title: string, name?: string, xLabel: string, yLabel: string, x?: {symbol: string, unit: string},
-   *   y?: {symbol: string, unit: string}, logX?: boolean, logY?: boolean, logToggle?: boolean, height?: number,
+   *   y?: {symbol: string, unit: string}, logX?: boolean, logY?: boolean, logToggle?: boolean,
+   *   symlogX?: boolean, symlogToggle?: boolean, onAxis?: () => void, height?: number,
    *   zoom?: boolean, onExport?: (name: string, blob: Blob) => void}} options
+   * (symlogX: a signed log x axis where the data give `xLinearWithin`; onAxis: called when
+   * a toggle changes an axis, before the figure is drawn again)
    */
   constructor(container, options) {
     this.options = { height: 240, zoom: true, ...options };
@@ -45,6 +48,10 @@ export class Plot {
     if (options.logToggle) {
       this.logButton = button(this.options.logY ? "linear y" : "log y", "switch the y axis between log and linear", () => this.setLog(!this.options.logY));
       tools.append(this.logButton);
+    }
+    if (options.symlogToggle) {
+      this.symlogButton = button(this.options.symlogX ? "linear x" : "signed log x", "switch the x axis between signed log and linear", () => this.setSymlog(!this.options.symlogX));
+      tools.append(this.symlogButton);
     }
     if (this.options.zoom) tools.append(button("reset", "reset zoom and pan", () => this.reset()));
     tools.append(button("PNG", `save ${options.title} as PNG`, () => this.exportPng()), button("SVG", `save ${options.title} as SVG`, () => this.exportSvg()));
@@ -78,7 +85,10 @@ export class Plot {
    *   vlines?: Array<{x: number, label?: string, color?: string}>,
    *   spans?: Array<{from: number, to: number, color?: string}>,
    *   heat?: {x: ArrayLike<number>, values: ArrayLike<number>[], colour: (v: number) => string, describe: Function, scale?: {from: number, to: number, label: string}},
-   *   cursor?: {x: number}, xRange?: [number, number], yRange?: [number, number]}} data
+   *   cursor?: {x: number}, xRange?: [number, number], yRange?: [number, number], xPad?: number,
+   *   xLinearWithin?: number}} data
+   * (xPad: xRange padded by this fraction of the frame, in the axis's own scale;
+   * xLinearWithin: the signed log axis's linear part, ±c)
    */
   set(data) {
     this.data = data;
@@ -109,6 +119,19 @@ export class Plot {
     this.draw();
   }
 
+  setSymlog(on) {
+    this.options.symlogX = on;
+    this.view = null;
+    if (this.symlogButton) this.symlogButton.textContent = on ? "linear x" : "signed log x";
+    if (this.options.onAxis) this.options.onAxis();
+    this.draw();
+  }
+
+  /** True when the x axis is drawn signed-log now. */
+  get symlog() {
+    return Boolean(this.options.symlogX && this.data && this.data.xLinearWithin > 0);
+  }
+
   reset() {
     this.view = null;
     this.draw();
@@ -128,9 +151,15 @@ export class Plot {
     const frame = { left: MARGIN.left, right: width - right, top: MARGIN.top + legend.height, bottom: height - MARGIN.bottom };
     const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []).concat(d.heat ? [d.heat.x] : []);
     const ys = d.series.map((s) => s.y).concat(d.hlines ? [d.hlines.map((h) => h.y)] : []);
-    const [x0, x1] = (this.view && this.view.x) || d.xRange || extent(xs, { log: logX, pad: 0 });
+    const xScale = (lo, hi, from, to) => (this.symlog ? makeSymlogScale(lo, hi, from, to, d.xLinearWithin) : makeScale(lo, hi, from, to, logX));
+    let xr = d.xRange;
+    if (xr && d.xPad) {
+      const unit = xScale(xr[0], xr[1], 0, 1);
+      xr = [unit.invert(-d.xPad), unit.invert(1 + d.xPad)];
+    }
+    const [x0, x1] = (this.view && this.view.x) || xr || extent(xs, { log: logX, pad: 0 });
     const [y0, y1] = (this.view && this.view.y) || d.yRange || extent(ys, { log: logY });
-    const x = makeScale(x0, x1, frame.left, frame.right, logX);
+    const x = xScale(x0, x1, frame.left, frame.right);
     const y = makeScale(y0, y1, frame.bottom, frame.top, logY);
     return { x, y, frame, legend };
   }
@@ -216,7 +245,7 @@ export class Plot {
     const yTicks = y.ticks(Math.max(4, Math.floor((bottom - top) / 36))).filter((t) => y(t) >= top - 0.5 && y(t) <= bottom + 0.5);
     ctx.textAlign = "center";
     ctx.textBaseline = "top";
-    formatTicks(xTicks, o.logX).forEach((label, i) => {
+    x.format(xTicks).forEach((label, i) => {
       const px = x(xTicks[i]);
       ctx.beginPath();
       ctx.moveTo(px, top);
@@ -226,7 +255,7 @@ export class Plot {
     });
     ctx.textAlign = "right";
     ctx.textBaseline = "middle";
-    formatTicks(yTicks, o.logY).forEach((label, i) => {
+    y.format(yTicks).forEach((label, i) => {
       const py = y(yTicks[i]);
       ctx.beginPath();
       ctx.moveTo(left, py);
@@ -239,7 +268,7 @@ export class Plot {
     ctx.fillStyle = "#111";
     ctx.textAlign = "center";
     ctx.textBaseline = "bottom";
-    ctx.fillText(o.xLabel, (left + right) / 2, height - 4);
+    ctx.fillText(this.symlog ? `${o.xLabel}, signed log: linear within ±${formatTick(d.xLinearWithin)}` : o.xLabel, (left + right) / 2, height - 4);
     ctx.save();
     ctx.translate(13, (top + bottom) / 2);
     ctx.rotate(-Math.PI / 2);

@@ -1,5 +1,6 @@
-// Scales and ticks for the canvas plots: linear and log10 scales, "nice"
-// tick positions, and number formatting. Pure functions, tested in node.
+// Scales and ticks for the canvas plots: linear, log10 and signed-log
+// scales, "nice" tick positions, and number formatting. Pure functions,
+// tested in node. Every scale carries its ticks and their labels.
 
 /** Nice linear ticks covering [lo, hi], about `count` of them. */
 export function linearTicks(lo, hi, count = 6) {
@@ -38,6 +39,7 @@ export function makeScale(lo, hi, from, to, log = false) {
     const map = (v) => from + ((Math.log10(v) - a) / span) * (to - from);
     map.invert = (p) => 10 ** (a + ((p - from) / (to - from)) * span);
     map.ticks = (n) => logTicks(lo, hi, n);
+    map.format = (ticks) => formatTicks(ticks, true);
     map.log = true;
     map.lo = lo;
     map.hi = hi;
@@ -47,10 +49,70 @@ export function makeScale(lo, hi, from, to, log = false) {
   const map = (v) => from + ((v - lo) / span) * (to - from);
   map.invert = (p) => lo + ((p - from) / (to - from)) * span;
   map.ticks = (n) => linearTicks(lo, hi, n);
+  map.format = (ticks) => formatTicks(ticks, false);
   map.log = false;
   map.lo = lo;
   map.hi = hi;
   return map;
+}
+
+/** v -> sign(v) log10(1 + |v|/c) and its inverse. */
+export function symlog(c) {
+  return {
+    forward: (v) => Math.sign(v) * Math.log10(1 + Math.abs(v) / c),
+    inverse: (u) => Math.sign(u) * c * (10 ** Math.abs(u) - 1),
+  };
+}
+
+/**
+ * A signed log scale: linear within about ±c, logarithmic beyond, so that
+ * values of both signs across many decades show beside 0 (a real part of
+ * +0.04 next to one of -9e4).
+ */
+export function makeSymlogScale(lo, hi, from, to, c) {
+  const { forward, inverse } = symlog(c);
+  const a = forward(lo);
+  const b = forward(hi);
+  const span = b - a || 1;
+  const map = (v) => from + ((forward(v) - a) / span) * (to - from);
+  map.invert = (p) => inverse(a + ((p - from) / (to - from)) * span);
+  map.ticks = (n) => symlogTicks(lo, hi, c, n);
+  map.format = formatSymlogTicks;
+  map.log = false;
+  map.symlog = c;
+  map.lo = lo;
+  map.hi = hi;
+  return map;
+}
+
+/**
+ * Ticks of a signed log axis: 0 and ±10^k from the first power of ten at or
+ * above c, thinned to about `count` (the largest decades kept); linear ticks
+ * when the range holds fewer than two of them.
+ */
+export function symlogTicks(lo, hi, c, count = 6) {
+  if (!(Number.isFinite(lo) && Number.isFinite(hi) && c > 0)) return [];
+  if (hi < lo) [lo, hi] = [hi, lo];
+  const top = Math.max(Math.abs(lo), Math.abs(hi));
+  const first = Math.ceil(Math.log10(c) - 1e-9);
+  const last = Math.floor(Math.log10(top) + 1e-9);
+  const inside = (v) => v >= lo - 1e-12 * top && v <= hi + 1e-12 * top;
+  const exponents = [];
+  for (let e = last; e >= first; e--) exponents.push(e);
+  const side = (sign) => exponents.filter((e) => inside(sign * 10 ** e));
+  const candidates = side(1).length + side(-1).length + (inside(0) ? 1 : 0);
+  const every = Math.max(1, Math.ceil(candidates / Math.max(2, count)));
+  const ticks = inside(0) ? [0] : [];
+  for (const sign of [1, -1]) side(sign).forEach((e, k) => k % every === 0 && ticks.push(sign * 10 ** e));
+  ticks.sort((u, v) => u - v);
+  return ticks.length >= 2 ? ticks : linearTicks(lo, hi, count);
+}
+
+/** Labels of signed-log ticks: 0, ±10ⁿ (and plain ones from a linear fallback). */
+export function formatSymlogTicks(ticks) {
+  const powers = ticks.every((t) => t === 0 || Math.abs(Math.log10(Math.abs(t)) - Math.round(Math.log10(Math.abs(t)))) < 1e-9);
+  if (!powers) return formatTicks(ticks, false);
+  return ticks.map((t) => (t === 0 ? "0" : `${t < 0 ? "-" : ""}10${superscript(Math.round(Math.log10(Math.abs(t))))}`));
 }
 
 /** [min, max] of finite values (positive only for a log axis), padded. */

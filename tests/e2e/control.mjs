@@ -49,7 +49,33 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
       return [s.energy[s.energy.length - 1], s.energy[0]];
     });
     assert.ok(last > 10 * first, "the unstable loop's energy grows in the figure's data");
+    // the spillover modes are seen right of the imaginary axis: their red dots stand clear of the
+    // column where the axis and the open loop's dashes are (a linear Re axis spanning the damped
+    // modes put them within a pixel of it)
+    const gap = () => page.evaluate(() => {
+      const canvas = document.querySelector('[data-role="closed-loop"] canvas');
+      const dpr = canvas.width / canvas.clientWidth;
+      const { data, width, height } = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height);
+      const grey = new Array(width).fill(0);
+      let red = Infinity;
+      for (let y = Math.round(60 * dpr); y < height - Math.round(42 * dpr); y++) {
+        for (let x = Math.round(64 * dpr); x < width; x++) {
+          const [r, g, b] = data.subarray(4 * (y * width + x), 4 * (y * width + x) + 3);
+          if (Math.abs(r - g) < 6 && Math.abs(g - b) < 6 && r >= 110 && r <= 170) grey[x]++;
+          if (r > 180 && g < 90 && b < 90) red = Math.min(red, x);
+        }
+      }
+      return (red - grey.indexOf(Math.max(...grey))) / dpr;
+    });
+    const clear = await gap();
+    assert.ok(clear > 6, `the leftmost spillover dot starts ${clear} px right of the axis`);
+    assert.doesNotMatch(await verdict(page), /outside the view/, "the signed log axis spans every eigenvalue");
     await page.locator('[data-role="closed-loop"]').screenshot({ path: `${artifacts}control-spillover.png` });
+    await page.click('[data-role="closed-loop"] button:has-text("linear x")');
+    await page.waitForFunction(() => /outside the view/.test(document.querySelector('[data-role="control-verdict"]').textContent));
+    assert.ok((await gap()) < clear, "the linear axis squeezes them to the axis");
+    await page.click('[data-role="closed-loop"] button:has-text("signed log x")');
+    assert.doesNotMatch(await verdict(page), /outside the view/);
     await page.close();
   });
 

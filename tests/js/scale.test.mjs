@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { extent, formatTick, formatTicks, formatValue, linearTicks, logTicks, makeScale } from "../../www/scale.js";
+import { extent, formatSymlogTicks, formatTick, formatTicks, formatValue, linearTicks, logTicks, makeScale, makeSymlogScale, symlogTicks } from "../../www/scale.js";
 
 test("linear ticks are nice and cover the range", () => {
   const unit = linearTicks(0, 1, 5);
@@ -51,4 +51,32 @@ test("one axis, one notation", () => {
   assert.deepEqual(formatTicks([0, 5e4, 1e5, 1.5e5]), ["0", "5×10⁴", "10⁵", "1.5×10⁵"]);
   assert.deepEqual(formatTicks([0, 0.5, 1]), ["0", "0.5", "1"]);
   assert.deepEqual(formatTicks([-2e-4, 0, 2e-4]), ["-2×10⁻⁴", "0", "2×10⁻⁴"]);
+});
+
+test("a signed log scale: v = ±c(10^k - 1) lie k decades from 0, equally spaced, and invert", () => {
+  const c = 0.02;
+  const s = makeSymlogScale(-c * (1e5 - 1), c * (10 - 1), 0, 600, c);
+  // from -5 decades to +1: 100 px a decade, 0 at 500 px
+  assert.ok(Math.abs(s(0) - 500) < 1e-9);
+  for (let k = -5; k <= 1; k++) {
+    const v = Math.sign(k) * c * (10 ** Math.abs(k) - 1);
+    assert.ok(Math.abs(s(v) - (500 + 100 * k)) < 1e-9, `k = ${k}`);
+    assert.ok(Math.abs(s.invert(500 + 100 * k) - v) <= 1e-12 * Math.max(1, Math.abs(v)), `invert at k = ${k}`);
+  }
+  // linear within ±c: the slope at 0 is 1/(c ln 10) decades per unit
+  const slope = (s(1e-9 * c) - s(-1e-9 * c)) / (2e-9 * c);
+  assert.ok(Math.abs(slope / (100 / (c * Math.LN10)) - 1) < 1e-6);
+  // a spillover shift of +c shows 30 px right of the axis, where a linear axis over the same range puts it 0.006 px away
+  assert.ok(s(c) - s(0) > 30);
+});
+
+test("signed log ticks are 0 and ±powers of ten inside the range, labelled in one notation", () => {
+  const t = symlogTicks(-9.3e4, 0.18, 0.0178, 12);
+  assert.deepEqual(t, [-1e4, -1e3, -100, -10, -1, -0.1, 0, 0.1]);
+  assert.deepEqual(formatSymlogTicks(t), ["-10⁴", "-10³", "-10²", "-10¹", "-10⁰", "-10⁻¹", "0", "10⁻¹"]);
+  const thin = symlogTicks(-9.3e4, 0.18, 0.0178, 4);
+  assert.ok(thin.length <= 5 && thin.includes(0) && thin.includes(-1e4), String(thin));
+  // a range holding no power of ten beyond c falls back to linear ticks
+  assert.deepEqual(symlogTicks(-0.5, 0.5, 1, 6), linearTicks(-0.5, 0.5, 6));
+  assert.deepEqual(formatSymlogTicks([-0.4, 0, 0.4]), ["-0.4", "0", "0.4"]);
 });
