@@ -17,6 +17,6 @@ def test_example_notebook_runs_without_errors():
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.output_type == "error"]
     widgets = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
-    assert len(widgets) == 2, "the paper preset and the half-span beam are shown as widgets"
+    assert len(widgets) == 3, "the paper preset, the half-span beam and the loop are shown as widgets"
     printed = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
     assert "no summary yet" in printed

@@ -1,8 +1,9 @@
 // Real JupyterLab on 127.0.0.1 (no token), a notebook run cell by cell
 // through JupyterLab's own commands: the widget renders with the paper's
 // eigenvalues, the summary reaches Python, a scenario set from Python
-// changes the figures, and a refused one shows its message in the widget
-// and in `error`.
+// changes the figures, the feedback set from Python shows its verdict
+// (spillover names the plant modes it destabilises), and a refused
+// scenario shows its message in the widget and in `error`.
 
 import assert from "node:assert/strict";
 import { mkdtempSync, writeFileSync } from "node:fs";
@@ -16,6 +17,8 @@ const CELLS = [
   "print('EIG', w.summary['eigenvalues'])",
   "w.scenario = {'modes': 3, 'simulation': {'horizon': 5, 'samples': 501}}",
   "print('COUNT', len(w.summary['eigenvalues']), w.summary['observability']['rank'])",
+  "w.scenario = {'modes': 2, 'actuators': [{'kind': 'piezo_patch', 'from': 0.2, 'to': 0.9}], 'input': {'torques': [{'kind': 'zero'}]},"
+    + " 'observer': {'gamma': [3e5]}, 'control': {'kind': 'lqr', 'state_weight': 1e4, 'input_weight': 1e-4}, 'simulation': {'plant_modes': 12}}",
   "w.scenario = {'beam': {'l0': 2.5}}",
   "print('ERROR', repr(w.error), w.summary['eigenvalues'])",
 ];
@@ -40,7 +43,7 @@ export async function jupyterlabTests(suite, browser) {
     `--ServerApp.root_dir=${dir}`, "--LabApp.news_url=", "--ServerApp.open_browser=False",
   ], { cwd: dir, url: `${origin}/api/status` });
   try {
-    await suite.test("JupyterLab: the widget renders, summary and scenario cross between Python and the page, refusals are shown", async () => {
+    await suite.test("JupyterLab: the widget renders, summary and scenario cross between Python and the page, the feedback shows its spillover, refusals are shown", async () => {
       const outside = [];
       const page = suite.watch(await browser.newPage({ viewport: { width: 1400, height: 1600 } }), {
         // JupyterLab itself asks its server for optional things it may not have
@@ -92,12 +95,19 @@ export async function jupyterlabTests(suite, browser) {
       assert.match(await output(3), /COUNT 3 6/);
 
       await run(4);
+      await page.waitForFunction(() => /^Unstable/.test((document.querySelector('.jp-OutputArea .bo-widget [data-role="control-verdict"]') || {}).textContent), null, { timeout: 60000 });
+      assert.match(await widget.locator('[data-role="control-verdict"]').textContent(), /Spillover destabilises plant modes 4, 8 and 10 beyond the observer's N = 2/);
+      assert.equal(await widget.locator('[data-role="closed-loop"] .bo-plot').getAttribute("data-state"), "drawn");
+      await page.waitForFunction(() => document.querySelector(".jp-OutputArea .bo-widget").dataset.state === "ready");
+      await widget.locator('[data-role="closed-loop"]').screenshot({ path: `${suite.artifacts}jupyterlab-spillover.png` });
+
+      await run(5);
       await page.waitForFunction(() => document.querySelector(".jp-OutputArea .bo-widget").dataset.state === "refused", null, { timeout: 60000 });
       assert.match(await widget.locator('[data-error-for="beam.l0"]').textContent(), /^beam\.l0: must lie strictly between 0 and l/);
-      assert.equal(await widget.locator('[data-role="mode-table"] tbody tr').count(), 3, "the last good figures stay");
-      await run(5);
-      await waitOutput(5, /ERROR/);
-      assert.match(await output(5), /ERROR 'beam\.l0: must lie strictly between 0 and l .*' None/);
+      assert.equal(await widget.locator('[data-role="mode-table"] tbody tr').count(), 2, "the last good figures stay");
+      await run(6);
+      await waitOutput(6, /ERROR/);
+      assert.match(await output(6), /ERROR 'beam\.l0: must lie strictly between 0 and l .*' None/);
       await page.screenshot({ path: `${suite.artifacts}jupyterlab-refused.png` });
       assert.deepEqual(outside, [], "no request leaves the host");
       await page.close();
