@@ -93,11 +93,19 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     let (gain, residual, method, regulated, uncontrollable) = match control {
         Control::Lqr { state_weight, input_weight } => {
             let r = lqr::lqr(&model, *state_weight, input_weight)?;
-            (r.gain, Some(r.residual), r.method, Some(r.eigenvalues), r.uncontrollable)
+            // the Riccati roots are eig(A - BK) of the exact optimum: only
+            // where K is that to rounding (else the loop's from K itself)
+            let regulated = (r.residual <= crate::limits::TRUSTED_RESIDUAL).then_some(r.eigenvalues);
+            (r.gain, Some(r.residual), r.method, regulated, r.uncontrollable)
         }
         Control::Gain { k } => (DMatrix::from_fn(k.len(), 2 * n, |i, j| k[i][j]), None, "given", None, Vec::new()),
     };
-    let eigenvalues = loop_spectrum(plant, n, observer, &gain, regulated)?;
+    let given = matches!(control, Control::Gain { .. });
+    let blocks = Blocks::new(plant, n, observer, &gain);
+    if let (false, None, Some(residual)) = (given, &regulated, residual) {
+        stabilises(plant, &regulated_spectrum(plant, n, &blocks, false)?, &uncontrollable, residual)?;
+    }
+    let eigenvalues = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
     let slowest = slowest_decay_rate(&eigenvalues);
     let spillover_modes = (n..plant.modes())
         .filter_map(|l| {
@@ -163,35 +171,109 @@ impl Blocks {
     }
 }
 
-/// The loop's 2 plant_modes + 2N eigenvalues (module doc).
-fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, gain: &DMatrix<f64>, regulated: Option<Vec<C64>>) -> Result<Vec<C64>, InputError> {
-    let blocks = Blocks::new(plant, n, observer, gain);
-    let refuse = || InputError::new("control", "the closed loop's eigenvalues could not be computed for this gain; lower the weights or the gain");
+/// Refuses a loop matrix `m` (balanced coordinates) whose eigenvalues a
+/// dense Schur decomposition cannot tell from rounding: it is backward
+/// stable, exact for a matrix within about eps ||m||_F, and that must stay
+/// below [`crate::limits::LOOP_RESOLUTION`] of the plant's lowest
+/// frequency. The field named is the larger part of ||m||: the gain's
+/// (B K, `control`) or the observer's (F C, `observer.gamma`).
+fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<(), InputError> {
+    let omega_1 = plant.lambda[0].sqrt();
+    let allowed = crate::limits::LOOP_RESOLUTION * omega_1 / f64::EPSILON;
+    let size = m.norm();
+    if size <= allowed {
+        return Ok(());
+    }
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let (mut gain_part, mut observer_part) = (0.0f64, 0.0f64);
+    for j in 0..n {
+        for c in 0..2 * n {
+            gain_part += (0..inputs).map(|i| plant.b[j][i] * blocks.k[(i, c)]).sum::<f64>().powi(2);
+        }
+        // the whole loop holds F C_P (every plant mode); A - BK alone none
+        let seen = if m.nrows() > 2 * n { plant.modes() } else { 0 };
+        for col in 0..seen {
+            observer_part += (0..sensors).map(|s| blocks.f[(2 * j, s)] * plant.c[col][s] / plant.lambda[col].sqrt()).sum::<f64>().powi(2);
+        }
+    }
+    let reason = format!(
+        "its matrix (norm {size:.2e} in the balanced coordinates (omega q, p)) exceeds {allowed:.1e}, beyond which double precision no longer resolves the plant's slowest mode ({omega_1:.4} rad/s) and the eigenvalues would be rounding"
+    );
+    Err(if gain_part >= observer_part {
+        if given {
+            InputError::new("control.K", format!("is too large for the loop's eigenvalues to be computed: {reason}; lower K"))
+        } else {
+            InputError::new("control", format!("the LQR gain of these weights is too large for the loop's eigenvalues to be computed: {reason}; lower control.state_weight or raise control.input_weight"))
+        }
+    } else {
+        InputError::new(
+            "observer.gamma",
+            format!("is too large for the feedback loop with unmodelled plant modes, which is solved whole: {reason}; lower observer.gamma, or set simulation.plant_modes = modes (the loop then separates and is exact)"),
+        )
+    })
+}
+
+/// eig(A - BK) of the observer's model from K itself (dense Schur), in
+/// balanced coordinates.
+fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
+    let mut a_bk = blocks.a_hat.clone();
+    // add back -F_x C_N: A - BK alone
+    for j in 0..n {
+        for c in (0..2 * n).step_by(2) {
+            a_bk[(2 * j, c)] += (0..plant.sensors()).map(|s| blocks.f[(2 * j, s)] * plant.c[c / 2][s] / plant.lambda[c / 2].sqrt()).sum::<f64>();
+        }
+    }
+    resolvable(&a_bk, plant, n, blocks, given)?;
+    crate::observer::dense_eigenvalues(a_bk, 100 * (2 * n).max(10)).ok_or_else(unsolved)
+}
+
+fn unsolved() -> InputError {
+    InputError::new("control", "the closed loop's eigenvalues could not be computed for this gain; lower the weights or the gain")
+}
+
+/// Refuses an LQR gain that is only near the optimum (its Riccati residual
+/// above [`crate::limits::TRUSTED_RESIDUAL`]) and does not stabilise the
+/// model it was designed for: an eigenvalue of A - BK with Re >= 0 other
+/// than the +-i omega_j of the modes no input moves.
+fn stabilises(plant: &Galerkin, regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
+    let mut left: Vec<C64> = regulated.to_vec();
+    for &mode in uncontrollable {
+        let omega = plant.lambda[mode - 1].sqrt();
+        for target in [C64::new(0.0, omega), C64::new(0.0, -omega)] {
+            if let Some((i, _)) = left.iter().enumerate().min_by(|a, b| (*a.1 - target).norm().total_cmp(&(*b.1 - target).norm())) {
+                left.swap_remove(i);
+            }
+        }
+    }
+    match left.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max) {
+        worst if worst < 0.0 => Ok(()),
+        worst => Err(InputError::new(
+            "control",
+            format!("the control Riccati equation is solved only to a residual of {residual:.1e} for these weights in double precision, and the gain it gives does not stabilise the model (an eigenvalue of A - BK at Re = {worst:.3e}); bring control.state_weight and control.input_weight closer"),
+        )),
+    }
+}
+
+/// The loop's 2 plant_modes + 2N eigenvalues (module doc); `regulated`
+/// the Riccati roots where they are eig(A - BK) to rounding.
+fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: Option<Vec<C64>>, given: bool) -> Result<Vec<C64>, InputError> {
     let total = plant.modes();
     if total == n {
         // separation: eig(A - BK) and eig(A - FC)
         let regulated = match regulated {
             Some(e) => e,
-            None => {
-                let mut a_bk = blocks.a_hat.clone();
-                // add back -F_x C_N: A - BK alone
-                for j in 0..n {
-                    for c in (0..2 * n).step_by(2) {
-                        a_bk[(2 * j, c)] += (0..plant.sensors()).map(|s| blocks.f[(2 * j, s)] * plant.c[c / 2][s] / plant.lambda[c / 2].sqrt()).sum::<f64>();
-                    }
-                }
-                crate::observer::dense_eigenvalues(a_bk, 100 * (2 * n).max(10)).ok_or_else(refuse)?
-            }
+            None => regulated_spectrum(plant, n, blocks, given)?,
         };
         return Ok(regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect());
     }
-    let whole = balanced_loop(plant, n, &blocks);
+    let whole = balanced_loop(plant, n, blocks);
+    resolvable(&whole, plant, n, blocks, given)?;
     let dimension = whole.nrows();
-    let mut located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(refuse)?;
+    let mut located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
     // each mode beyond N, refined where its open-loop pole was
     for l in n..total {
         let omega = plant.lambda[l].sqrt();
-        let Some(root) = refine_rest_mode(plant, n, &blocks, l) else { continue };
+        let Some(root) = refine_rest_mode(plant, n, blocks, l) else { continue };
         for target in [root, root.conj()] {
             let anchor = C64::new(0.0, omega * target.im.signum());
             let (i, _) = located.iter().enumerate().min_by(|a, b| (*a.1 - anchor).norm().total_cmp(&(*b.1 - anchor).norm())).expect("eigenvalues");

@@ -9,13 +9,12 @@ use crate::galerkin::{Galerkin, sensor_coefficient};
 use crate::modes::Mode;
 use crate::observability::sensor_margin;
 use crate::kalman;
+use crate::limits::MEANINGFUL_RESIDUAL;
 use crate::observer::{error_matrix, observer, slowest_decay_rate};
 use crate::scenario::{KalmanSpec, PlacementSpec, Scenario, Sensor, TuningSpec};
 use crate::simulate;
 use nalgebra::DMatrix;
 
-/// A Riccati residual beyond this means no filter at all: refused.
-pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
 use serde::Serialize;
 
 /// The gain sweep gamma = sigma gamma^0 and its best point.

@@ -144,10 +144,6 @@ pub struct Filter {
 
 type C64 = Complex<f64>;
 
-/// Residual above which the analysis notes that the filter's gain is
-/// approximate.
-pub const TRUSTED_RESIDUAL: f64 = 1e-9;
-
 /// Residual above which the secular solution gives way to the sign function.
 const SECULAR_RESIDUAL: f64 = 1e-11;
 

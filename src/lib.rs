@@ -114,6 +114,14 @@ impl Model {
             Some(control) => Some(control::feedback(&plant, n, &observer, control)?),
             None => None,
         };
+        if let Some(residual) = feedback.as_ref().and_then(|f| f.report.residual)
+            && residual > limits::TRUSTED_RESIDUAL
+        {
+            notes.push(format!(
+                "control: the Riccati residual is {residual:.1e} (above {:.0e}): weights this far apart make the regulator equation stiff, so K is only near the optimum; the loop's eigenvalues and simulation are those of this K",
+                limits::TRUSTED_RESIDUAL
+            ));
+        }
         if let (Some(f), Some(spec)) = (&feedback, &scenario.simulation) {
             let growth = -f.report.slowest_decay_rate;
             if growth * spec.horizon > crate::limits::MAX_GROWTH_EXPONENT {
@@ -148,12 +156,12 @@ impl Model {
             None => None,
         };
         if let Some(k) = &kalman
-            && k.residual > kalman::TRUSTED_RESIDUAL
+            && k.residual > limits::TRUSTED_RESIDUAL
         {
             notes.push(format!(
                 "design.kalman: the Riccati residual is {:.1e} (above {:.0e}): noise intensities this far apart make the filter equation stiff, so its gain is approximate",
                 k.residual,
-                kalman::TRUSTED_RESIDUAL
+                limits::TRUSTED_RESIDUAL
             ));
         }
         let tuning = match &scenario.design.tuning {

@@ -50,6 +50,23 @@ pub const REST_MODE_ITERATIONS: usize = 8;
 /// what is left covers the initial energy and the stiff modes' lambda_j).
 pub const MAX_GROWTH_EXPONENT: f64 = 300.0;
 
+/// A feedback loop whose eigenvalues come from a dense Schur decomposition
+/// (a given gain, or spillover) is taken only where that resolves the
+/// plant's slowest mode: the decomposition is exact for a matrix within
+/// about eps ||M||_F of the loop's, and eps ||M||_F must stay below this
+/// fraction of the lowest frequency omega_1 (a gain of 1e40 would leave
+/// the plant's second mode at 0 instead of i omega_2).
+pub const LOOP_RESOLUTION: f64 = 1e-6;
+
+/// Riccati residual (relative) beyond which there is no gain at all (the
+/// Kalman filter's, the LQR's): refused.
+pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
+/// Riccati residual (relative) above which a gain counts as approximate:
+/// the analysis notes it (the Kalman filter's, the LQR's), and a feedback
+/// loop's eigenvalues then come from the gain itself, not from the
+/// Riccati equation's roots (which belong to the exact optimum).
+pub const TRUSTED_RESIDUAL: f64 = 1e-9;
+
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
 /// The memory budget: numbers one analysis holds.

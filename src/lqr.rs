@@ -83,6 +83,15 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
         InputError::new("control", "the control Riccati equation has no stabilising solution for these weights in double precision; bring control.state_weight and control.input_weight closer")
     })?;
     let residual = problem.residual(&x);
+    if !(residual <= crate::limits::MEANINGFUL_RESIDUAL) {
+        return Err(InputError::new(
+            "control",
+            format!(
+                "the control Riccati equation has no solution to better than a residual of {residual:.1e} (at most {:.0e}) for these weights in double precision; bring control.state_weight and control.input_weight closer",
+                crate::limits::MEANINGFUL_RESIDUAL
+            ),
+        ));
+    }
     // K_x = R^-1 B^T X in balanced coordinates, then K_z = K_x D
     let k_balanced = problem.gain(&x);
     let d = oscillator_scale(&galerkin.lambda, 0);

@@ -351,3 +351,97 @@ fn bad_feedback_is_refused_naming_the_field() {
         assert_eq!(e.field, field, "{json}: {e}");
     }
 }
+
+/// A gain on q_1 alone through the shaker's force stiffens mode 1 and
+/// leaves mode 2 alone: A - BK is block triangular, its eigenvalues +-sqrt(
+/// -(lambda_1 + b_1 k)) and +-i omega_2 in closed form. Over gains from 1e-2
+/// to 1e300 (both signs) the loop is that (with the observer's own
+/// eigenvalues) or refused naming control.K where double precision cannot
+/// resolve mode 2 beside the gain (a gain of 1e40 used to report mode 2 at
+/// 0 instead of 80.8i).
+#[test]
+fn a_large_given_gain_gives_the_closed_form_loop_or_is_refused_naming_control_k() {
+    let json = |k: f64| format!(r#"{{"modes": 2, "simulation": false, "control": {{"kind": "gain", "K": [[{k:e}, 0, 0, 0]]}}}}"#);
+    let base = run(&json(0.0));
+    let plant = Loop::of(&json(0.0), &base).plant;
+    let (lambda, b1) = (&plant.lambda, plant.b[0][0]);
+    let (mut exact, mut refused) = (0, 0);
+    for exponent in (-2..=300).step_by(3) {
+        for sign in [1.0, -1.0] {
+            let k = sign * 10f64.powi(exponent);
+            match analyze_text(&json(k)) {
+                Ok(a) => {
+                    let stiff = C64::new(-(lambda[0] + b1 * k), 0.0).sqrt();
+                    let omega_2 = C64::new(0.0, lambda[1].sqrt());
+                    let mut reference = vec![stiff, -stiff, omega_2, -omega_2];
+                    reference.extend(a.observer.error_eigenvalues.iter().map(|z| C64::new(z[0], z[1])));
+                    same_spectrum(&a.control.as_ref().expect("control").closed_loop_eigenvalues, &reference, 1e-6);
+                    exact += 1;
+                }
+                Err(e) => {
+                    assert_eq!(e.field, "control.K", "k = {k:e}: {e}");
+                    assert!(e.message.contains("slowest mode"), "{e}");
+                    assert!(k.abs() > 1e11, "k = {k:e} is well within double precision: {e}");
+                    refused += 1;
+                }
+            }
+        }
+    }
+    assert!(exact >= 10 && refused >= 10, "{exact} exact, {refused} refused");
+}
+
+/// Weights 1e16 apart make the control Riccati equation too stiff for
+/// double precision: residual 3e-3 at 1e8/1e-8 (K 0.3 % off the optimum)
+/// and 0.34 at 1e9/1e-9, where K does not even stabilise the model; both
+/// are refused naming control (as the Kalman filter's are beyond 1e-6),
+/// not reported as the LQR's loop (at 1e9 it was reported as an unstable
+/// one). Between 1e-9 and 1e-6 (1e6/1e-6: 1.2e-7) K is kept with a note,
+/// and the loop's eigenvalues are those of the K reported: the test's own
+/// eig(A - BK).
+#[test]
+fn an_lqr_gain_only_near_the_optimum_is_noted_and_one_further_off_is_refused() {
+    let json = |weight: f64| {
+        format!(
+            r#"{{"modes": 4, "actuators": {PATCH}, "observer": {{"gamma": 3e5}}, "simulation": false,
+                "control": {{"kind": "lqr", "state_weight": {weight:e}, "input_weight": {:e}}}}}"#,
+            1.0 / weight
+        )
+    };
+    for weight in [1e8, 1e9] {
+        let e = analyze_text(&json(weight)).expect_err("no LQR gain to speak of");
+        assert_eq!(e.field, "control", "{e}");
+        assert!(e.message.contains("no solution to better than a residual"), "{e}");
+    }
+    let a = run(&json(1e6));
+    let control = a.control.as_ref().expect("control");
+    let residual = control.residual.expect("residual");
+    assert!(residual > 1e-9 && residual <= 1e-6, "{residual:e}");
+    assert!(a.notes.iter().any(|n| n.starts_with("control: the Riccati residual")), "{:?}", a.notes);
+    let l = Loop::of(&json(1e6), &a);
+    let (an, bn, cn) = l.abc(l.n);
+    let omega = l.omega();
+    let mut reference = eigenvalues(&(&an - &bn * &l.k), &omega);
+    reference.extend(eigenvalues(&(&an - &l.f * &cn), &omega));
+    same_spectrum(&control.closed_loop_eigenvalues, &reference, 1e-8);
+    assert!(control.stable);
+    // the default weights are solved to rounding: no note
+    assert!(run(&json(1.0)).notes.is_empty());
+}
+
+/// With spillover the loop is one dense matrix, and an observer gain of
+/// 1e20 makes it too large to resolve the plant's slowest mode: refused
+/// naming observer.gamma, with the way out (no spillover: the loop
+/// separates and both parts are exact).
+#[test]
+fn a_whole_loop_too_large_for_double_precision_is_refused_naming_the_larger_gain() {
+    let json = spillover(4).replace(r#""gamma": 3e5"#, r#""gamma": 1e20"#);
+    let e = analyze_text(&json).expect_err("unresolvable");
+    assert_eq!(e.field, "observer.gamma", "{e}");
+    assert!(e.message.contains("simulation.plant_modes = modes"), "{e}");
+    // (without a simulation, whose propagation has its own limit at this gain)
+    let separated = json.replace(r#""simulation": {"plant_modes": 12}"#, r#""simulation": false"#);
+    assert_ne!(separated, json);
+    let a = analyze_text(&separated).expect("the separated loop");
+    let control = a.control.expect("control");
+    assert!(control.stable, "the LQR and Theorem 1's observer each stabilise their part");
+}
