@@ -173,7 +173,8 @@ pub fn legal(r: &mut Rng) -> Value {
             let weight = if r.chance(0.5) { json!(r.log(1e-6, 1e6)) } else { json!((0..=actuators).map(|_| r.log(1e-6, 1e6)).collect::<Vec<_>>()) };
             json!({"kind": "lqr", "state_weight": r.log(1e-6, 1e6), "input_weight": weight})
         } else {
-            let scale = r.log(1e-6, 1e6);
+            // up to gains too large for the loop's eigenvalues (refused)
+            let scale = r.log(1e-6, 1e14);
             let k: Vec<Vec<f64>> = (0..=actuators).map(|_| (0..2 * modes).map(|_| scale * r.uniform(-1.0, 1.0)).collect()).collect();
             json!({"kind": "gain", "K": k})
         };

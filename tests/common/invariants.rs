@@ -73,8 +73,12 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
         if c.stable != (rightmost < 0.0) || c.slowest_decay_rate != -rightmost {
             return Err(format!("the verdict stable = {} with rate {} for a rightmost eigenvalue at {rightmost}", c.stable, c.slowest_decay_rate));
         }
-        if c.residual.is_some_and(|r| !(r <= 1e-8)) {
+        // docs/scenario.md: refused beyond 1e-6, noted beyond 1e-9
+        if c.residual.is_some_and(|r| !(r <= 1e-6)) {
             return Err(format!("an LQR reported with residual {:?}", c.residual));
+        }
+        if c.residual.is_some_and(|r| r > 1e-9) && !a.notes.iter().any(|n| n.starts_with("control: the Riccati residual")) {
+            return Err(format!("an LQR of residual {:?} without its note", c.residual));
         }
         // separation: without spillover the error spectrum is in the loop's
         if plant == model {
