@@ -103,7 +103,7 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     let given = matches!(control, Control::Gain { .. });
     let blocks = Blocks::new(plant, n, observer, &gain);
     if let (false, None, Some(residual)) = (given, &regulated, residual) {
-        stabilises(plant, &regulated_spectrum(plant, n, &blocks, false)?, &uncontrollable, residual)?;
+        stabilises(&plant.lambda, &regulated_spectrum(plant, n, &blocks, false)?, &uncontrollable, residual)?;
     }
     let eigenvalues = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
     let slowest = slowest_decay_rate(&eigenvalues);
@@ -235,10 +235,10 @@ fn unsolved() -> InputError {
 /// above [`crate::limits::TRUSTED_RESIDUAL`]) and does not stabilise the
 /// model it was designed for: an eigenvalue of A - BK with Re >= 0 other
 /// than the +-i omega_j of the modes no input moves.
-fn stabilises(plant: &Galerkin, regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
+fn stabilises(lambda: &[f64], regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
     let mut left: Vec<C64> = regulated.to_vec();
     for &mode in uncontrollable {
-        let omega = plant.lambda[mode - 1].sqrt();
+        let omega = lambda[mode - 1].sqrt();
         for target in [C64::new(0.0, omega), C64::new(0.0, -omega)] {
             if let Some((i, _)) = left.iter().enumerate().min_by(|a, b| (*a.1 - target).norm().total_cmp(&(*b.1 - target).norm())) {
                 left.swap_remove(i);
@@ -473,4 +473,26 @@ pub fn simulate(
         crate::simulate::lyapunov_holds(&simulation)?;
     }
     Ok(simulation)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The check on an approximate LQR gain: the +-i omega_j of a mode no
+    /// input moves are set aside (even a hair off the axis), every other
+    /// eigenvalue must lie left of it.
+    #[test]
+    fn an_approximate_gain_must_stabilise_all_but_the_modes_no_input_moves() {
+        let lambda = [4.0, 100.0];
+        let damped = [C64::new(-1.0, 2.0), C64::new(-1.0, -2.0)];
+        let undamped = [C64::new(1e-15, 10.0), C64::new(1e-15, -10.0)];
+        let both = [damped, undamped].concat();
+        assert!(stabilises(&lambda, &both, &[2], 1e-7).is_ok());
+        let e = stabilises(&lambda, &both, &[], 1e-7).expect_err("mode 2 is not damped");
+        assert_eq!(e.field, "control");
+        assert!(e.message.contains("does not stabilise") && e.message.contains("1.0e-7"), "{e}");
+        let unstable = [C64::new(0.5, 2.0), C64::new(0.5, -2.0), undamped[0], undamped[1]];
+        assert!(stabilises(&lambda, &unstable, &[2], 1e-7).is_err(), "mode 1 grows");
+    }
 }
