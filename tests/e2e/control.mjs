@@ -127,6 +127,20 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
     await page.close();
   });
 
+  await test("a loop too large for double precision is refused at the field the user edited, the figures kept and marked old", async () => {
+    const page = await newPage();
+    await preset(page, "spillover_stable");
+    await fill(page, "observer.gamma[0]", "1e20");
+    await ready(page, ["refused"]);
+    const slot = await page.textContent('[data-error-for="observer.gamma[0]"]');
+    assert.match(slot, /^observer\.gamma: is too large for the feedback loop with unmodelled plant modes/);
+    assert.match(slot, /simulation\.plant_modes = modes/, "the way out is named");
+    assert.ok(await page.isVisible('[data-role="stale"]'));
+    assert.equal(await figure(page, "closed-loop").getAttribute("data-state"), "drawn", "the last loop stays drawn");
+    assert.match(await verdict(page), /^Stable/, "the last good verdict, not a new one");
+    await page.close();
+  });
+
   await test("feedback off hides the loop's figures again", async () => {
     const page = await newPage();
     await preset(page, "feedback");
