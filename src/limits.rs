@@ -135,6 +135,15 @@ fn expm(d: f64) -> f64 {
     30.0 * d * d * d
 }
 
+/// The feedback loop's exponential and its block powers: measured 0.9-2.3
+/// s natively for d = 822 (a plant of 400 modes, BENCHMARKS.md), 8 d^3
+/// operations at most; its squarings are bounded, the plant's omega h by
+/// the simulation's phase limit and the gains' part by the loop's
+/// resolution limit, to 55 at worst (about 9 d^3 at the measured rate).
+fn loop_expm(d: f64) -> f64 {
+    15.0 * d * d * d
+}
+
 impl Demand {
     /// The shares of every stage asked for.
     fn shares(&self) -> Vec<Share> {
@@ -209,7 +218,7 @@ impl Demand {
         let refinement = if rest > 0.0 { schur(2.0 * plant + 2.0 * n) + rest * REST_MODE_ITERATIONS as f64 * (4.0 * (2.0 * n).powi(3) + 8.0 * plant * s * inputs + 16.0 * n * n * (s + inputs)) } else { 0.0 };
         let simulation = self.simulation.as_ref().map_or(0.0, |sim| {
             let d = 2.0 * plant + 2.0 * n + 2.0 * self.sines as f64 + self.steps as f64;
-            (1.0 + self.steps as f64) * expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
+            (1.0 + self.steps as f64) * loop_expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
         });
         let samples = self.simulation.as_ref().map_or(0.0, |sim| sim.samples as f64);
         Share {
@@ -230,9 +239,11 @@ impl Demand {
         let groups = (p / 8.0).ceil();
         let dg = 2.0 * p.min(8.0) + exo;
         let plant = groups * (expm(dg) + k * dg * dg);
-        // the error: [e] alone, or [e; z_rest; exosystem] with 2N rows propagated
+        // the error: [e] alone, or [e; z_rest; exosystem] with 2N rows
+        // propagated; with feedback the loop's propagation replaces it
+        // (the control share)
         let d = if sim.plant_modes > self.modes { 2.0 * p + exo } else { 2.0 * n };
-        let error = expm(d) + k * 2.0 * n * d;
+        let error = if self.control { 0.0 } else { expm(d) + k * 2.0 * n * d };
         let series = k * (12.0 * n + 2.0 * s * (p + n));
         let modal = if sim.modal_series { 2.0 * p + 2.0 * n } else { 0.0 };
         let kept = k * (5.0 + n + modal + 2.0 * s);
@@ -250,7 +261,7 @@ impl Demand {
         if onsets > 0.0 {
             shares.push(Share {
                 field: "input",
-                operations: onsets * (groups * expm(dg) + expm(d)),
+                operations: onsets * (groups * expm(dg) + if self.control { 0.0 } else { expm(d) }),
                 values: 0.0,
                 what: format!("{} step inputs, each splitting the propagation of a {}-mode plant", self.steps, sim.plant_modes),
             });
