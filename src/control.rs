@@ -270,8 +270,10 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     resolvable(&whole, plant, n, blocks, given)?;
     let dimension = whole.nrows();
     let mut located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
+    crate::progress::report(0.8);
     // each mode beyond N, refined where its open-loop pole was
     for l in n..total {
+        crate::progress::report(0.8 + 0.2 * (l - n) as f64 / (total - n) as f64);
         let omega = plant.lambda[l].sqrt();
         let Some(root) = refine_rest_mode(plant, n, blocks, l) else { continue };
         for target in [root, root.conj()] {

@@ -111,7 +111,11 @@ impl Model {
             ));
         }
         let feedback = match &scenario.control {
-            Some(control) => Some(control::feedback(&plant, n, &observer, control)?),
+            Some(control) => {
+                // the loop's Schur decomposition is the longest stage with spillover
+                progress::stage(0.0, 0.3);
+                Some(control::feedback(&plant, n, &observer, control)?)
+            }
             None => None,
         };
         if let Some(residual) = feedback.as_ref().and_then(|f| f.report.residual)
@@ -133,9 +137,10 @@ impl Model {
         }
         let simulation = match scenario.simulation.as_ref() {
             Some(spec) => {
-                progress::stage(0.05, 0.6);
+                let (start, middle) = if feedback.is_some() { (0.3, 0.45) } else { (0.05, 0.6) };
+                progress::stage(start, middle);
                 let response = self.plant_response(&plant, scenario, spec);
-                progress::stage(0.6, 0.9);
+                progress::stage(middle, 0.9);
                 let mut s = match &feedback {
                     Some(f) => control::simulate(&plant, all, n, &observer, &f.gain, &response, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
                     None => simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,

@@ -445,3 +445,35 @@ fn a_whole_loop_too_large_for_double_precision_is_refused_naming_the_larger_gain
     let control = a.control.expect("control");
     assert!(control.stable, "the LQR and Theorem 1's observer each stabilise their part");
 }
+
+/// The loop's Schur decomposition and the rest modes' refinement report
+/// their progress (the first 30 % of a feedback analysis), so that a page
+/// shows percent while the longest stage runs (it sat at 0 % there); the
+/// whole analysis's fractions rise.
+#[test]
+fn the_loops_analysis_reports_its_progress() {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    let listen = |body: &mut dyn FnMut()| {
+        let heard = Rc::new(RefCell::new(Vec::new()));
+        let sink = heard.clone();
+        beam_observer::progress::with_hook(move |f| sink.borrow_mut().push(f), body);
+        let heard = heard.borrow().clone();
+        assert!(heard.windows(2).all(|w| w[0] < w[1]), "{heard:?}");
+        heard
+    };
+    let json = spillover(2);
+    let s = scenario(&json);
+    let a = run(&json);
+    let l = Loop::of(&json, &a);
+    let observer = beam_observer::observer::observer(&l.plant.truncated(l.n), &s.gamma).expect("observer");
+    let control = s.control.clone().expect("control");
+    let heard = listen(&mut || {
+        beam_observer::control::feedback(&l.plant, l.n, &observer, &control).map(|_| ()).expect("feedback");
+    });
+    assert!(heard.first().is_some_and(|&f| f >= 0.8) && heard.last().is_some_and(|&f| f >= 0.95), "the Schur decomposition, then the refinement: {heard:?}");
+    let heard = listen(&mut || {
+        analyze(&s).map(|_| ()).expect("analysis");
+    });
+    assert!(heard.iter().any(|&f| f >= 0.24 && f <= 0.3), "{heard:?}");
+}
