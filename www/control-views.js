@@ -11,10 +11,13 @@ import { NO_SIMULATION, element } from "./views.js";
 
 const SPILLOVER = "#d62728";
 
-/** "modes 5, 6 and 9" */
-function modeList(modes) {
-  if (modes.length === 1) return `mode ${modes[0]}`;
-  return `modes ${modes.slice(0, -1).join(", ")} and ${modes[modes.length - 1]}`;
+/** "mode 5", "modes 5, 6 and 9", or for many "57 modes (4, 8, …, 398)";
+ * `kind` goes before "mode(s)" ("plant modes 5 and 6"). */
+export function modeList(modes, kind = "") {
+  const noun = (plural) => `${kind ? `${kind} ` : ""}mode${plural ? "s" : ""}`;
+  if (modes.length === 1) return `${noun(false)} ${modes[0]}`;
+  if (modes.length > 12) return `${modes.length} ${noun(true)} (${modes.slice(0, 8).join(", ")}, …, ${modes[modes.length - 1]})`;
+  return `${noun(true)} ${modes.slice(0, -1).join(", ")} and ${modes[modes.length - 1]}`;
 }
 
 /** The verdict on the loop, one paragraph. */
@@ -29,9 +32,9 @@ export function verdictOf(analysis) {
   else parts.push("Not asymptotically stable: an eigenvalue stays on the imaginary axis.");
   if (c.spillover_modes.length) {
     const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
-    parts.push(`Spillover destabilises plant ${modeList(c.spillover_modes.map((m) => m.mode))} beyond the observer's N = ${n} (the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
+    parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
   } else if (plant > n) parts.push(`Spillover: the plant's modes ${n + 1}–${plant}, which the observer does not model, all stay in the left half plane or on the axis.`);
-  if (c.uncontrollable_modes.length) parts.push(`No input moves ${modeList(c.uncontrollable_modes)}: the feedback leaves it undamped.`);
+  if (c.uncontrollable_modes.length) parts.push(`No input moves ${modeList(c.uncontrollable_modes)}: the feedback leaves ${c.uncontrollable_modes.length > 1 ? "them" : "it"} undamped.`);
   parts.push(c.method === "given" ? "K is the gain given." : `K is the LQR gain (Riccati residual ${c.residual.toExponential(1)}, ${c.method === "secular" ? "secular equation" : "matrix sign function"}).`);
   return parts.join(" ");
 }
