@@ -102,9 +102,16 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     };
     let given = matches!(control, Control::Gain { .. });
     let blocks = Blocks::new(plant, n, observer, &gain);
-    if let (false, None, Some(residual)) = (given, &regulated, residual) {
-        stabilises(&plant.lambda, &regulated_spectrum(plant, n, &blocks, false)?, &uncontrollable, residual)?;
-    }
+    // an LQR only near the optimum: eig(A - BK) from K, checked once and
+    // used as the loop's regulated part
+    let regulated = match (regulated, residual) {
+        (None, Some(residual)) => {
+            let from_gain = regulated_spectrum(plant, n, &blocks, false)?;
+            stabilises(&plant.lambda, &from_gain, &uncontrollable, residual)?;
+            Some(from_gain)
+        }
+        (regulated, _) => regulated,
+    };
     let eigenvalues = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
     let slowest = slowest_decay_rate(&eigenvalues);
     let spillover_modes = (n..plant.modes())
@@ -138,12 +145,20 @@ fn nearest(values: &[C64], target: C64) -> C64 {
     *values.iter().min_by(|a, b| (*a - target).norm().total_cmp(&(*b - target).norm())).expect("a spectrum")
 }
 
-/// The loop's blocks in balanced coordinates.
+/// The loop's blocks in balanced coordinates, each product formed once.
 struct Blocks {
     /// K_x = K D_N^-1 (inputs x 2N)
     k: DMatrix<f64>,
     /// F_x = D_N F (2N x S)
     f: DMatrix<f64>,
+    /// b_j . K_x, row j for every plant mode (plant_modes x 2N): the p row
+    /// of mode j in B K_x
+    bk: DMatrix<f64>,
+    /// F_x c_j / omega_j, column j for every plant mode (2N x plant_modes,
+    /// zero in the p rows): the x column of mode j in F_x C
+    fc: DMatrix<f64>,
+    /// A - BK = J_N - B_N K_x (2N x 2N)
+    a_bk: DMatrix<f64>,
     /// A_hat = J_N - B_N K_x - F_x C_N (2N x 2N)
     a_hat: DMatrix<f64>,
 }
@@ -154,20 +169,20 @@ impl Blocks {
         let (inputs, sensors) = (plant.inputs(), plant.sensors());
         let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
         let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[r / 2][s] } else { 0.0 });
-        let mut a_hat = DMatrix::zeros(2 * n, 2 * n);
-        for j in 0..n {
-            a_hat[(2 * j, 2 * j + 1)] = omega[j];
-            a_hat[(2 * j + 1, 2 * j)] = -omega[j];
-            for c in 0..2 * n {
-                // -B_N K_x in the p rows, -F_x C_N in the x rows
-                a_hat[(2 * j + 1, c)] -= (0..inputs).map(|i| plant.b[j][i] * k[(i, c)]).sum::<f64>();
-                if c % 2 == 0 {
-                    let col = c / 2;
-                    a_hat[(2 * j, c)] -= (0..sensors).map(|s| f[(2 * j, s)] * plant.c[col][s] / omega[col]).sum::<f64>();
-                }
-            }
-        }
-        Blocks { k, f, a_hat }
+        let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[j][i] * k[(i, c)]).sum::<f64>());
+        let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[j][s] / omega[j]).sum::<f64>() } else { 0.0 });
+        // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
+        let a_bk = DMatrix::from_fn(2 * n, 2 * n, |r, c| {
+            let j = r / 2;
+            let jordan = match (r % 2, c) {
+                (0, c) if c == 2 * j + 1 => omega[j],
+                (1, c) if c == 2 * j => -omega[j],
+                _ => 0.0,
+            };
+            if r % 2 == 1 { jordan - bk[(j, c)] } else { jordan }
+        });
+        let a_hat = DMatrix::from_fn(2 * n, 2 * n, |r, c| if c % 2 == 0 { a_bk[(r, c)] - fc[(r, c / 2)] } else { a_bk[(r, c)] });
+        Blocks { k, f, bk, fc, a_bk, a_hat }
     }
 }
 
@@ -184,18 +199,9 @@ fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, giv
     if size <= allowed {
         return Ok(());
     }
-    let (inputs, sensors) = (plant.inputs(), plant.sensors());
-    let (mut gain_part, mut observer_part) = (0.0f64, 0.0f64);
-    for j in 0..n {
-        for c in 0..2 * n {
-            gain_part += (0..inputs).map(|i| plant.b[j][i] * blocks.k[(i, c)]).sum::<f64>().powi(2);
-        }
-        // the whole loop holds F C_P (every plant mode); A - BK alone none
-        let seen = if m.nrows() > 2 * n { plant.modes() } else { 0 };
-        for col in 0..seen {
-            observer_part += (0..sensors).map(|s| blocks.f[(2 * j, s)] * plant.c[col][s] / plant.lambda[col].sqrt()).sum::<f64>().powi(2);
-        }
-    }
+    let gain_part = blocks.bk.rows(0, n).norm();
+    // the whole loop holds F C_P (every plant mode); A - BK alone none
+    let observer_part = if m.nrows() > 2 * n { blocks.fc.norm() } else { 0.0 };
     let reason = format!(
         "its matrix (norm {size:.2e} in the balanced coordinates (omega q, p)) exceeds {allowed:.1e}, beyond which double precision no longer resolves the plant's slowest mode ({omega_1:.4} rad/s) and the eigenvalues would be rounding"
     );
@@ -216,15 +222,8 @@ fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, giv
 /// eig(A - BK) of the observer's model from K itself (dense Schur), in
 /// balanced coordinates.
 fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
-    let mut a_bk = blocks.a_hat.clone();
-    // add back -F_x C_N: A - BK alone
-    for j in 0..n {
-        for c in (0..2 * n).step_by(2) {
-            a_bk[(2 * j, c)] += (0..plant.sensors()).map(|s| blocks.f[(2 * j, s)] * plant.c[c / 2][s] / plant.lambda[c / 2].sqrt()).sum::<f64>();
-        }
-    }
-    resolvable(&a_bk, plant, n, blocks, given)?;
-    crate::observer::dense_eigenvalues(a_bk, 100 * (2 * n).max(10)).ok_or_else(unsolved)
+    resolvable(&blocks.a_bk, plant, n, blocks, given)?;
+    crate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)
 }
 
 fn unsolved() -> InputError {
@@ -255,7 +254,8 @@ fn stabilises(lambda: &[f64], regulated: &[C64], uncontrollable: &[usize], resid
 }
 
 /// The loop's 2 plant_modes + 2N eigenvalues (module doc); `regulated`
-/// the Riccati roots where they are eig(A - BK) to rounding.
+/// eig(A - BK) where it is known (the Riccati roots, or the check of an
+/// approximate LQR gain), else computed here from K.
 fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: Option<Vec<C64>>, given: bool) -> Result<Vec<C64>, InputError> {
     let total = plant.modes();
     if total == n {
@@ -288,7 +288,6 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
 /// The whole loop in balanced coordinates (module doc).
 fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
     let total = plant.modes();
-    let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let d = 2 * total + 2 * n;
     let mut m = DMatrix::zeros(d, d);
     for j in 0..total {
@@ -296,19 +295,15 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
         m[(2 * j, 2 * j + 1)] = omega;
         m[(2 * j + 1, 2 * j)] = -omega;
         for c in 0..2 * n {
-            m[(2 * j + 1, 2 * total + c)] = -(0..inputs).map(|i| plant.b[j][i] * blocks.k[(i, c)]).sum::<f64>();
+            m[(2 * j + 1, 2 * total + c)] = -blocks.bk[(j, c)];
         }
     }
-    for r in 0..2 * n {
+    for r in (0..2 * n).step_by(2) {
         for j in 0..total {
-            if r % 2 == 0 {
-                m[(2 * total + r, 2 * j)] = (0..sensors).map(|s| blocks.f[(r, s)] * plant.c[j][s] / plant.lambda[j].sqrt()).sum::<f64>();
-            }
-        }
-        for c in 0..2 * n {
-            m[(2 * total + r, 2 * total + c)] = blocks.a_hat[(r, c)];
+            m[(2 * total + r, 2 * j)] = blocks.fc[(r, j)];
         }
     }
+    m.view_mut((2 * total, 2 * total), (2 * n, 2 * n)).copy_from(&blocks.a_hat);
     m
 }
 
@@ -318,7 +313,7 @@ fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Op
     let omega = plant.lambda[l].sqrt();
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let dimension = 2 * n;
-    let bk = DVector::from_fn(dimension, |c, _| C64::new((0..inputs).map(|i| plant.b[l][i] * blocks.k[(i, c)]).sum::<f64>(), 0.0)).transpose();
+    let bk = DVector::from_fn(dimension, |c, _| C64::new(blocks.bk[(l, c)], 0.0)).transpose();
     let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[l][s]).sum::<f64>(), 0.0));
     if bk.iter().all(|z| z.norm() == 0.0) || fc.iter().all(|z| z.norm() == 0.0) {
         // neither moved nor seen: the feedback leaves it where it was
