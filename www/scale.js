@@ -30,29 +30,23 @@ export function logTicks(lo, hi, count = 8) {
   return ticks;
 }
 
-/** A scale mapping [lo, hi] to [from, to] pixels, linear or log10. */
-export function makeScale(lo, hi, from, to, log = false) {
-  if (log) {
-    const a = Math.log10(lo);
-    const b = Math.log10(hi);
-    const span = b - a || 1;
-    const map = (v) => from + ((Math.log10(v) - a) / span) * (to - from);
-    map.invert = (p) => 10 ** (a + ((p - from) / (to - from)) * span);
-    map.ticks = (n) => logTicks(lo, hi, n);
-    map.format = (ticks) => formatTicks(ticks, true);
-    map.log = true;
-    map.lo = lo;
-    map.hi = hi;
-    return map;
-  }
-  const span = hi - lo || 1;
-  const map = (v) => from + ((v - lo) / span) * (to - from);
-  map.invert = (p) => lo + ((p - from) / (to - from)) * span;
-  map.ticks = (n) => linearTicks(lo, hi, n);
-  map.format = (ticks) => formatTicks(ticks, false);
-  map.log = false;
+/** [lo, hi] to [from, to] pixels, linear in forward(v); its inverse too. */
+function transformed(lo, hi, from, to, forward, inverse) {
+  const a = forward(lo);
+  const span = forward(hi) - a || 1;
+  const map = (v) => from + ((forward(v) - a) / span) * (to - from);
+  map.invert = (p) => inverse(a + ((p - from) / (to - from)) * span);
   map.lo = lo;
   map.hi = hi;
+  return map;
+}
+
+/** A scale mapping [lo, hi] to [from, to] pixels, linear or log10. */
+export function makeScale(lo, hi, from, to, log = false) {
+  const map = log ? transformed(lo, hi, from, to, Math.log10, (u) => 10 ** u) : transformed(lo, hi, from, to, (v) => v, (u) => u);
+  map.ticks = (n) => (log ? logTicks(lo, hi, n) : linearTicks(lo, hi, n));
+  map.format = (ticks) => formatTicks(ticks, log);
+  map.log = log;
   return map;
 }
 
@@ -71,17 +65,11 @@ export function symlog(c) {
  */
 export function makeSymlogScale(lo, hi, from, to, c) {
   const { forward, inverse } = symlog(c);
-  const a = forward(lo);
-  const b = forward(hi);
-  const span = b - a || 1;
-  const map = (v) => from + ((forward(v) - a) / span) * (to - from);
-  map.invert = (p) => inverse(a + ((p - from) / (to - from)) * span);
+  const map = transformed(lo, hi, from, to, forward, inverse);
   map.ticks = (n) => symlogTicks(lo, hi, c, n);
   map.format = formatSymlogTicks;
   map.log = false;
   map.symlog = c;
-  map.lo = lo;
-  map.hi = hi;
   return map;
 }
 
