@@ -32,7 +32,7 @@
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
-use crate::hamiltonian::{Secular, Weight};
+use crate::hamiltonian::{Secular, Weight, riccati_residual};
 use crate::kernel::oscillator_scale;
 use nalgebra::{Complex, DMatrix};
 
@@ -153,13 +153,11 @@ impl Balanced {
         Balanced { a, b, r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
     }
 
-    /// ||A^T X + X A - X B R^-1 B^T X + Q|| relative to its terms.
+    /// ||A^T X + X A - X B R^-1 B^T X + Q|| relative to its terms: the
+    /// filter equation's residual for the dual (A^T, B^T) (infinite where
+    /// it is not a number).
     fn residual(&self, x: &DMatrix<f64>) -> f64 {
-        let atx = self.a.transpose() * x;
-        let xa = x * &self.a;
-        let quadratic = x * &self.b * &self.r_inv * self.b.transpose() * x;
-        let residual = &atx + &xa - &quadratic + &self.q;
-        let value = residual.norm() / (atx.norm() + xa.norm() + quadratic.norm() + self.q.norm());
+        let value = riccati_residual(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q, x);
         if value.is_finite() { value } else { f64::INFINITY }
     }
 
