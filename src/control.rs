@@ -29,7 +29,7 @@
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
-use crate::kernel::oscillator_scale;
+use crate::kernel::{oscillator_scale, oscillators};
 use crate::lqr;
 use crate::modes::Mode;
 use crate::observer::{Observer, slowest_decay_rate};
@@ -172,15 +172,12 @@ impl Blocks {
         let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[j][i] * k[(i, c)]).sum::<f64>());
         let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[j][s] / omega[j]).sum::<f64>() } else { 0.0 });
         // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
-        let a_bk = DMatrix::from_fn(2 * n, 2 * n, |r, c| {
-            let j = r / 2;
-            let jordan = match (r % 2, c) {
-                (0, c) if c == 2 * j + 1 => omega[j],
-                (1, c) if c == 2 * j => -omega[j],
-                _ => 0.0,
-            };
-            if r % 2 == 1 { jordan - bk[(j, c)] } else { jordan }
-        });
+        let mut a_bk = oscillators(&omega[..n]);
+        for j in 0..n {
+            for c in 0..2 * n {
+                a_bk[(2 * j + 1, c)] -= bk[(j, c)];
+            }
+        }
         let a_hat = DMatrix::from_fn(2 * n, 2 * n, |r, c| if c % 2 == 0 { a_bk[(r, c)] - fc[(r, c / 2)] } else { a_bk[(r, c)] });
         Blocks { k, f, bk, fc, a_bk, a_hat }
     }
@@ -290,10 +287,9 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
     let total = plant.modes();
     let d = 2 * total + 2 * n;
     let mut m = DMatrix::zeros(d, d);
+    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&oscillators(&omega));
     for j in 0..total {
-        let omega = plant.lambda[j].sqrt();
-        m[(2 * j, 2 * j + 1)] = omega;
-        m[(2 * j + 1, 2 * j)] = -omega;
         for c in 0..2 * n {
             m[(2 * j + 1, 2 * total + c)] = -blocks.bk[(j, c)];
         }

@@ -33,7 +33,7 @@
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
 use crate::hamiltonian::{Secular, Weight, riccati_residual};
-use crate::kernel::oscillator_scale;
+use crate::kernel::{oscillator_scale, oscillators};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -143,11 +143,7 @@ impl Balanced {
     fn new(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Balanced {
         let n = lambda.len();
         let inputs = r.len();
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for (j, l) in lambda.iter().enumerate() {
-            a[(2 * j, 2 * j + 1)] = l.sqrt();
-            a[(2 * j + 1, 2 * j)] = -l.sqrt();
-        }
+        let a = oscillators(&lambda.iter().map(|l| l.sqrt()).collect::<Vec<_>>());
         let b = DMatrix::from_fn(2 * n, inputs, |row, i| if row % 2 == 1 { b[row / 2][i] } else { 0.0 });
         let r_inv = DMatrix::from_fn(inputs, inputs, |i, j| if i == j { 1.0 / r[i] } else { 0.0 });
         Balanced { a, b, r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }

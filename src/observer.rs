@@ -169,10 +169,8 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
 /// the q rows.
 pub fn balanced_error_matrix(omega: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
     let n = omega.len();
-    let mut b = DMatrix::zeros(2 * n, 2 * n);
+    let mut b = crate::kernel::oscillators(omega);
     for j in 0..n {
-        b[(2 * j, 2 * j + 1)] = omega[j];
-        b[(2 * j + 1, 2 * j)] = -omega[j];
         for k in 0..n {
             b[(2 * j, 2 * k)] -= g[j].iter().zip(&g[k]).map(|(x, y)| x * y).sum::<f64>();
         }
