@@ -63,7 +63,7 @@ fn main() {
         let model20 = Model::new(&beam, 20);
         let spec = beam_observer::scenario::PlacementSpec { points: 200 };
         median_time(name, || {
-            black_box(beam_observer::design::placement(&model20.modes, amplitude, &spec));
+            black_box(beam_observer::design::placement(&model20.modes, model20.beam.l0, amplitude, &spec));
         });
     }
     let name = "design: Riccati (LQE) for N = 50 (secular equation)";

@@ -112,7 +112,7 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         }
         (regulated, _) => regulated,
     };
-    let eigenvalues = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
+    let eigenvalues = in_order(loop_spectrum(plant, n, observer, &blocks, regulated, given)?);
     let slowest = slowest_decay_rate(&eigenvalues);
     let spillover_modes = (n..plant.modes())
         .filter_map(|l| {
@@ -139,6 +139,16 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         uncontrollable_modes: uncontrollable,
     };
     Ok(Feedback { gain, report })
+}
+
+/// The loop's eigenvalues in the documented order (docs/scenario.md), the
+/// same wherever they are computed: ascending |Im| (on a grid of 1e-10 of
+/// the largest |s|, so that values one rounding apart tie), the upper one
+/// of a pair first, then ascending Re.
+fn in_order(mut values: Vec<C64>) -> Vec<C64> {
+    let grid = 1e-10 * values.iter().map(|z| z.norm()).fold(f64::MIN_POSITIVE, f64::max);
+    values.sort_by(|a, b| (a.im.abs() / grid).round().total_cmp(&(b.im.abs() / grid).round()).then((a.im < 0.0).cmp(&(b.im < 0.0))).then(a.re.total_cmp(&b.re)));
+    values
 }
 
 fn nearest(values: &[C64], target: C64) -> C64 {
@@ -266,20 +276,94 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     let whole = balanced_loop(plant, n, blocks);
     resolvable(&whole, plant, n, blocks, given)?;
     let dimension = whole.nrows();
-    let mut located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
+    let size = whole.norm();
+    let trace = whole.trace();
+    let located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
     crate::progress::report(0.8);
-    // each mode beyond N, refined where its open-loop pole was
-    for l in n..total {
-        crate::progress::report(0.8 + 0.2 * (l - n) as f64 / (total - n) as f64);
-        let omega = plant.lambda[l].sqrt();
-        let Some(root) = refine_rest_mode(plant, n, blocks, l) else { continue };
-        for target in [root, root.conj()] {
-            let anchor = C64::new(0.0, omega * target.im.signum());
-            let (i, _) = located.iter().enumerate().min_by(|a, b| (*a.1 - anchor).norm().total_cmp(&(*b.1 - anchor).norm())).expect("eigenvalues");
-            located[i] = target;
+    let eigenvalues = refined(plant, n, blocks, located, size);
+    // the roots' sum is the loop's trace: a root counted twice, or lost,
+    // shows here (they are located by one decomposition and refined each
+    // from its own place, so this is a check, not a repair)
+    let sum: f64 = eigenvalues.iter().map(|z| z.re).sum();
+    if !((sum - trace).abs() <= 1e-8 * (size * dimension as f64).max(trace.abs())) {
+        return Err(unsolved());
+    }
+    Ok(eigenvalues)
+}
+
+/// The loop's eigenvalues from the Schur values `located` (exact for a
+/// matrix within about eps ||M||_F = eps `size` of the loop's): each one
+/// near the imaginary axis, within half a gap of a plant pole i omega_l,
+/// is refined where it was located, by Newton's iteration anchored at that
+/// pole ([`refine_at`]: its offset from the pole carried on its own, so a
+/// spillover shift of Re s keeps its digits and its sign however small),
+/// and kept only where the iteration settles within the Schur value's own
+/// uncertainty and on a root no other value settled on; the others, far
+/// from every plant pole (damped by the feedback, or moved far), keep their
+/// Schur values, whose real parts are then far above rounding (a real part
+/// within 64 eps ||M||_F of zero is rounding: it is reported as 0). No root
+/// is ever assigned to two places: each refinement starts from its own
+/// located value, never from the open-loop pole (from i omega_l a strongly
+/// coupled mode's Newton iteration could settle on another mode's root).
+fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, size: f64) -> Vec<C64> {
+    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+    let total = omega.len();
+    let noise = 64.0 * f64::EPSILON * size;
+    // the upper values, each with its conjugate's index (Schur gives exact pairs)
+    let mut partner = vec![usize::MAX; located.len()];
+    for i in 0..located.len() {
+        if located[i].im > 0.0 && partner[i] == usize::MAX {
+            let target = located[i].conj();
+            let j = (0..located.len())
+                .filter(|&j| located[j].im < 0.0 && partner[j] == usize::MAX)
+                .min_by(|&a, &b| (located[a] - target).norm().total_cmp(&(located[b] - target).norm()));
+            if let Some(j) = j {
+                partner[i] = j;
+                partner[j] = i;
+            }
         }
     }
-    Ok(located)
+    let upper: Vec<usize> = (0..located.len()).filter(|&i| located[i].im > 0.0 && partner[i] != usize::MAX).collect();
+    let mut roots: Vec<(usize, C64)> = Vec::new();
+    for (count, &i) in upper.iter().enumerate() {
+        crate::progress::report(0.8 + 0.2 * count as f64 / upper.len() as f64);
+        let z = located[i];
+        // the nearest plant pole, and half the gap to its neighbours
+        let l = (0..total).min_by(|&a, &b| (z.im - omega[a]).abs().total_cmp(&(z.im - omega[b]).abs())).expect("a plant mode");
+        let gap = crate::aberth::anchor_gap(&omega, l, 2.0 * omega[l]);
+        let start = z - C64::new(0.0, omega[l]);
+        if start.norm() >= 0.5 * gap {
+            continue;
+        }
+        let Some(root) = refine_at(plant, n, blocks, l, start) else { continue };
+        // settled where it started, to the Schur value's accuracy
+        if (root - z).norm() <= 1e4 * noise + 1e-8 * z.norm() {
+            roots.push((i, root));
+        }
+    }
+    // two values that settled on one root: neither is trusted
+    let mut keep = vec![true; roots.len()];
+    for a in 0..roots.len() {
+        for b in a + 1..roots.len() {
+            if (roots[a].1 - roots[b].1).norm() <= 1e-12 * roots[a].1.norm() {
+                keep[a] = false;
+                keep[b] = false;
+            }
+        }
+    }
+    let mut exact = vec![false; located.len()];
+    for ((i, root), _) in roots.into_iter().zip(keep).filter(|(_, k)| *k) {
+        located[i] = root;
+        located[partner[i]] = root.conj();
+        exact[i] = true;
+        exact[partner[i]] = true;
+    }
+    for (z, _) in located.iter_mut().zip(exact).filter(|(_, e)| !e) {
+        if z.re.abs() <= noise {
+            z.re = 0.0;
+        }
+    }
+    located
 }
 
 /// The whole loop in balanced coordinates (module doc).
@@ -303,9 +387,11 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
     m
 }
 
-/// The root near i omega_l of plant mode l beyond N (module doc), by
-/// Newton's iteration on h(tau); None where it does not settle.
-fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Option<C64> {
+/// The root s = i omega_l + tau of the loop's characteristic equation next
+/// to plant mode l's pole (module doc), by Newton's iteration on h(tau)
+/// from `start`; the identity holds for every plant mode (those of the
+/// observer's model too). None where it does not settle.
+fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) -> Option<C64> {
     let omega = plant.lambda[l].sqrt();
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let dimension = 2 * n;
@@ -347,8 +433,7 @@ fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Op
         Some((value, -(&bk * &y)[(0, 0)]))
     };
     let i_omega = C64::new(0.0, omega);
-    let (k0, _) = drive(i_omega)?;
-    let mut tau = -k0 / (2.0 * i_omega);
+    let mut tau = start;
     for _ in 0..crate::limits::REST_MODE_ITERATIONS {
         let (value, slope) = drive(i_omega + tau)?;
         let h = tau * (2.0 * i_omega + tau) + value;
@@ -365,10 +450,17 @@ fn refine_rest_mode(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize) -> Op
     None
 }
 
-/// The loop simulated exactly: [x_plant; x_hat; exosystem] by the
-/// exponential of its matrix, the observer's estimate and the error from
-/// it, the inputs applied, and the plant's energy with and without
-/// feedback (the latter from the open-loop response).
+/// The loop simulated exactly, in the plant's and the error's coordinates
+/// [z; e; exosystem], e = z_N - z_hat: u = u_ext - K z_hat = u_ext - K
+/// (z_N - e), and the error obeys e' = (A - FC) e - F C_rest z_rest whatever
+/// K (the observer knows the u it applies). Without spillover the error is
+/// autonomous: it is propagated on its own in closed form, exactly as
+/// without feedback (so Theorem 1's V(e) is measured the same way with and
+/// without it), and the plant driven by it through the exponential of the
+/// loop's matrix; with spillover [z; e; exosystem] is propagated whole. The
+/// estimate is z_N - e, the inputs applied follow from it, and the plant's
+/// energy is reported with and without feedback (the latter from the
+/// open-loop response).
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     plant: &Galerkin,
@@ -390,63 +482,68 @@ pub fn simulate(
     let exo = Exosystem::new(input);
     let (np, nh) = (2 * total, 2 * n);
     let d = np + nh + exo.dimension;
+    let bk = |j: usize, c: usize| -> f64 { (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum() };
+    let fc = |j: usize, k: usize| -> f64 { (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum() };
     // the loop in the model's coordinates (propagate balances it)
     let mut mz = DMatrix::zeros(d, d);
     for j in 0..total {
         exo.write_mode(&mut mz, 2 * j, plant, j, np + nh);
         for c in 0..nh {
-            mz[(2 * j + 1, np + c)] -= (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum::<f64>();
+            let v = bk(j, c);
+            mz[(2 * j + 1, c)] -= v;
+            mz[(2 * j + 1, np + c)] += v;
         }
     }
     for j in 0..n {
         let (qr, pr) = (np + 2 * j, np + 2 * j + 1);
         mz[(qr, pr)] = 1.0;
         mz[(pr, qr)] = -plant.lambda[j];
-        exo.write_drive(&mut mz, pr, &plant.b[j], np + nh);
-        for c in 0..nh {
-            mz[(pr, np + c)] -= (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum::<f64>();
-        }
-        // F (y - C z_hat): y over every plant mode
-        for k in 0..total {
-            mz[(qr, 2 * k)] += (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum::<f64>();
-        }
         for k in 0..n {
-            mz[(qr, np + 2 * k)] -= (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum::<f64>();
+            mz[(qr, np + 2 * k)] -= fc(j, k);
+        }
+        for k in n..total {
+            mz[(qr, 2 * k)] -= fc(j, k);
         }
     }
     exo.write(&mut mz, np + nh);
     let mut scale = oscillator_scale(&plant.lambda, 0);
     scale.extend(oscillator_scale(&plant.lambda[..n], exo.dimension));
-    let mut x0 = DVector::zeros(d);
+    let error_scale = oscillator_scale(&plant.lambda[..n], 0);
+    let e0 = DVector::from_vec(crate::simulate::initial_error(initial, n));
+    let mut x0 = DVector::zeros(if total == n { np } else { d });
     for j in 0..total {
         x0[2 * j] = initial.q.value(j);
         x0[2 * j + 1] = initial.p.value(j);
     }
-    for j in 0..n {
-        x0[np + 2 * j] = initial.q_hat.value(j);
-        x0[np + 2 * j + 1] = initial.p_hat.value(j);
-    }
-    x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
     let rotations: Vec<(usize, f64)> = exo.rotations_at(np + nh).collect();
-    let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
-    // unbalanced plant and observer coordinates
+    let (states, errors) = if total == n {
+        // the error alone in closed form, then the plant driven by it
+        let errors = crate::simulate::error_response(plant, observer, &e0, h, samples);
+        let exo_states = exo.states(h, samples);
+        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
+        let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
+        (states, errors.as_slice().to_vec())
+    } else {
+        x0.rows_mut(np, nh).copy_from(&e0);
+        x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+        let mut errors = Vec::with_capacity(nh * samples);
+        for column in states.as_slice().chunks_exact(d) {
+            errors.extend_from_slice(&column[np..np + nh]);
+        }
+        (states, errors)
+    };
+    // unbalanced plant coordinates
     let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
     let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
     let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
-    let q_hat: Vec<Vec<f64>> = (0..n).map(|j| row(np + 2 * j)).collect();
-    let p_hat: Vec<Vec<f64>> = (0..n).map(|j| row(np + 2 * j + 1)).collect();
-    // the error e = z_N - z_hat in balanced coordinates, one column per sample
-    let error_scale = oscillator_scale(&plant.lambda[..n], 0);
-    let mut errors = vec![0.0; nh * samples];
-    for (k, column) in errors.chunks_exact_mut(nh).enumerate() {
-        for j in 0..n {
-            column[2 * j] = (q[j][k] - q_hat[j][k]) * error_scale[2 * j];
-            column[2 * j + 1] = p[j][k] - p_hat[j][k];
-        }
-    }
     let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
         (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
     };
+    let plant_energy = energy(&q, &p);
+    let mut simulation = assemble(plant, modes, n, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p), kappa, m);
+    let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
     let applied: Vec<Vec<f64>> = exo
         .inputs(h, samples)
         .into_iter()
@@ -455,9 +552,7 @@ pub fn simulate(
             external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
         })
         .collect();
-    let series = ControlSeries { u: applied, energy: energy(&q, &p), open_loop_energy: energy(&open_loop.q, &open_loop.p) };
-    let mut simulation = assemble(plant, modes, n, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p), kappa, m);
-    simulation.control = Some(series);
+    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p) });
     if !simulation.is_finite() {
         return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
     }

@@ -223,7 +223,7 @@ pub struct Placement {
 
 /// The placement map: margin_j(x) = |c_j(x)| / scale for a displacement
 /// sensor and a strain gauge at x.
-pub fn placement(modes: &[Mode], amplitude: f64, spec: &PlacementSpec) -> Placement {
+pub fn placement(modes: &[Mode], l0: f64, amplitude: f64, spec: &PlacementSpec) -> Placement {
     let l = modes.first().map_or(1.0, Mode::length);
     let x: Vec<f64> = (0..spec.points).map(|i| l * i as f64 / (spec.points - 1) as f64).collect();
     let map = |make: fn(f64) -> Sensor| -> Vec<Vec<f64>> {
@@ -233,7 +233,7 @@ pub fn placement(modes: &[Mode], amplitude: f64, spec: &PlacementSpec) -> Placem
                 x.iter()
                     .map(|&xi| {
                         let sensor = make(xi);
-                        sensor_margin(m, &sensor, sensor_coefficient(m, &sensor), amplitude)
+                        sensor_margin(m, &sensor, sensor_coefficient(m, &sensor, l0), amplitude)
                     })
                     .collect()
             })

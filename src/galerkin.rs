@@ -12,10 +12,24 @@
 use crate::modes::Mode;
 use crate::scenario::{Actuator, Sensor};
 
-/// c_sj of `outp`: what sensor s reads of mode j.
-pub fn sensor_coefficient(mode: &Mode, sensor: &Sensor) -> f64 {
+/// A mode is moved by an input (seen by a sensor) when its margin, the
+/// coefficient over the input's (sensor's) scale, exceeds this: one rule
+/// for controllability and observability (Lemma 3).
+pub const MARGIN_TOLERANCE: f64 = 1e-9;
+
+/// W_j(x), exactly 0 for a node mode at the shaker's point l0 (where its
+/// kind says it has a node: the shaker cannot move it, nor a displacement
+/// sensor there see it, whatever digits sin(n pi l0 / l) keeps of the
+/// rounding of l0).
+fn displacement(mode: &Mode, x: f64, l0: f64) -> f64 {
+    if x == l0 && mode.is_node_mode() { 0.0 } else { mode.shape(x).w }
+}
+
+/// c_sj of `outp`: what sensor s reads of mode j, on a beam whose shaker
+/// sits at l0.
+pub fn sensor_coefficient(mode: &Mode, sensor: &Sensor, l0: f64) -> f64 {
     match *sensor {
-        Sensor::Displacement { at } => mode.shape(at).w,
+        Sensor::Displacement { at } => displacement(mode, at, l0),
         Sensor::Strain { at } => mode.shape(at).ddw,
         Sensor::StrainPatch { from, to } => mode.shape(to).dw - mode.shape(from).dw,
     }
@@ -33,17 +47,29 @@ pub fn sensor_scale(sensor: &Sensor, amplitude: f64, wavenumber: f64) -> f64 {
     }
 }
 
-/// b_ji of `b_coeff` for input i: i = 0 the shaker force (W_j(l0)), then one
-/// per uniform piezo patch on [c, d] (integral of W_j'' = W_j'(d) - W_j'(c)).
+/// b_ji of `b_coeff` for input i: i = 0 the shaker force (W_j(l0), 0 for a
+/// node mode), then one per uniform piezo patch on [c, d] (integral of W_j''
+/// = W_j'(d) - W_j'(c)).
 pub fn input_coefficients(mode: &Mode, l0: f64, actuators: &[Actuator]) -> Vec<f64> {
     let mut b = Vec::with_capacity(1 + actuators.len());
-    b.push(mode.shape(l0).w);
+    b.push(displacement(mode, l0, l0));
     for actuator in actuators {
         match *actuator {
             Actuator::PiezoPatch { from, to } => b.push(mode.shape(to).dw - mode.shape(from).dw),
         }
     }
     b
+}
+
+/// The controllability margin of a mode: max over the inputs of |b_ji| over
+/// the input's scale (the force: the amplitude sqrt(2/(rho l)) of W; a
+/// patch: 2 mu times it, as W'(d) - W'(c) ~ 2 mu W), the twin of the
+/// sensors' observability margin. Below [`MARGIN_TOLERANCE`] no input moves
+/// the mode: its b is rounding of a zero (a patch symmetric about a node,
+/// l0 a few ulps off one), and a gain on it means nothing.
+pub fn input_margin(mode: &Mode, b: &[f64]) -> f64 {
+    let patch_scale = 2.0 * mode.amplitude * mode.wavenumber();
+    b.iter().enumerate().map(|(i, &bi)| bi.abs() / if i == 0 { mode.amplitude } else { patch_scale }).fold(0.0, f64::max)
 }
 
 /// The modal Galerkin model of N modes (`Galerkin3`, `outp`).
@@ -55,22 +81,31 @@ pub struct Galerkin {
     pub b: Vec<Vec<f64>>,
     /// c[j][s] = c_sj (indexed by mode first, like `modes[j].c` of the contract)
     pub c: Vec<Vec<f64>>,
+    /// per mode: the controllability margin ([`input_margin`])
+    pub input_margin: Vec<f64>,
 }
 
 impl Galerkin {
     /// Builds the model from normalised modes, the shaker position l0 and the
     /// sensors and actuators.
     pub fn new(modes: &[Mode], l0: f64, sensors: &[Sensor], actuators: &[Actuator]) -> Galerkin {
+        let b: Vec<Vec<f64>> = modes.iter().map(|m| input_coefficients(m, l0, actuators)).collect();
         Galerkin {
             lambda: modes.iter().map(|m| m.lambda).collect(),
-            b: modes.iter().map(|m| input_coefficients(m, l0, actuators)).collect(),
-            c: modes.iter().map(|m| sensors.iter().map(|s| sensor_coefficient(m, s)).collect()).collect(),
+            input_margin: modes.iter().zip(&b).map(|(m, bj)| input_margin(m, bj)).collect(),
+            b,
+            c: modes.iter().map(|m| sensors.iter().map(|s| sensor_coefficient(m, s, l0)).collect()).collect(),
         }
+    }
+
+    /// True when some input moves mode j (its margin exceeds [`MARGIN_TOLERANCE`]).
+    pub fn controllable(&self, j: usize) -> bool {
+        self.input_margin[j] > MARGIN_TOLERANCE
     }
 
     /// The model of the first n modes (the observer's, when the plant has more).
     pub fn truncated(&self, n: usize) -> Galerkin {
-        Galerkin { lambda: self.lambda[..n].to_vec(), b: self.b[..n].to_vec(), c: self.c[..n].to_vec() }
+        Galerkin { lambda: self.lambda[..n].to_vec(), b: self.b[..n].to_vec(), c: self.c[..n].to_vec(), input_margin: self.input_margin[..n].to_vec() }
     }
 
     /// Number of modes N.

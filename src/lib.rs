@@ -211,7 +211,7 @@ impl Model {
             simulation,
             shapes: scenario.output.shapes.map(|points| Shapes::sample(observed, beam.l, points)),
             tuning,
-            placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, amplitude, spec)),
+            placement: scenario.design.placement.as_ref().map(|spec| design::placement(observed, beam.l0, amplitude, spec)),
             kalman,
             control: feedback.map(|f| f.report),
             notes,

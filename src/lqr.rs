@@ -26,9 +26,12 @@
 //! accuracy. Where the iteration does not settle (real roots, near-repeated
 //! eigenvalues) or X's residual is above 1e-11, the matrix sign function of
 //! the dual filter problem takes over (`hamiltonian::filter_riccati`). A mode no
-//! input moves (b_j = 0: the shaker on its node, no patch there) has no
-//! stabilising solution; it is left out of the design (its rows of K are
-//! zero) and keeps its eigenvalues +-i omega_j, which the analysis reports.
+//! input moves (its controllability margin, `galerkin::input_margin`, at
+//! most `MARGIN_TOLERANCE`: the shaker on its node, a patch symmetric about
+//! one, l0 a few ulps off one) has no stabilising solution, and a b_j of
+//! rounding size would make its gain rounding too; it is left out of the
+//! design (its columns of K are zero) and keeps its eigenvalues +-i
+//! omega_j, which the analysis reports. With no mode any input moves, K = 0.
 
 use crate::error::InputError;
 use crate::galerkin::Galerkin;
@@ -51,7 +54,7 @@ pub struct Regulator {
     /// the 2N eigenvalues of A - BK, two per mode (Im >= 0 first); +-i
     /// omega_j for a mode no input moves
     pub eigenvalues: Vec<C64>,
-    /// "secular" or "sign"
+    /// "secular" or "sign", "none" when no input moves any mode (K = 0)
     pub method: &'static str,
     /// 1-based modes no input moves
     pub uncontrollable: Vec<usize>,
@@ -62,8 +65,16 @@ pub struct Regulator {
 pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputError> {
     let n = galerkin.modes();
     // the modes an input moves; the others stay out of the design
-    let controllable: Vec<usize> = (0..n).filter(|&j| galerkin.b[j].iter().any(|&b| b != 0.0)).collect();
+    let controllable: Vec<usize> = (0..n).filter(|&j| galerkin.controllable(j)).collect();
     let uncontrollable: Vec<usize> = (0..n).filter(|j| !controllable.contains(j)).map(|j| j + 1).collect();
+    let undamped = |j: usize| {
+        let omega = galerkin.lambda[j].sqrt();
+        [C64::new(0.0, omega), C64::new(0.0, -omega)]
+    };
+    if controllable.is_empty() {
+        let eigenvalues = (0..n).flat_map(undamped).collect();
+        return Ok(Regulator { gain: DMatrix::zeros(galerkin.inputs(), 2 * n), residual: 0.0, eigenvalues, method: "none", uncontrollable });
+    }
     let lambda: Vec<f64> = controllable.iter().map(|&j| galerkin.lambda[j]).collect();
     let b: Vec<Vec<f64>> = controllable.iter().map(|&j| galerkin.b[j].clone()).collect();
     let problem = Balanced::new(&lambda, &b, s, r);
@@ -109,8 +120,7 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
         if controllable.contains(&j) {
             eigenvalues.extend_from_slice(sub.next().expect("two per mode"));
         } else {
-            let omega = galerkin.lambda[j].sqrt();
-            eigenvalues.extend([C64::new(0.0, omega), C64::new(0.0, -omega)]);
+            eigenvalues.extend(undamped(j));
         }
     }
     Ok(Regulator { gain, residual, eigenvalues, method, uncontrollable })

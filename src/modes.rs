@@ -42,6 +42,10 @@ pub struct Mode {
     pub lambda: f64,
     pub theta: f64,
     pub kind: ModeKind,
+    /// sqrt(2 / (rho l)): the size of W_j away from its nodes (a bare-beam
+    /// mode's amplitude), the scale of the observability and
+    /// controllability margins
+    pub amplitude: f64,
     form: Form,
 }
 
@@ -150,7 +154,7 @@ impl Mode {
                 Form::Green(green)
             }
         };
-        Mode { index, lambda: eig.lambda, theta: eig.theta, kind: eig.kind, form }
+        Mode { index, lambda: eig.lambda, theta: eig.theta, kind: eig.kind, amplitude: (2.0 / (beam.rho * beam.l)).sqrt(), form }
     }
 
     /// W_j, W_j', W_j'' at x in [0, l].

@@ -13,12 +13,11 @@
 //! not see it.
 
 use crate::galerkin::{Galerkin, sensor_scale};
+pub use crate::galerkin::MARGIN_TOLERANCE;
 use crate::modes::Mode;
 use crate::scenario::Sensor;
 use nalgebra::DMatrix;
 
-/// A mode is seen by a sensor when |c_sj| / scale exceeds this.
-pub const MARGIN_TOLERANCE: f64 = 1e-9;
 /// Two eigenvalues closer than this (relative) count as one repeated eigenvalue.
 pub const REPEATED_TOLERANCE: f64 = 1e-12;
 

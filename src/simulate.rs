@@ -214,12 +214,7 @@ pub fn simulate(
     let e0 = DVector::from_vec(initial_error(initial, n));
     // the balanced states and their scale, the error's 2n first
     let (errors, scale) = if rest == 0 {
-        let scale = oscillator_scale(&plant.lambda[..n], 0);
-        // the error's own modes give its propagator in closed form, exact
-        // for every gain and sample spacing; the matrix exponential where
-        // they are too close to parallel (near critical damping)
-        let modal = Modal::new(&observer.spectrum);
-        (propagate(&error_matrix(observer_model, f), &scale, &[], &e0, h, samples, &[], None, modal.as_ref()), scale)
+        (error_response(observer_model, observer, &e0, h, samples), oscillator_scale(&plant.lambda[..n], 0))
     } else {
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
@@ -248,6 +243,20 @@ pub fn simulate(
     let simulation = assemble(plant, modes, n, spec, t, errors.as_slice(), errors.nrows(), &scale, q, p, kappa, m);
     verify(&simulation, plant, observer, input, initial, n)?;
     Ok(simulation)
+}
+
+/// e(t_k) of the error e' = (A - FC) e without spillover, balanced (omega_j
+/// Delta_j, delta_j), from e0 (unbalanced) on the grid t_k = k h: the
+/// error's own modes give its propagator in closed form, exact for every
+/// gain and sample spacing; the matrix exponential where they are too close
+/// to parallel (near critical damping). `model` holds (at least) the
+/// observer's modes.
+pub(crate) fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize) -> DMatrix<f64> {
+    let n = observer.f.len();
+    let model = model.truncated(n);
+    let scale = oscillator_scale(&model.lambda, 0);
+    let modal = Modal::new(&observer.spectrum);
+    propagate(&error_matrix(&model, &observer.f), &scale, &[], e0, h, samples, &[], None, modal.as_ref())
 }
 
 /// The simulated series from the plant's modal coordinates q, p (all its

@@ -477,3 +477,103 @@ fn the_loops_analysis_reports_its_progress() {
     });
     assert!(heard.iter().any(|&f| f >= 0.24 && f <= 0.3), "{heard:?}");
 }
+
+// Issue 18: truth at the edges of the loop (each test failed before its fix).
+
+#[test]
+fn no_mode_any_input_moves_gives_k_zero_with_every_mode_listed() {
+    // l0 = l/2, the node of the bare beam's mode 2, which is mode 1 of a
+    // one-mode model; a patch symmetric about that node moves it no more
+    // (the CLI exited 101 inside nalgebra, wasm threw "unreachable")
+    for json in [
+        r#"{"beam": {"l0": 0.9375}, "modes": 1, "simulation": false, "control": {"kind": "lqr"}}"#,
+        r#"{"beam": {"l0": 0.9375}, "modes": 1, "simulation": {"plant_modes": 3, "samples": 11}, "control": {"kind": "lqr"}}"#,
+        r#"{"beam": {"l0": 0.9375}, "modes": 1, "actuators": [{"kind": "piezo_patch", "from": 0.5, "to": 1.375}], "simulation": false, "control": {"kind": "lqr"}}"#,
+    ] {
+        let a = run(json);
+        let control = a.control.as_ref().expect("control");
+        assert!(control.K.iter().flatten().all(|&k| k == 0.0), "{json}: K = {:?}", control.K);
+        assert_eq!(control.uncontrollable_modes, vec![1], "{json}");
+        assert_eq!(control.method, "none");
+        // the bare beam's (EI / rho) (2 pi / l)^4: the feedback leaves it undamped
+        let omega = (7.1e10 * 1.6875e-10 / 0.5985f64).sqrt() * (2.0 * std::f64::consts::PI / 1.875f64).powi(2);
+        let on_axis = control.closed_loop_eigenvalues.iter().filter(|z| z[0] == 0.0 && relative(z[1].abs(), omega) < 1e-12).count();
+        assert!(on_axis >= 2, "{json}: {:?}", control.closed_loop_eigenvalues);
+        assert!(!control.stable);
+    }
+}
+
+#[test]
+fn a_mode_whose_input_coefficient_is_rounding_is_not_controlled() {
+    // l0 one ulp off 2 l / 5: modes 5 and 10 are node modes; their b was
+    // W(l0) = 1.2e-15, and the gain on them 116652 (the 60-digit
+    // Hamiltonian's 58698 for that b, and no meaning at all in doubles)
+    let json = r#"{"beam": {"l0": 0.7500000000000001}, "modes": 10, "simulation": false, "control": {"kind": "lqr", "state_weight": 575.6849882064813, "input_weight": 0.15324350883491908}}"#;
+    let a = run(json);
+    let nodes: Vec<usize> = a.modes.iter().filter(|m| m.kind == "node").map(|m| m.index).collect();
+    assert_eq!(nodes, vec![5, 10]);
+    for &j in &nodes {
+        let mode = &a.modes[j - 1];
+        assert_eq!((mode.b[0], mode.w_l0), (0.0, 0.0), "a node mode's kind and its b agree");
+    }
+    let control = a.control.as_ref().expect("control");
+    assert_eq!(control.uncontrollable_modes, nodes);
+    for &j in &nodes {
+        assert!(control.K.iter().all(|row| row[2 * j - 2] == 0.0 && row[2 * j - 1] == 0.0), "mode {j}'s columns of K are zero");
+    }
+    // and a patch whose coefficient is a rounding of zero counts the same:
+    // symmetric about the node of mode 2 (l/2), margin of rounding size
+    let a = run(r#"{"beam": {"l0": 0.9375}, "modes": 2, "actuators": [{"kind": "piezo_patch", "from": 0.5, "to": 1.375}], "simulation": false, "control": {"kind": "lqr"}}"#);
+    let control = a.control.as_ref().expect("control");
+    assert!(a.modes[0].b.iter().all(|b| b.abs() < 1e-12), "{:?}", a.modes[0].b);
+    assert_eq!(control.uncontrollable_modes, vec![1]);
+}
+
+#[test]
+fn no_closed_loop_eigenvalue_is_counted_twice_or_lost() {
+    // a strongly coupled loop: from the open-loop pole of plant mode 2 the
+    // refinement settled on mode 3's root (41.74 + 87.12i), listed twice,
+    // and -0.0640 + 80.70i was lost
+    for json in [
+        r#"{"modes": 1, "sensors": [{"kind": "strain", "at": 1.5}], "actuators": [{"kind": "piezo_patch", "from": 0.0, "to": 1.8}], "observer": {"gamma": 1000}, "simulation": {"samples": 2, "horizon": 0.01, "plant_modes": 4}, "control": {"kind": "lqr", "state_weight": 1e4}}"#,
+        r#"{"modes": 2, "sensors": [{"kind": "strain", "at": 1.5}], "actuators": [{"kind": "piezo_patch", "from": 0.0, "to": 1.8}], "observer": {"gamma": 1e4}, "simulation": {"samples": 2, "horizon": 0.01, "plant_modes": 8}, "control": {"kind": "lqr", "state_weight": 1e6}}"#,
+    ] {
+        let a = run(json);
+        let l = Loop::of(json, &a);
+        let omega = l.omega();
+        let reference = eigenvalues(&l.matrix(), &[omega.clone(), omega[..l.n].to_vec()].concat());
+        let control = a.control.as_ref().expect("control");
+        same_spectrum(&control.closed_loop_eigenvalues, &reference, 1e-8);
+        // the audit's missing eigenvalue
+        if l.n == 1 {
+            assert!(control.closed_loop_eigenvalues.iter().any(|z| (C64::new(z[0], z[1]) - C64::new(-0.064047, 80.7011)).norm() < 1e-4));
+        }
+    }
+}
+
+#[test]
+fn the_loops_eigenvalues_come_in_one_documented_order() {
+    // ascending |Im|, the upper of a pair first, then ascending Re
+    let a = run(&spillover(2));
+    let c = a.control.expect("control").closed_loop_eigenvalues;
+    for w in c.windows(2) {
+        let (x, y) = (w[0], w[1]);
+        let before = x[1].abs() < y[1].abs() - 1e-9 * y[1].abs().max(1.0) || ((x[1].abs() - y[1].abs()).abs() <= 1e-9 * y[1].abs().max(1.0) && (x[1] >= 0.0 || y[1] < 0.0));
+        assert!(before, "{x:?} before {y:?}");
+    }
+}
+
+#[test]
+fn feedback_keeps_v_of_the_error_as_it_is_without_it() {
+    // a beam of 1000 m with a body on a spring of 5e-10 N/m: V(e) stays at
+    // 5e-3 (the observer's gain is tiny), and the loop's propagation of
+    // plant and estimate made it "grow from 5.000000e-3 to 5.000000e-3"
+    // (a refusal), where without feedback it is accepted
+    let base = r#""beam": {"l": 1000, "I": 3e-12, "m": 15, "kappa": 5e-10, "l0": 500}, "modes": 1, "simulation": {"horizon": 14, "samples": 11}"#;
+    let without = run(&format!("{{{base}}}"));
+    let with = run(&format!(r#"{{{base}, "control": {{"kind": "lqr"}}}}"#));
+    let (v0, v1) = (&without.simulation.expect("simulated").lyapunov, &with.simulation.expect("simulated").lyapunov);
+    for (a, b) in v0.iter().zip(v1) {
+        assert!((a - b).abs() <= 1e-14 * a.abs(), "the error does not depend on K: {a} vs {b}");
+    }
+}
