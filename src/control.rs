@@ -62,9 +62,11 @@ pub struct ControlReport {
     pub spillover_modes: Vec<SpilloverMode>,
     /// the control Riccati equation's relative residual (null for a given K)
     pub residual: Option<f64>,
-    /// "secular" or "sign" (the LQR's solver), "given"
+    /// "secular" or "sign" (the LQR's solver), "none" (no mode any input
+    /// moves: K = 0), "given"
     pub method: &'static str,
-    /// 1-based observer modes no input moves (the LQR leaves them undamped)
+    /// 1-based observer modes no input moves (controllability margin at most
+    /// 1e-9: the LQR leaves them undamped, and no gain reaches them)
     pub uncontrollable_modes: Vec<usize>,
 }
 
@@ -98,7 +100,10 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
             let regulated = (r.residual <= crate::limits::TRUSTED_RESIDUAL).then_some(r.eigenvalues);
             (r.gain, Some(r.residual), r.method, regulated, r.uncontrollable)
         }
-        Control::Gain { k } => (DMatrix::from_fn(k.len(), 2 * n, |i, j| k[i][j]), None, "given", None, Vec::new()),
+        Control::Gain { k } => {
+            let unmoved = (0..n).filter(|&j| !model.controllable(j)).map(|j| j + 1).collect();
+            (DMatrix::from_fn(k.len(), 2 * n, |i, j| k[i][j]), None, "given", None, unmoved)
+        }
     };
     let given = matches!(control, Control::Gain { .. });
     let blocks = Blocks::new(plant, n, observer, &gain);

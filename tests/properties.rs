@@ -18,11 +18,25 @@ const HANG: Duration = Duration::from_secs(60);
 
 #[test]
 fn every_generated_scenario_is_refused_by_name_or_obeys_the_theory() {
+    run(CASES, generator::scenario, 10);
+}
+
+/// The feedback stream (issue 18): few observer modes, l0 on nodes or a
+/// few ulps off them, symmetric patches, strongly coupled plants.
+const FEEDBACK_CASES: u64 = 300;
+
+#[test]
+fn every_generated_feedback_loop_is_refused_by_name_or_agrees_with_a_dense_computation() {
+    run(FEEDBACK_CASES, generator::feedback_scenario, 50);
+}
+
+/// Runs `cases` of a stream; at least one in `refusals` is refused.
+fn run(cases: u64, scenario: fn(u64, u64) -> String, refusals: u64) {
     let (mut accepted, mut refused) = (0, 0);
     let mut slowest = (Duration::ZERO, 0);
     let mut broken = Vec::new();
-    for i in 0..CASES {
-        let text = generator::scenario(SEED, i);
+    for i in 0..cases {
+        let text = scenario(SEED, i);
         let start = Instant::now();
         let Ok(outcome) = std::panic::catch_unwind(|| beam_observer::analyze_text(&text)) else {
             broken.push(format!("case {i}: the core panicked\n  {text}"));
@@ -42,6 +56,6 @@ fn every_generated_scenario_is_refused_by_name_or_obeys_the_theory() {
         if outcome.is_ok() { accepted += 1 } else { refused += 1 }
     }
     eprintln!("{accepted} accepted, {refused} refused; slowest case {} took {:?}", slowest.1, slowest.0);
-    assert!(broken.is_empty(), "{} of {CASES} cases broke an invariant:\n{}", broken.len(), broken.join("\n"));
-    assert!(accepted > CASES / 2 && refused > CASES / 10, "the stream covers both outcomes: {accepted} accepted, {refused} refused");
+    assert!(broken.is_empty(), "{} of {cases} cases broke an invariant:\n{}", broken.len(), broken.join("\n"));
+    assert!(accepted > cases / 2 && refused > cases / refusals, "the stream covers both outcomes: {accepted} accepted, {refused} refused");
 }

@@ -223,3 +223,72 @@ pub fn scenario(seed: u64, i: u64) -> String {
     let value = if r.chance(0.2) { mutated(&mut r) } else { legal(&mut r) };
     value.to_string()
 }
+
+/// A scenario of the feedback at its edges (issue 18): few observer modes
+/// (so that no mode may be controllable), l0 on a node of the bare beam or
+/// a few ulps off it, patches symmetric about a node, plants of up to four
+/// times the observer's modes coupled strongly (wide patches, large gains
+/// and weights), huge and slow beams, LQR or given gains, short
+/// simulations or none.
+pub fn feedback(r: &mut Rng) -> Value {
+    let l = if r.chance(0.7) { 1.875 } else { r.log(1e-1, 1e3) };
+    let modes = r.int(1, 6);
+    let node = |r: &mut Rng| {
+        let n = r.int(2, 8);
+        let k = r.int(1, n - 1);
+        let x = l * k as f64 / n as f64;
+        if r.chance(0.5) { x } else { ulps(x, r.int(0, 8) as i64 - 4) }
+    };
+    let l0 = if r.chance(0.5) { node(r) } else { position(r, l, true) };
+    let mut beam = json!({"l": l, "l0": l0});
+    if r.chance(0.2) {
+        beam["I"] = json!(r.log(1e-13, 1e-8));
+        beam["m"] = json!(r.log(1e-3, 50.0));
+        beam["kappa"] = json!(r.log(1e-10, 1e5));
+    }
+    let mut s = json!({"beam": beam, "modes": modes});
+    let sensors: Vec<Value> = (0..r.int(1, 2))
+        .map(|_| if r.chance(0.5) { json!({"kind": "displacement"}) } else { json!({"kind": "strain", "at": position(r, l, false)}) })
+        .collect();
+    let count = sensors.len();
+    s["sensors"] = Value::Array(sensors);
+    s["observer"] = json!({"gamma": (0..count).map(|_| r.log(1e-3, 1e8)).collect::<Vec<_>>()});
+    let patches = r.int(0, 2);
+    if patches > 0 {
+        let items: Vec<Value> = (0..patches)
+            .map(|_| {
+                if r.chance(0.4) {
+                    // symmetric about a node: the patch's b is a rounding of 0 there
+                    let centre = node(r);
+                    let half = r.uniform(0.0, centre.min(l - centre));
+                    json!({"kind": "piezo_patch", "from": centre - half, "to": centre + half})
+                } else {
+                    let (a, b) = (r.uniform(0.0, l), r.uniform(0.0, l));
+                    json!({"kind": "piezo_patch", "from": a.min(b), "to": if a == b { l } else { a.max(b) }})
+                }
+            })
+            .collect();
+        s["actuators"] = Value::Array(items);
+    }
+    if r.chance(0.3) {
+        s["input"] = json!({"force": signal(r)});
+    }
+    if r.chance(0.3) {
+        s["simulation"] = json!(false);
+    } else {
+        s["simulation"] = json!({"horizon": r.log(1e-2, 30.0), "samples": r.int(2, 301), "plant_modes": r.int(modes, 4 * modes)});
+    }
+    s["control"] = if r.chance(0.85) {
+        json!({"kind": "lqr", "state_weight": r.log(1e-4, 1e8), "input_weight": r.log(1e-6, 1e4)})
+    } else {
+        let scale = r.log(1e-4, 1e6);
+        json!({"kind": "gain", "K": (0..=patches).map(|_| (0..2 * modes).map(|_| scale * r.uniform(-1.0, 1.0)).collect::<Vec<f64>>()).collect::<Vec<_>>()})
+    };
+    s
+}
+
+/// The i-th scenario of the feedback stream of `seed`.
+pub fn feedback_scenario(seed: u64, i: u64) -> String {
+    let mut r = Rng::new(seed ^ i.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    feedback(&mut r).to_string()
+}

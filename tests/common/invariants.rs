@@ -21,7 +21,7 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             if !(FIELDS.contains(&head) || given) || e.message.is_empty() {
                 return Err(format!("a refusal that names no field of the scenario: {e}"));
             }
-            return Ok(());
+            return same_refusal_without_feedback(text, e);
         }
         Ok(a) => a,
     };
@@ -63,7 +63,24 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             return Err(format!("a Kalman filter reported with residual {} or an unstable eigenvalue", k.residual));
         }
     }
+    for m in &a.modes {
+        if m.kind == "node" && m.b[0] != 0.0 {
+            return Err(format!("node mode {} with b = {:?}: the shaker sits on its node", m.index, m.b));
+        }
+    }
     if let Some(c) = &a.control {
+        // a mode no input moves gets no gain, and is listed
+        for m in &a.modes {
+            let listed = c.uncontrollable_modes.contains(&m.index);
+            if m.b.iter().all(|&b| b == 0.0) && !listed {
+                return Err(format!("mode {} has b = 0 but is not listed as uncontrollable", m.index));
+            }
+            let j = m.index - 1;
+            if listed && c.method != "given" && c.K.iter().any(|row| row[2 * j] != 0.0 || row[2 * j + 1] != 0.0) {
+                return Err(format!("mode {} is uncontrollable but has a gain", m.index));
+            }
+        }
+        loop_against_dense(text, a)?;
         let model = a.observer.error_eigenvalues.len() / 2;
         let plant = a.simulation.as_ref().map_or(model, |s| s.q.len().max(model));
         if c.closed_loop_eigenvalues.len() != 2 * plant + 2 * model && !(a.simulation.as_ref().is_some_and(|s| s.q.is_empty())) {
@@ -93,6 +110,89 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
     // null is legitimate only where the documentation says so
     let value = serde_json::to_value(a).map_err(|e| e.to_string())?;
     nulls("analysis", &value)
+}
+
+/// The observer knows the u it applies, so its error obeys the same
+/// equation with and without feedback: a refusal of Theorem 1's V(e) with
+/// feedback is a refusal without it too (issue 18, D: V(e) = 5e-3 was
+/// refused as growing with an LQR only).
+fn same_refusal_without_feedback(text: &str, e: &InputError) -> Result<(), String> {
+    if !e.message.contains("V(e) non-increasing") {
+        return Ok(());
+    }
+    let Ok(Value::Object(mut scenario)) = serde_json::from_str::<Value>(text) else { return Ok(()) };
+    if scenario.remove("control").is_none() {
+        return Ok(());
+    }
+    match beam_observer::analyze_text(&Value::Object(scenario).to_string()) {
+        Err(without) if without.message.contains("V(e) non-increasing") => Ok(()),
+        _ => Err(format!("V(e) refused with feedback but not without it: {e}")),
+    }
+}
+
+/// The loop's eigenvalues against an independent dense computation (small
+/// loops): the loop matrix [[A_P, -B_P K], [F C_P, A_N - B_N K - F C_N]]
+/// built here from the reported F and K and the plant's model, balanced,
+/// and its eigenvalues by nalgebra's Schur decomposition, matched one to
+/// one within 1e-7 of its norm (none counted twice, none lost).
+fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
+    use nalgebra::{Complex, DMatrix};
+    let c = a.control.as_ref().expect("control");
+    let scenario = beam_observer::scenario::Scenario::from_text(text).map_err(|e| e.to_string())?;
+    let n = scenario.modes;
+    let total = scenario.simulation.as_ref().map_or(n, |s| s.plant_modes);
+    let d = 2 * total + 2 * n;
+    if d > 120 {
+        return Ok(());
+    }
+    let model = beam_observer::Model::new(&scenario.beam, total);
+    let plant = beam_observer::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators);
+    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+    let scale: Vec<f64> = omega.iter().chain(&omega[..n]).flat_map(|&w| [w, 1.0]).collect();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let f = |row: usize, s: usize| a.observer.F[row][s];
+    let mut m = DMatrix::<f64>::zeros(d, d);
+    let np = 2 * total;
+    for j in 0..total {
+        m[(2 * j, 2 * j + 1)] = 1.0;
+        m[(2 * j + 1, 2 * j)] = -plant.lambda[j];
+        for col in 0..2 * n {
+            m[(2 * j + 1, np + col)] = -(0..inputs).map(|i| plant.b[j][i] * c.K[i][col]).sum::<f64>();
+        }
+    }
+    for row in 0..2 * n {
+        for k in 0..total {
+            m[(np + row, 2 * k)] += (0..sensors).map(|s| f(row, s) * plant.c[k][s]).sum::<f64>();
+        }
+        for k in 0..n {
+            m[(np + row, np + 2 * k)] -= (0..sensors).map(|s| f(row, s) * plant.c[k][s]).sum::<f64>();
+        }
+        if row % 2 == 0 {
+            m[(np + row, np + row + 1)] += 1.0;
+        } else {
+            m[(np + row, np + row - 1)] -= plant.lambda[row / 2];
+            for col in 0..2 * n {
+                m[(np + row, np + col)] -= (0..inputs).map(|i| plant.b[row / 2][i] * c.K[i][col]).sum::<f64>();
+            }
+        }
+    }
+    let balanced = DMatrix::from_fn(d, d, |i, j| scale[i] * m[(i, j)] / scale[j]);
+    let size = balanced.norm();
+    let Some(schur) = nalgebra::linalg::Schur::try_new(balanced, f64::EPSILON, 100_000) else { return Ok(()) };
+    let reference: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    if c.closed_loop_eigenvalues.len() != reference.len() {
+        return Err(format!("{} loop eigenvalues for a loop of dimension {d}", c.closed_loop_eigenvalues.len()));
+    }
+    let mut free = vec![true; reference.len()];
+    for z in &c.closed_loop_eigenvalues {
+        let z = Complex::new(z[0], z[1]);
+        let best = (0..reference.len()).filter(|&i| free[i]).min_by(|&x, &y| (reference[x] - z).norm().total_cmp(&(reference[y] - z).norm()));
+        match best {
+            Some(i) if (reference[i] - z).norm() <= 1e-7 * size => free[i] = false,
+            _ => return Err(format!("the loop eigenvalue {z} has no dense twin within {:.1e} (counted twice, or not an eigenvalue)", 1e-7 * size)),
+        }
+    }
+    Ok(())
 }
 
 fn nulls(path: &str, value: &Value) -> Result<(), String> {
