@@ -235,7 +235,13 @@ fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, giv
 /// balanced coordinates.
 fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
     resolvable(&blocks.a_bk, plant, n, blocks, given)?;
-    crate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)
+    let noise = 64.0 * f64::EPSILON * blocks.a_bk.norm();
+    let mut values = crate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)?;
+    // a real part of rounding size is none (a mode no input moves)
+    for z in values.iter_mut().filter(|z| z.re.abs() <= noise) {
+        z.re = 0.0;
+    }
+    Ok(values)
 }
 
 fn unsolved() -> InputError {
@@ -277,6 +283,14 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
             None => regulated_spectrum(plant, n, blocks, given)?,
         };
         return Ok(regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect());
+    }
+    if blocks.bk.iter().all(|&x| x == 0.0) {
+        // no input moves the plant through K (K = 0, or b = 0): the loop is
+        // block triangular, its spectrum the plant's +-i omega_j and the
+        // observer's error spectrum, A_hat = A - FC (exact; a dense Schur
+        // decomposition of it converged slowly on the uncoupled blocks)
+        let poles = plant.lambda.iter().flat_map(|l| [C64::new(0.0, l.sqrt()), C64::new(0.0, -l.sqrt())]);
+        return Ok(poles.chain(observer.error_eigenvalues.iter().copied()).collect());
     }
     let whole = balanced_loop(plant, n, blocks);
     resolvable(&whole, plant, n, blocks, given)?;

@@ -135,13 +135,15 @@ fn expm(d: f64) -> f64 {
     30.0 * d * d * d
 }
 
-/// The feedback loop's exponential and its block powers: measured 0.9-2.3
-/// s natively for d = 822 (a plant of 400 modes, BENCHMARKS.md), 8 d^3
-/// operations at most; its squarings are bounded, the plant's omega h by
-/// the simulation's phase limit and the gains' part by the loop's
-/// resolution limit, to 55 at worst (about 9 d^3 at the measured rate).
+/// One exponential of the feedback loop's matrix (d x d), Pade scaling and
+/// squaring: measured 0.8 s natively at d = 809 (a plant of 400 modes, 17
+/// squarings; BENCHMARKS.md), 3 d^3 operations at the budget's rate; its
+/// squarings are bounded, the plant's omega h by the simulation's phase
+/// limit and the gains' part by the loop's resolution limit, to 55 at worst
+/// (about 8 d^3). A step input takes two more (to its onset and on to the
+/// next sample, [`crate::propagate`]).
 fn loop_expm(d: f64) -> f64 {
-    15.0 * d * d * d
+    8.0 * d * d * d
 }
 
 impl Demand {
@@ -215,10 +217,12 @@ impl Demand {
         let plant = self.simulation.as_ref().map_or(self.modes, |sim| sim.plant_modes.max(self.modes)) as f64;
         let lqr = secular(SECULAR_ITERATIONS, n, n, inputs) + 100.0 * (4.0 * n).powi(3);
         let rest = plant - n;
-        let refinement = if rest > 0.0 { schur(2.0 * plant + 2.0 * n) + rest * REST_MODE_ITERATIONS as f64 * (4.0 * (2.0 * n).powi(3) + 8.0 * plant * s * inputs + 16.0 * n * n * (s + inputs)) } else { 0.0 };
+        // every located value next to a plant pole is refined (at most one
+        // per plant mode and two per observer mode in the upper half plane)
+        let refinement = if rest > 0.0 { schur(2.0 * plant + 2.0 * n) + (plant + 2.0 * n) * REST_MODE_ITERATIONS as f64 * (4.0 * (2.0 * n).powi(3) + 8.0 * plant * s * inputs + 16.0 * n * n * (s + inputs)) } else { 0.0 };
         let simulation = self.simulation.as_ref().map_or(0.0, |sim| {
             let d = 2.0 * plant + 2.0 * n + 2.0 * self.sines as f64 + self.steps as f64;
-            (1.0 + self.steps as f64) * loop_expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
+            (1.0 + 2.0 * self.steps as f64) * loop_expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
         });
         let samples = self.simulation.as_ref().map_or(0.0, |sim| sim.samples as f64);
         Share {
@@ -287,54 +291,117 @@ impl Demand {
         shares
     }
 
+    /// The estimated operations and values of all shares.
+    fn totals(&self) -> (f64, f64) {
+        let shares = self.shares();
+        (shares.iter().map(|s| s.operations).sum(), shares.iter().map(|s| s.values).sum())
+    }
+
+    fn within_budget(&self) -> bool {
+        let (operations, values) = self.totals();
+        operations <= MAX_OPERATIONS && values <= MAX_VALUES
+    }
+
     /// Refuses a scenario whose estimated work or memory is over budget,
-    /// naming the field of the largest share.
+    /// naming the field of the largest share and only the changes that,
+    /// each on its own, bring it within budget ([`REMEDIES`]).
     pub fn check(&self) -> Result<(), InputError> {
         let shares = self.shares();
-        let operations: f64 = shares.iter().map(|s| s.operations).sum();
-        let values: f64 = shares.iter().map(|s| s.values).sum();
-        if operations > MAX_OPERATIONS {
+        let (operations, values) = self.totals();
+        let (top, what) = if operations > MAX_OPERATIONS {
             let top = shares.iter().max_by(|a, b| a.operations.total_cmp(&b.operations)).expect("shares");
-            return Err(InputError::new(
-                top.field,
-                format!(
-                    "{} is too much work for one analysis (about {operations:.1e} operations; the limit is {MAX_OPERATIONS:.0e}, about 10 s): lower {}",
-                    top.what,
-                    lower(top.field)
-                ),
-            ));
-        }
-        if values > MAX_VALUES {
+            (top, format!("{} is too much work for one analysis (about {operations:.1e} operations; the limit is {MAX_OPERATIONS:.0e}, about 10 s)", top.what))
+        } else if values > MAX_VALUES {
             let top = shares.iter().max_by(|a, b| a.values.total_cmp(&b.values)).expect("shares");
-            return Err(InputError::new(
-                top.field,
-                format!(
-                    "{} give too many numbers for one analysis (about {values:.1e}; the limit is {MAX_VALUES:.0e}, 320 MB): lower {}",
-                    top.what,
-                    lower(top.field)
-                ),
-            ));
+            (top, format!("{} give too many numbers for one analysis (about {values:.1e}; the limit is {MAX_VALUES:.0e}, 320 MB)", top.what))
+        } else {
+            return Ok(());
+        };
+        Err(InputError::new(top.field, format!("{what}: {}", self.advice(top.field))))
+    }
+
+    /// The changes, among those that fit the share's field, that bring the
+    /// scenario within budget each on its own; where none does, the words
+    /// say that several must change.
+    fn advice(&self, field: &str) -> String {
+        let candidates = REMEDIES.iter().find(|(f, _)| *f == field).map_or(REMEDIES[REMEDIES.len() - 1].1, |(_, r)| *r);
+        let working: Vec<&str> = candidates
+            .iter()
+            .filter(|remedy| {
+                let mut d = self.clone();
+                (remedy.apply)(&mut d);
+                d.within_budget()
+            })
+            .map(|remedy| remedy.words)
+            .collect();
+        match working.as_slice() {
+            [] => format!("no one change is enough; change several of: {}", candidates.iter().map(|r| r.words).collect::<Vec<_>>().join("; ")),
+            [one] => one.to_string(),
+            [rest @ .., last] => format!("{}, or {last}", rest.join(", ")),
         }
-        Ok(())
     }
 }
 
-/// What a user can lower, for a share's field.
-fn lower(field: &str) -> &'static str {
-    match field {
-        "modes" => "modes",
-        "sensors" => "the number of sensors or modes",
-        "output.galerkin" => "modes, or set output.galerkin to false",
-        "output.shapes" => "output.shapes or modes",
-        "design.tuning.points" => "design.tuning.points or modes",
-        "design.placement.points" => "design.placement.points or modes",
-        "design.kalman" => "modes, the number of sensors or simulation.samples",
-        "input" => "the number of step inputs or simulation.plant_modes",
-        "simulation.field" => "simulation.field.points or raise simulation.field.every",
-        "control" => "simulation.plant_modes, modes or simulation.samples, or remove control",
-        _ => "simulation.samples, simulation.plant_modes or the number of sensors, or set \"simulation\": false",
-    }
+/// A change a user can make to a scenario, in the words of a refusal, and
+/// the most of it (applied to the demand, to see whether it is enough).
+#[derive(Clone, Copy)]
+struct Remedy {
+    words: &'static str,
+    apply: fn(&mut Demand),
 }
+
+const MODES: Remedy = Remedy { words: "lower modes", apply: |d| d.modes = 1 };
+const SENSORS: Remedy = Remedy { words: "use fewer sensors", apply: |d| d.sensors = 1 };
+const SAMPLES: Remedy = Remedy {
+    words: "lower simulation.samples",
+    apply: |d| {
+        if let Some(s) = d.simulation.as_mut() {
+            s.samples = 2;
+            s.field = s.field.map(|(_, points)| (1, points));
+        }
+    },
+};
+const PLANT: Remedy = Remedy {
+    words: "lower simulation.plant_modes",
+    apply: |d| {
+        let n = d.modes;
+        if let Some(s) = d.simulation.as_mut() {
+            s.plant_modes = n;
+        }
+    },
+};
+const NO_SIMULATION: Remedy = Remedy { words: "set \"simulation\": false", apply: |d| d.simulation = None };
+const NO_CONTROL: Remedy = Remedy { words: "remove control", apply: |d| d.control = false };
+const STEPS: Remedy = Remedy { words: "use fewer step inputs", apply: |d| d.steps = 0 };
+const NO_GALERKIN: Remedy = Remedy { words: "set output.galerkin to false", apply: |d| d.galerkin = false };
+const SHAPES: Remedy = Remedy { words: "lower output.shapes", apply: |d| d.shapes = d.shapes.map(|_| 2) };
+const TUNING: Remedy = Remedy { words: "lower design.tuning.points", apply: |d| d.tuning_points = d.tuning_points.map(|_| 2) };
+const PLACEMENT: Remedy = Remedy { words: "lower design.placement.points", apply: |d| d.placement_points = d.placement_points.map(|_| 2) };
+const NO_KALMAN: Remedy = Remedy { words: "remove design.kalman", apply: |d| d.kalman = false };
+const FIELD: Remedy = Remedy {
+    words: "lower simulation.field.points or raise simulation.field.every",
+    apply: |d| {
+        if let Some(s) = d.simulation.as_mut() {
+            s.field = s.field.map(|_| (1, 2));
+        }
+    },
+};
+
+/// The changes that fit each share's field, in the order a refusal names
+/// them; the last entry serves the simulation's other shares.
+const REMEDIES: &[(&str, &[Remedy])] = &[
+    ("modes", &[MODES]),
+    ("sensors", &[SENSORS, MODES]),
+    ("output.galerkin", &[NO_GALERKIN, MODES]),
+    ("output.shapes", &[SHAPES, MODES]),
+    ("design.tuning.points", &[TUNING, MODES]),
+    ("design.placement.points", &[PLACEMENT, MODES]),
+    ("design.kalman", &[MODES, SENSORS, SAMPLES, NO_KALMAN]),
+    ("input", &[STEPS, PLANT, NO_SIMULATION]),
+    ("simulation.field", &[FIELD]),
+    ("control", &[PLANT, MODES, SAMPLES, STEPS, NO_SIMULATION, NO_CONTROL]),
+    ("simulation.samples", &[SAMPLES, PLANT, SENSORS, NO_SIMULATION]),
+];
 
 #[cfg(test)]
 mod tests {
@@ -357,6 +424,38 @@ mod tests {
         let operations: f64 = shares.iter().map(|s| s.operations).sum();
         assert!(operations < 1e-3 * MAX_OPERATIONS, "{operations:e}");
         paper().check().unwrap();
+    }
+
+    /// Issue 18: a refusal's advice names only changes that are enough on
+    /// their own (lowering the samples could not help a loop whose Schur
+    /// decomposition alone is over budget).
+    #[test]
+    fn a_refusal_advises_only_what_brings_it_within_budget() {
+        let demand = |modes: usize, samples: usize, steps: usize| Demand {
+            modes,
+            sensors: 1,
+            actuators: 1,
+            sines: 0,
+            steps,
+            control: true,
+            simulation: Some(SimulationDemand { plant_modes: 400, samples, modal_series: true, field: None }),
+            ..Demand::default()
+        };
+        let mut seen = 0;
+        for d in [demand(60, 51, 0), demand(4, 2001, 1), demand(40, 20001, 3), demand(60, 200_001, 0)] {
+            let Err(e) = d.check() else { continue };
+            seen += 1;
+            let candidates = REMEDIES.iter().find(|(f, _)| *f == e.field).map_or(REMEDIES[REMEDIES.len() - 1].1, |(_, r)| *r);
+            for remedy in candidates {
+                let mut changed = d.clone();
+                (remedy.apply)(&mut changed);
+                let named = e.message.contains(remedy.words);
+                assert_eq!(named, changed.within_budget(), "{e}: '{}' named {named}", remedy.words);
+            }
+        }
+        assert!(seen >= 3, "the cases reach the budget");
+        let e = demand(60, 51, 0).check().expect_err("the Schur decomposition of an 842 x 842 loop");
+        assert!(!e.message.contains("simulation.samples"), "{e}");
     }
 
     #[test]
