@@ -3,6 +3,8 @@
 # - pkg/: the wasm package (wasm-pack --target web, npm's wasm-opt);
 # - dist/beam-observer.js: the self-contained module (front end, worker,
 #   wasm core, stylesheet; scripts/bundle.mjs);
+# - dist/beam-observer-core.wasm: the same core with its C ABI (src/ffi.rs,
+#   --features ffi) for the Python package, which runs it in the kernel;
 # - dist/beam_observer-*.whl: the notebook package carrying that module;
 # - docs/observable/.observable/dist/: the Observable example, built by
 #   Notebook Kit with the module beside it.
@@ -11,6 +13,13 @@ cd "$(dirname "$0")/.."
 export PATH="$PWD/node_modules/.bin:$PATH"
 wasm-pack build --target web --release --no-pack
 node scripts/bundle.mjs
+# its own target directory: wasm-pack's build of the same target would
+# overwrite it (and the other way round)
+cargo build --quiet --release --target wasm32-unknown-unknown --lib --features ffi --target-dir target/ffi
+mkdir -p dist
+wasm-opt -O3 --strip-debug --enable-simd --enable-bulk-memory --enable-mutable-globals --enable-nontrapping-float-to-int --enable-sign-ext --enable-multivalue \
+  target/ffi/wasm32-unknown-unknown/release/beam_observer.wasm -o dist/beam-observer-core.wasm
+echo "dist/beam-observer-core.wasm: $(( $(stat -c %s dist/beam-observer-core.wasm) / 1024 )) KiB"
 if [ -x .venv/bin/python ]; then
   rm -f dist/beam_observer-*.whl
   .venv/bin/python -m pip wheel --quiet --no-deps --no-build-isolation -w dist ./python

@@ -34,7 +34,9 @@ pub mod propagate;
 pub mod scenario;
 pub mod simulate;
 pub mod spectrum;
-#[cfg(target_arch = "wasm32")]
+#[cfg(feature = "ffi")]
+pub mod ffi;
+#[cfg(all(target_arch = "wasm32", not(feature = "ffi")))]
 pub mod wasm;
 
 use analysis::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, Shapes, kind_name};

@@ -361,6 +361,28 @@ export function completeScenario(partial) {
   return s;
 }
 
+/**
+ * The scenario a kernel set (`given`, partial), with the edits the widget
+ * made to it: `before` is the widget's full form of `given` (what it
+ * showed), `after` the full form after the edits. What the edits changed is
+ * written into `given` (objects merged key by key, any other value, a list
+ * included, replaced whole; a field the edit removed is removed); what they
+ * did not touch stays as it was given, so that a notebook reads back its own
+ * scenario with the edited fields, not the widget's full form of it.
+ */
+export function mergeEdit(given, before, after) {
+  if (!isObject(given) || !isObject(before) || !isObject(after)) return clone(after);
+  const out = clone(given);
+  for (const key of new Set([...Object.keys(before), ...Object.keys(after)])) {
+    const [was, now] = [before[key], after[key]];
+    if (JSON.stringify(was) === JSON.stringify(now)) continue;
+    if (now === undefined) delete out[key];
+    else if (isObject(was) && isObject(now)) out[key] = mergeEdit(isObject(given[key]) ? given[key] : {}, was, now);
+    else out[key] = clone(now);
+  }
+  return out;
+}
+
 /** A copy of `object` without the value at `path` (a field the core does not know). */
 export function withoutPath(object, path) {
   const copy = clone(object);

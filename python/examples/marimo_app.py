@@ -1,6 +1,8 @@
 # The beam-observer widget in marimo: `marimo edit examples/marimo_app.py`
 # (or `marimo run` for the app view). The second cell reads the widget's
-# summary reactively: it re-runs whenever the widget computes.
+# summary reactively: the kernel computes it (the same core as the
+# browser) for every scenario, the one set here and every edit made in the
+# widget, and the cell re-runs.
 import marimo
 
 app = marimo.App(width="full")
@@ -19,9 +21,7 @@ def _():
 @app.cell
 def _(beam, mo):
     summary = beam.value.get("summary") or {}
-    if not summary:
-        text = "The widget has not computed yet."
-    elif summary.get("error"):
+    if summary.get("error"):
         text = f"Refused: {summary['error']}"
     else:
         eigenvalues = ", ".join(f"{x:.6g}" for x in summary["eigenvalues"])

@@ -1,8 +1,10 @@
 """The example notebook runs headless from top to bottom (nbclient, a real
-kernel): no cell raises. Without a browser no widget computes, so the
-summary cells print that they are waiting; the rendered widget is tested in
-JupyterLab itself (tests/hosts/jupyterlab.mjs in the repository)."""
+kernel, no browser) and prints the paper's numbers: every number comes
+from the kernel's core, so "Run All" sees them at once. The rendered
+widgets are tested in JupyterLab itself (tests/hosts/jupyterlab.mjs in the
+repository)."""
 
+import re
 from pathlib import Path
 
 import nbformat
@@ -11,12 +13,29 @@ from nbclient import NotebookClient
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper.ipynb"
 
 
-def test_example_notebook_runs_without_errors():
+def test_example_notebook_prints_the_papers_numbers():
     nb = nbformat.read(EXAMPLE, as_version=4)
-    NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=False).execute()
+    NotebookClient(nb, timeout=300, kernel_name="python3", allow_errors=False).execute()
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.output_type == "error"]
     widgets = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
-    assert len(widgets) == 3, "the paper preset, the half-span beam and the loop are shown as widgets"
+    assert len(widgets) == 7, "one widget per section, each with its own scenario"
+    figures = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert len(figures) >= 2, "the sweep, the mode shape and the error series are plotted"
     printed = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
-    assert "no summary yet" in printed
+    assert "eigenvalues (1/s^2): [767.133, 6532.846, 15231.118, 40392.543, 96946.698, 194805.027]" in printed
+    assert "slowest error decay: 1.296e-07 1/s (mode 4)" in printed
+    # the node of mode 4 next to the sensor explains it, and the sweep finds it
+    node = float(re.search(r"its nearest node: ([\d.]+) m", printed).group(1))
+    assert abs(node - 1.4066) < 5e-4
+    swept = float(re.search(r"slowest observer is at l0 = ([\d.]+) m", printed).group(1))
+    assert abs(swept - node) < 0.01, "within a step of the sweep's grid"
+    assert "unobservable modes: [1, 4, 6] rank 6" in printed
+    assert "their kinds: ['node', 'coupled', 'coupled', 'node', 'coupled', 'node']" in printed
+    assert "observable: True rank 12" in printed
+    assert re.search(r"best gamma [\d.e+]+: slowest decay [\d.]+ 1/s \(mode \d\), \d+x the paper's", printed)
+    k, l = (float(x) for x in re.findall(r"max relative difference ([\d.e+-]+)", printed))
+    assert k < 1e-8 and l < 1e-6, "python-control's LQR and LQE give the tool's gains"
+    assert "N = 4: stable True" in printed
+    assert "N = 2: stable False spillover modes [4, 8, 10]" in printed
+    assert "'beam.l0: must lie strictly between 0 and l (got 2.5; l = 1.875)'" in printed

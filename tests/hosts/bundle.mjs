@@ -75,7 +75,7 @@ export async function bundleTests(suite, browser) {
     await page.close();
   });
 
-  await suite.test("the anywidget protocol: summary and error written, scenario both ways, cleanup ends the worker", async () => {
+  await suite.test("the anywidget protocol: the kernel's scenario shown, edits merged into it, summary left to the kernel, cleanup ends the worker", async () => {
     const { page, requests } = await isolatedPage();
     const workers = [];
     page.on("worker", (w) => workers.push(w));
@@ -83,7 +83,7 @@ export async function bundleTests(suite, browser) {
       const widget = (await import(window.bundleUrl)).default;
       // a model as Jupyter's widget manager gives one: get/set/on/off/save_changes
       const listeners = {};
-      const state = { scenario: { modes: 6 }, summary: {}, error: "" };
+      const state = { scenario: { modes: 6 }, summary: { set: "by the kernel" }, error: "" };
       window.saved = [];
       window.model = {
         get: (k) => state[k],
@@ -97,35 +97,29 @@ export async function bundleTests(suite, browser) {
         state,
       };
       const el = document.getElementById("host");
-      widget.initialize({ model: window.model });
       window.cleanup = await widget.render({ model: window.model, el });
     });
-    await page.waitForFunction(() => window.model.state.summary.eigenvalues, null, { timeout: 30000 });
-    let summary = await page.evaluate(() => window.model.state.summary);
-    assert.deepEqual(Object.keys(summary).sort(), ["compute_ms", "eigenvalues", "error", "observability", "observer"]);
-    summary.eigenvalues.forEach((l, j) => assert.ok(Math.abs(l - PAPER[j]) / PAPER[j] < 1e-12, `lambda_${j + 1} = ${l}`));
-    assert.deepEqual(summary.observability, { observable: true, rank: 12, unobservable_modes: [] });
-    assert.equal(summary.observer.slowest_mode, 4);
-    assert.equal(summary.error, "");
-    // the kernel sets a refused scenario: the message, the figures kept
+    await page.waitForFunction(() => document.querySelector(".bo-widget").dataset.state === "ready", null, { timeout: 30000 });
+    (await lambdas(page)).forEach((l, j) => assert.ok(Math.abs(l - PAPER[j]) / PAPER[j] < 1e-5, `lambda_${j + 1} = ${l}`));
+    // the kernel sets a refused scenario: the message at its field, the figures kept
     await page.evaluate(() => window.model.set("scenario", { beam: { l0: 2.5 } }));
-    await page.waitForFunction(() => window.model.state.error !== "", null, { timeout: 30000 });
-    assert.match(await page.evaluate(() => window.model.state.error), /^beam\.l0: must lie strictly between 0 and l/);
-    assert.equal((await page.evaluate(() => window.model.state.summary)).eigenvalues, null, "no old numbers pass for the refused scenario");
+    await page.waitForFunction(() => document.querySelector('[data-error-for="beam.l0"]') && document.querySelector('[data-error-for="beam.l0"]').textContent !== "", null, { timeout: 30000 });
     assert.match(await page.locator('[data-error-for="beam.l0"]').textContent(), /^beam\.l0:/);
     assert.equal((await lambdas(page)).length, 6, "the last good table stays");
     // then a good one: the figures follow
-    await page.evaluate(() => window.model.set("scenario", { modes: 3 }));
-    await page.waitForFunction(() => window.model.state.summary.eigenvalues && window.model.state.summary.eigenvalues.length === 3, null, { timeout: 30000 });
-    assert.equal(await page.evaluate(() => window.model.state.error), "");
-    assert.equal((await lambdas(page)).length, 3);
-    // an edit in the widget comes back to the kernel, debounced
-    const before = await page.evaluate(() => window.saved.filter((s) => s.scenario.modes === 5).length);
-    assert.equal(before, 0);
+    await page.evaluate(() => window.model.set("scenario", { modes: 3, beam: { l0: 0.9 } }));
+    await page.waitForFunction(() => document.querySelectorAll('[data-role="mode-table"] tbody tr').length === 3 && document.querySelector(".bo-widget").dataset.state === "ready", null, { timeout: 30000 });
+    // an edit in the widget comes back to the kernel, debounced, as the
+    // kernel's scenario with the edited field changed (not the full form)
     await page.locator('[data-path="modes"]').fill("5");
     await page.waitForFunction(() => window.model.state.scenario.modes === 5, null, { timeout: 5000 });
-    assert.equal(await page.evaluate(() => window.model.state.scenario.beam.l), 1.875, "the full scenario comes back");
-    await page.waitForFunction(() => window.model.state.summary.eigenvalues.length === 5, null, { timeout: 30000 });
+    assert.deepEqual(await page.evaluate(() => window.model.state.scenario), { modes: 5, beam: { l0: 0.9 } });
+    await page.locator('[data-path="beam.m"]').fill("0.05");
+    await page.waitForFunction(() => window.model.state.scenario.beam.m === 0.05, null, { timeout: 5000 });
+    assert.deepEqual(await page.evaluate(() => window.model.state.scenario), { modes: 5, beam: { l0: 0.9, m: 0.05 } });
+    // the summary and the error are the kernel's: the view never writes them
+    assert.deepEqual(await page.evaluate(() => window.model.state.summary), { set: "by the kernel" });
+    assert.ok((await page.evaluate(() => window.saved)).every((s) => s.summary.set === "by the kernel" && s.error === ""));
     // cleanup ends the worker and empties the element
     assert.ok(workers.length >= 1);
     const closed = Promise.all(workers.map((w) => new Promise((r) => w.on("close", r))));

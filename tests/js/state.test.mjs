@@ -3,8 +3,8 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
-  PRESETS, addActuator, addSensor, decodeHash, encodeHash, fieldOfError, getPath, paperScenario,
-  parsePath, removeSensor, requestFor, setPath, signalOfKind, withNumber,
+  PRESETS, addActuator, addSensor, clone, completeScenario, decodeHash, encodeHash, fieldOfError, getPath, mergeEdit, paperScenario,
+  parsePath, removeSensor, requestFor, setPath, signalOfKind, withControl, withNumber, withSimulation,
 } from "../../www/state.js";
 
 test("paths split into keys and indices", () => {
@@ -184,4 +184,26 @@ test("the feedback presets: without spillover, with spillover kept stable, and o
   assert.equal(stable.modes, 4);
   assert.deepEqual({ ...unstable, modes: 4 }, stable, "they differ in N only");
   assert.equal(PRESETS.feedback.make().control.kind, "lqr");
+});
+
+test("mergeEdit: an edit comes back as the scenario set, with the edited fields changed", () => {
+  const given = { modes: 8 };
+  const before = completeScenario(given);
+  // one field edited in the widget
+  assert.deepEqual(mergeEdit(given, before, setPath(before, "beam.l0", 0.9)), { modes: 8, beam: { l0: 0.9 } });
+  // a list is replaced whole; fields that are not touched stay as given (absent)
+  const gauge = addSensor(before, "strain", 0.6);
+  assert.deepEqual(mergeEdit(given, before, gauge), { modes: 8, sensors: gauge.sensors, observer: { gamma: [3, 1e-3] } });
+  // a field the edit removes is removed
+  const withLoop = { modes: 4, control: { kind: "lqr", state_weight: 10, input_weight: 1 } };
+  const off = withControl(completeScenario(withLoop), "off");
+  assert.deepEqual(mergeEdit(withLoop, completeScenario(withLoop), off), { modes: 4 });
+  // an object switched to false and back to an object
+  const noSim = withSimulation(before, false);
+  assert.deepEqual(mergeEdit(given, before, noSim), { modes: 8, simulation: false });
+  // nothing changed: the scenario as given
+  assert.deepEqual(mergeEdit(given, before, clone(before)), given);
+  // the merged scenario completes to what the widget shows
+  const after = setPath(setPath(before, "beam.m", 0.05), "observer.gamma", [30]);
+  assert.deepEqual(completeScenario(mergeEdit(given, before, after)), after);
 });
