@@ -2,7 +2,7 @@
 //! BENCHMARKS.md). A small harness of our own: warm up, then time batches
 //! until about a second has passed, and report the median per call.
 
-use beam_observer::beam::Beam;
+use beam_observer::model::beam::Beam;
 use beam_observer::scenario::Scenario;
 use beam_observer::{Model, analyze};
 use std::hint::black_box;
@@ -49,7 +49,7 @@ fn main() {
     let beam = Beam::paper();
     let paper = scenario(r#"{"simulation": false}"#);
     let model6 = Model::new(&beam, 6);
-    let galerkin6 = beam_observer::galerkin::Galerkin::new(&model6.modes, beam.l0, &paper.sensors, &[]);
+    let galerkin6 = beam_observer::model::galerkin::Galerkin::new(&model6.modes, beam.l0, &paper.sensors, &[]);
     let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
     let name = "design: gain sweep, 200 points, paper preset";
     if run(name) {
@@ -69,22 +69,22 @@ fn main() {
     let name = "design: Riccati (LQE) for N = 50 (secular equation)";
     if run(name) {
         let model50 = Model::new(&beam, 50);
-        let galerkin50 = beam_observer::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &[]);
+        let galerkin50 = beam_observer::model::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &[]);
         median_time(name, || {
-            black_box(beam_observer::kalman::lqe(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
+            black_box(beam_observer::estimate::kalman::lqe(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
         });
         let name = "design: Riccati for N = 50 by the sign function (fallback)";
         median_time(name, || {
-            black_box(beam_observer::kalman::lqe_by_sign_function(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
+            black_box(beam_observer::estimate::kalman::lqe_by_sign_function(&galerkin50, 1.0, &[1e-8]).expect("lqe"));
         });
     }
     let name = "control: LQR Riccati for N = 50, two inputs (secular equation)";
     if run(name) {
         let model50 = Model::new(&beam, 50);
         let patch = [beam_observer::scenario::Actuator::PiezoPatch { from: 0.2, to: 0.9 }];
-        let galerkin50 = beam_observer::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &patch);
+        let galerkin50 = beam_observer::model::galerkin::Galerkin::new(&model50.modes, beam.l0, &paper.sensors, &patch);
         median_time(name, || {
-            black_box(beam_observer::lqr::lqr(&galerkin50, 1.0, &[1.0, 1.0]).expect("lqr"));
+            black_box(beam_observer::control::lqr::lqr(&galerkin50, 1.0, &[1.0, 1.0]).expect("lqr"));
         });
     }
     for (name, s) in &cases {

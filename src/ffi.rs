@@ -22,7 +22,7 @@
 //! panic (a trap) [`bo_panic_ptr`] holds its message.
 
 use crate::Model;
-use crate::json::Json;
+use crate::scenario::json::Json;
 use crate::scenario::Scenario;
 use serde_json::{Map, Value};
 use std::cell::RefCell;

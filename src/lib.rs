@@ -11,40 +11,27 @@
 //! [`analyze`] chains them; [`Model`] keeps the spectrum so that a change of
 //! gains, inputs or horizon does not solve the eigenproblem again.
 
-pub mod aberth;
-pub mod analysis;
-pub mod beam;
 pub mod control;
 pub mod design;
 pub mod error;
-pub mod expm;
-pub mod galerkin;
-pub mod hamiltonian;
-pub mod json;
-pub mod kalman;
-pub mod kernel;
-pub mod limits;
-pub mod lqr;
-pub mod modal;
-pub mod modes;
-pub mod observability;
-pub mod observer;
+pub mod estimate;
+pub mod model;
+pub mod numeric;
 pub mod progress;
-pub mod propagate;
+pub mod report;
 pub mod scenario;
 pub mod simulate;
-pub mod spectrum;
 #[cfg(feature = "ffi")]
 pub mod ffi;
 #[cfg(all(target_arch = "wasm32", not(feature = "ffi")))]
 pub mod wasm;
 
-use analysis::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, Shapes, kind_name};
-use beam::Beam;
+use report::{Analysis, GalerkinReport, ModeReport, ObservabilityReport, ObserverReport, Shapes, kind_name};
+use model::beam::Beam;
 use error::InputError;
-use galerkin::Galerkin;
-use modes::Mode;
-use limits::MAX_SIMULATED_MODES;
+use model::galerkin::Galerkin;
+use model::modes::Mode;
+use scenario::limits::MAX_SIMULATED_MODES;
 use scenario::Scenario;
 use simulate::PlantResponse;
 use std::cell::RefCell;
@@ -74,8 +61,8 @@ struct PlantKey {
 impl Model {
     /// Solves the `spectral` problem for the `count` lowest modes.
     pub fn new(beam: &Beam, count: usize) -> Model {
-        let eigenvalues = spectrum::eigenvalues(beam, count);
-        Model { beam: beam.clone(), modes: modes::modes(beam, &eigenvalues), plant_cache: RefCell::new(None) }
+        let eigenvalues = model::spectrum::eigenvalues(beam, count);
+        Model { beam: beam.clone(), modes: model::modes::modes(beam, &eigenvalues), plant_cache: RefCell::new(None) }
     }
 
     /// The number of modes a scenario needs: the observer's, or the plant's
@@ -103,8 +90,8 @@ impl Model {
         let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators);
         let galerkin = plant.truncated(n);
         let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
-        let observability = observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
-        let observer = observer::observer(&galerkin, &scenario.gamma)?;
+        let observability = estimate::observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
+        let observer = estimate::observer::observer(&galerkin, &scenario.gamma)?;
 
         let mut notes = Vec::new();
         if scenario.simulation.is_none() && n > MAX_SIMULATED_MODES {
@@ -116,21 +103,21 @@ impl Model {
             Some(control) => {
                 // the loop's Schur decomposition is the longest stage with spillover
                 progress::stage(0.0, 0.3);
-                Some(control::feedback(&plant, n, &observer, control)?)
+                Some(control::feedback::feedback(&plant, n, &observer, control)?)
             }
             None => None,
         };
         if let Some(residual) = feedback.as_ref().and_then(|f| f.report.residual)
-            && residual > limits::TRUSTED_RESIDUAL
+            && residual > scenario::limits::TRUSTED_RESIDUAL
         {
             notes.push(format!(
                 "control: the Riccati residual is {residual:.1e} (above {:.0e}): weights this far apart make the regulator equation stiff, so K is only near the optimum; the loop's eigenvalues and simulation are those of this K",
-                limits::TRUSTED_RESIDUAL
+                scenario::limits::TRUSTED_RESIDUAL
             ));
         }
         if let (Some(f), Some(spec)) = (&feedback, &scenario.simulation) {
             let growth = -f.report.slowest_decay_rate;
-            if growth * spec.horizon > crate::limits::MAX_GROWTH_EXPONENT {
+            if growth * spec.horizon > crate::scenario::limits::MAX_GROWTH_EXPONENT {
                 return Err(InputError::new(
                     "control",
                     format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {} s its state would grow by e^{:.0} and its energy by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", spec.horizon, growth * spec.horizon, 2.0 * growth * spec.horizon),
@@ -144,7 +131,7 @@ impl Model {
                 let response = self.plant_response(&plant, scenario, spec);
                 progress::stage(middle, 0.9);
                 let mut s = match &feedback {
-                    Some(f) => control::simulate(&plant, all, n, &observer, &f.gain, &response, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
+                    Some(f) => control::feedback::simulate(&plant, all, n, &observer, &f.gain, &response, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
                     None => simulate::simulate(&plant, response, all, &galerkin, &observer, &scenario.input, &scenario.initial, spec, beam.kappa, beam.m)?,
                 };
                 if !scenario.output.modal_series {
@@ -163,12 +150,12 @@ impl Model {
             None => None,
         };
         if let Some(k) = &kalman
-            && k.residual > limits::TRUSTED_RESIDUAL
+            && k.residual > scenario::limits::TRUSTED_RESIDUAL
         {
             notes.push(format!(
                 "design.kalman: the Riccati residual is {:.1e} (above {:.0e}): noise intensities this far apart make the filter equation stiff, so its gain is approximate",
                 k.residual,
-                limits::TRUSTED_RESIDUAL
+                scenario::limits::TRUSTED_RESIDUAL
             ));
         }
         let tuning = match &scenario.design.tuning {

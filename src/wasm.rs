@@ -8,9 +8,9 @@
 //!   change of gains, inputs, initial state or horizon does not solve the
 //!   eigenproblem again.
 
-use crate::analysis::Analysis;
+use crate::report::Analysis;
 use crate::error::InputError;
-use crate::json::Json;
+use crate::scenario::json::Json;
 use crate::scenario::Scenario;
 use crate::simulate::Simulation;
 use crate::{Model, analyze as analyze_scenario};

@@ -6,8 +6,8 @@
 //! the loop, and the refusals.
 
 mod common;
-use beam_observer::analysis::Analysis;
-use beam_observer::galerkin::Galerkin;
+use beam_observer::report::Analysis;
+use beam_observer::model::galerkin::Galerkin;
 use beam_observer::{Model, analyze, analyze_text};
 use common::*;
 use nalgebra::{Complex, DMatrix};
@@ -466,10 +466,10 @@ fn the_loops_analysis_reports_its_progress() {
     let s = scenario(&json);
     let a = run(&json);
     let l = Loop::of(&json, &a);
-    let observer = beam_observer::observer::observer(&l.plant.truncated(l.n), &s.gamma).expect("observer");
+    let observer = beam_observer::estimate::observer::observer(&l.plant.truncated(l.n), &s.gamma).expect("observer");
     let control = s.control.clone().expect("control");
     let heard = listen(&mut || {
-        beam_observer::control::feedback(&l.plant, l.n, &observer, &control).map(|_| ()).expect("feedback");
+        beam_observer::control::feedback::feedback(&l.plant, l.n, &observer, &control).map(|_| ()).expect("feedback");
     });
     assert!(heard.first().is_some_and(|&f| f >= 0.8) && heard.last().is_some_and(|&f| f >= 0.95), "the Schur decomposition, then the refinement: {heard:?}");
     let heard = listen(&mut || {

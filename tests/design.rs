@@ -34,7 +34,7 @@ fn the_slow_paper_observer_is_explained_by_mode_4_near_a_node() {
     let node = why.nearest_node[0].expect("a node of W_4");
     assert!(node < 0.01, "l0 sits {node} m from a node of W_4");
     // the node is a zero of W_4, on one side of l0 or the other
-    let model = beam_observer::Model::new(&beam_observer::beam::Beam::paper(), 4);
+    let model = beam_observer::Model::new(&beam_observer::model::beam::Beam::paper(), 4);
     let w = |x: f64| model.modes[3].w(x);
     let (left, right) = (w(1.4 - node), w(1.4 + node));
     assert!(left.abs().min(right.abs()) < 1e-10, "W_4 at the node: {left}, {right}");

@@ -8,7 +8,7 @@ use beam_observer::analyze_text;
 use common::invariants;
 
 /// The outcome of a scenario, checked against the theory.
-fn outcome(text: &str) -> Result<beam_observer::analysis::Analysis, beam_observer::error::InputError> {
+fn outcome(text: &str) -> Result<beam_observer::report::Analysis, beam_observer::error::InputError> {
     let outcome = analyze_text(text);
     if let Err(why) = invariants::check(text, &outcome) {
         panic!("{text}: {why}");

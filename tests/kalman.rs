@@ -64,7 +64,7 @@ fn noise_is_reproducible_from_its_seed() {
 /// The dense A - LC of the analysis, built here from the reported lambda_j,
 /// c_sj and L, in the coordinates (omega_j q_j, p_j), where A is skew and a
 /// dense eigensolver's backward error is eps omega_N rather than eps lambda_N.
-fn dense_filter_error_matrix(a: &beam_observer::analysis::Analysis, l: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
+fn dense_filter_error_matrix(a: &beam_observer::report::Analysis, l: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
     let n = a.modes.len();
     let scale = |i: usize| if i % 2 == 0 { a.eigenvalues[i / 2].sqrt() } else { 1.0 };
     nalgebra::DMatrix::from_fn(2 * n, 2 * n, |i, j| {
@@ -96,9 +96,9 @@ fn secular_filter_matches_the_sign_function_and_a_dense_eigensolver() {
         assert_eq!(k.method, "secular", "{json}");
         // the gain against the matrix sign function of the 4N x 4N Hamiltonian
         let model = beam_observer::Model::new(&s.beam, s.modes);
-        let galerkin = beam_observer::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
+        let galerkin = beam_observer::model::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
         let spec = s.design.kalman.as_ref().expect("kalman spec");
-        let sign = beam_observer::kalman::lqe_by_sign_function(&galerkin, spec.process, &spec.measurement).expect("sign function");
+        let sign = beam_observer::estimate::kalman::lqe_by_sign_function(&galerkin, spec.process, &spec.measurement).expect("sign function");
         assert_eq!(sign.method, "sign");
         let (mut difference, mut norm) = (0.0_f64, 0.0_f64);
         for (i, row) in k.L.iter().enumerate() {

@@ -9,8 +9,8 @@
 //! shaker's sensor as the reference's W(l0) decides it.
 
 use beam_observer::Model;
-use beam_observer::beam::Beam;
-use beam_observer::observability::MARGIN_TOLERANCE;
+use beam_observer::model::beam::Beam;
+use beam_observer::estimate::observability::MARGIN_TOLERANCE;
 use beam_observer::scenario::Scenario;
 use serde_json::Value;
 

@@ -17,7 +17,7 @@ fn refused(json: &str) -> String {
 #[test]
 fn empty_object_is_the_paper_preset() {
     let s = scenario("{}");
-    assert_eq!(s.beam, beam_observer::beam::Beam::paper());
+    assert_eq!(s.beam, beam_observer::model::beam::Beam::paper());
     assert_eq!(s.modes, 6);
     assert_eq!(s.gamma, vec![3.0]);
     let sim = s.simulation.expect("simulated by default");
@@ -68,7 +68,7 @@ fn every_kind_of_bad_input_is_refused_with_the_field_name() {
 
 #[test]
 fn nan_from_a_non_json_source_is_refused() {
-    use beam_observer::json::Json;
+    use beam_observer::scenario::json::Json;
     let value = Json::Object(vec![(
         "beam".into(),
         Json::Object(vec![("l0".into(), Json::Number(f64::NAN))]),

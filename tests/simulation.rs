@@ -3,9 +3,9 @@
 //! spacing independence, Theorem 1 over a long horizon, conservation laws.
 
 mod common;
-use beam_observer::analysis::Analysis;
-use beam_observer::galerkin::Galerkin;
-use beam_observer::observer::observer;
+use beam_observer::report::Analysis;
+use beam_observer::model::galerkin::Galerkin;
+use beam_observer::estimate::observer::observer;
 use beam_observer::{Model, analyze};
 use common::*;
 
@@ -226,7 +226,7 @@ fn the_wasm_block_product_is_the_matrix_product() {
         let phi = nalgebra::DMatrix::from_fn(rows, inner, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.1 * i as f64);
         let x = nalgebra::DMatrix::from_fn(inner, w, |i, j| ((i * 5 + j * 13) % 17) as f64 * 0.25 - 2.0);
         let mut y = vec![f64::NAN; rows * w];
-        beam_observer::kernel::block_product(phi.as_slice(), rows, x.as_slice(), &mut y);
+        beam_observer::numeric::kernel::block_product(phi.as_slice(), rows, x.as_slice(), &mut y);
         let expected = &phi * &x;
         for (got, want) in y.iter().zip(expected.as_slice()) {
             assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "{rows} x {inner} times {inner} x {w}: {got} vs {want}");

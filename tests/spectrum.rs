@@ -4,8 +4,8 @@
 
 mod common;
 use beam_observer::Model;
-use beam_observer::beam::Beam;
-use beam_observer::spectrum::{ModeKind, eigenvalues};
+use beam_observer::model::beam::Beam;
+use beam_observer::model::spectrum::{ModeKind, eigenvalues};
 use common::*;
 use std::f64::consts::PI;
 

@@ -3,7 +3,7 @@
 //! standard error, exit status 2, nothing on standard output.
 
 use beam_observer::analyze;
-use beam_observer::json::Json;
+use beam_observer::scenario::json::Json;
 use beam_observer::scenario::Scenario;
 use std::io::{Read, Write};
 

@@ -3,9 +3,9 @@
 //! ([`super::Scenario::from_json`] puts them together).
 
 use super::*;
-use crate::beam::{non_negative, positive};
-use crate::json::{Field, Json, get, index, join};
-use crate::limits::{MAX_ACTUATORS, MAX_DESIGN_POINTS, MAX_FIELD_POINTS, MAX_KALMAN_MODES, MAX_MODES, MAX_SAMPLES, MAX_SENSORS, MAX_SIMULATED_MODES, MAX_STEPS};
+use crate::model::beam::{non_negative, positive};
+use crate::scenario::json::{Field, Json, get, index, join};
+use crate::scenario::limits::{MAX_ACTUATORS, MAX_DESIGN_POINTS, MAX_FIELD_POINTS, MAX_KALMAN_MODES, MAX_MODES, MAX_SAMPLES, MAX_SENSORS, MAX_SIMULATED_MODES, MAX_STEPS};
 
 /// `design.tuning` / `design.placement`: `true` or an object of settings.
 pub(super) fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: usize) -> Result<Design, InputError> {

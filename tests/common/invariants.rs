@@ -4,7 +4,7 @@
 //! benches/properties.rs (the long run).
 #![allow(dead_code)]
 
-use beam_observer::analysis::Analysis;
+use beam_observer::report::Analysis;
 use beam_observer::error::InputError;
 use serde_json::Value;
 
@@ -146,7 +146,7 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
         return Ok(());
     }
     let model = beam_observer::Model::new(&scenario.beam, total);
-    let plant = beam_observer::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators);
+    let plant = beam_observer::model::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators);
     let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
     let scale: Vec<f64> = omega.iter().chain(&omega[..n]).flat_map(|&w| [w, 1.0]).collect();
     let (inputs, sensors) = (plant.inputs(), plant.sensors());

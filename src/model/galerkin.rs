@@ -9,7 +9,7 @@
 //! A = diag([[0, 1], [-lambda_j, 0]]), B rows p_j = b_j, C columns q_j = c_j.
 //! The modes have unit H-norm, so b_j0 = W_j(l0) for the shaker force.
 
-use crate::modes::Mode;
+use crate::model::modes::Mode;
 use crate::scenario::{Actuator, Sensor};
 
 /// A mode is moved by an input (seen by a sensor) when its margin, the

@@ -15,7 +15,7 @@
 //! Node, coincident and bare-beam modes are sin(n pi x / l) times a constant.
 //!
 //! The trigonometric part is evaluated in the eigenvalue's own coordinates
-//! theta = n pi + delta ([`crate::spectrum`]): sin(theta xi) = sin(n pi xi)
+//! theta = n pi + delta ([`crate::model::spectrum`]): sin(theta xi) = sin(n pi xi)
 //! cos(delta xi) + cos(n pi xi) sin(delta xi) with sin, cos(n pi xi) exactly
 //! reduced, and sin(theta alpha') / sin(theta) = -P_b / sin(delta),
 //! sin(theta alpha) / sin(theta) = (-1)^n P_a / sin(delta) with P_a, P_b of the
@@ -23,8 +23,8 @@
 //! sin(delta) are tiny, and both are known to full relative accuracy: the
 //! shape does not depend on digits theta cannot hold.
 
-use crate::beam::{Beam, cos_n_pi, sin_n_pi};
-use crate::spectrum::{Eigenvalue, ModeKind};
+use crate::model::beam::{Beam, cos_n_pi, sin_n_pi};
+use crate::model::spectrum::{Eigenvalue, ModeKind};
 
 /// W, W', W'' at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]

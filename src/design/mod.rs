@@ -5,12 +5,12 @@
 //! noisy measurement (kalman).
 
 use crate::error::InputError;
-use crate::galerkin::{Galerkin, sensor_coefficient};
-use crate::modes::Mode;
-use crate::observability::sensor_margin;
-use crate::kalman;
-use crate::limits::MEANINGFUL_RESIDUAL;
-use crate::observer::{error_matrix, observer, slowest_decay_rate};
+use crate::model::galerkin::{Galerkin, sensor_coefficient};
+use crate::model::modes::Mode;
+use crate::estimate::observability::sensor_margin;
+use crate::estimate::kalman;
+use crate::scenario::limits::MEANINGFUL_RESIDUAL;
+use crate::estimate::observer::{error_matrix, observer, slowest_decay_rate};
 use crate::scenario::{KalmanSpec, PlacementSpec, Scenario, Sensor, TuningSpec};
 use crate::simulate;
 use nalgebra::DMatrix;

@@ -13,12 +13,12 @@
 //!   interval. Nothing depends on the sample spacing.
 
 use crate::error::InputError;
-use crate::galerkin::Galerkin;
-use crate::kernel::{block_product, oscillator_scale};
-use crate::propagate::{Exosystem, propagate};
-use crate::modes::Mode;
-use crate::modal::Modal;
-use crate::observer::{Observer, error_matrix};
+use crate::model::galerkin::Galerkin;
+use crate::numeric::kernel::{block_product, oscillator_scale};
+use crate::simulate::propagate::{Exosystem, propagate};
+use crate::model::modes::Mode;
+use crate::estimate::modal::Modal;
+use crate::estimate::observer::{Observer, error_matrix};
 use crate::scenario::{Initial, Input, SimulationSpec};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;

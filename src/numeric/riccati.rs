@@ -64,12 +64,12 @@ pub struct Anchored {
     pub u: DVector<C64>,
 }
 
-const MAX_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
+const MAX_ITERATIONS: usize = crate::scenario::limits::SECULAR_ITERATIONS;
 
 impl Secular<'_> {
     /// Distance from -lambda_a to its nearest other pole (or to zero).
     pub fn gap(&self, a: usize) -> f64 {
-        crate::aberth::anchor_gap(self.lambda, a, self.lambda[a])
+        crate::numeric::aberth::anchor_gap(self.lambda, a, self.lambda[a])
     }
 
     /// w_j at zeta = -lambda_a + delta and its derivative in delta.
@@ -138,7 +138,7 @@ impl Secular<'_> {
             })
             .collect::<Option<_>>()?;
         let anchors: Vec<C64> = self.lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
-        let converged = crate::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
+        let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
         (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
     }
 }

@@ -7,12 +7,12 @@
 //! the lowest degree whose theta_m bounds ||A||_1 gives exp(A) to unit
 //! roundoff in exact arithmetic; beyond theta_13, A is scaled by 2^-s and
 //! r_13(A 2^-s) squared s times. The products are the propagation's
-//! ([`crate::kernel::block_product`] in wasm, matrixmultiply natively), so
+//! ([`crate::numeric::kernel::block_product`] in wasm, matrixmultiply natively), so
 //! that they vectorise in wasm too (nalgebra's `exp` estimates norms of
 //! powers with extra products and multiplies through matrixmultiply's scalar
 //! fallback there).
 
-use crate::kernel::multiply_columns;
+use crate::numeric::kernel::multiply_columns;
 use nalgebra::DMatrix;
 
 /// theta_m of Higham (2005), Table 2.3: ||A||_1 <= theta_m bounds the

@@ -3,12 +3,14 @@
 //! [`Scenario::from_json`] refuses bad input with a message naming the field;
 //! a [`Scenario`] that exists is valid.
 
-use crate::beam::Beam;
+use crate::model::beam::Beam;
 use crate::error::InputError;
-use crate::json::{Field, Json, get};
-use crate::limits::{self, DENSE_GALERKIN_MODES, MAX_MODES};
+use json::{Field, Json, get};
+use limits::{DENSE_GALERKIN_MODES, MAX_MODES};
 use serde::Serialize;
 
+pub mod json;
+pub mod limits;
 mod read;
 use read::*;
 

@@ -1,10 +1,10 @@
 //! The analysis of `contract.md`: everything the tool reports about one
 //! scenario, in the JSON shape shared by the command line and the wasm API.
 
-use crate::observability::Observability;
-use crate::observer::Observer;
+use crate::estimate::observability::Observability;
+use crate::estimate::observer::Observer;
 use crate::simulate::Simulation;
-use crate::spectrum::ModeKind;
+use crate::model::spectrum::ModeKind;
 use serde::Serialize;
 
 /// The analysis JSON (contract.md, "Analysis").
@@ -34,10 +34,10 @@ pub struct Analysis {
     pub placement: Option<crate::design::Placement>,
     /// the Kalman-Bucy filter for comparison, when `design.kalman` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub kalman: Option<crate::kalman::Kalman>,
+    pub kalman: Option<crate::estimate::kalman::Kalman>,
     /// observer-based feedback, when `control` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub control: Option<crate::control::ControlReport>,
+    pub control: Option<crate::control::feedback::ControlReport>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }
@@ -158,9 +158,9 @@ pub struct Shapes {
 }
 
 impl Shapes {
-    pub fn sample(modes: &[crate::modes::Mode], l: f64, points: usize) -> Shapes {
+    pub fn sample(modes: &[crate::model::modes::Mode], l: f64, points: usize) -> Shapes {
         let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
-        let shapes: Vec<Vec<crate::modes::Shape>> = modes.iter().map(|m| x.iter().map(|&xi| m.shape(xi)).collect()).collect();
+        let shapes: Vec<Vec<crate::model::modes::Shape>> = modes.iter().map(|m| x.iter().map(|&xi| m.shape(xi)).collect()).collect();
         Shapes {
             w: shapes.iter().map(|s| s.iter().map(|p| p.w).collect()).collect(),
             ddw: shapes.iter().map(|s| s.iter().map(|p| p.ddw).collect()).collect(),

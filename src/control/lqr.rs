@@ -12,7 +12,7 @@
 //!
 //! In balanced coordinates x = (omega_j q_j, p_j) the energy is |x|^2, so Q
 //! = s I, and A = J is skew: the Hamiltonian's eigenvalues come from the
-//! secular equation of [`crate::hamiltonian`] with w_j = s (lambda_j - zeta)
+//! secular equation of [`crate::numeric::riccati`] with w_j = s (lambda_j - zeta)
 //! and the inputs' b_j. For a root zeta = mu^2 with null vector u, the
 //! stable invariant subspace has, mode by mode,
 //!
@@ -34,9 +34,9 @@
 //! omega_j, which the analysis reports. With no mode any input moves, K = 0.
 
 use crate::error::InputError;
-use crate::galerkin::Galerkin;
-use crate::hamiltonian::{Secular, Weight, riccati_residual};
-use crate::kernel::{oscillator_scale, oscillators};
+use crate::model::galerkin::Galerkin;
+use crate::numeric::riccati::{Secular, Weight, riccati_residual};
+use crate::numeric::kernel::{oscillator_scale, oscillators};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -94,12 +94,12 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
         InputError::new("control", "the control Riccati equation has no stabilising solution for these weights in double precision; bring control.state_weight and control.input_weight closer")
     })?;
     let residual = problem.residual(&x);
-    if !(residual <= crate::limits::MEANINGFUL_RESIDUAL) {
+    if !(residual <= crate::scenario::limits::MEANINGFUL_RESIDUAL) {
         return Err(InputError::new(
             "control",
             format!(
                 "the control Riccati equation has no solution to better than a residual of {residual:.1e} (at most {:.0e}) for these weights in double precision; bring control.state_weight and control.input_weight closer",
-                crate::limits::MEANINGFUL_RESIDUAL
+                crate::scenario::limits::MEANINGFUL_RESIDUAL
             ),
         ));
     }
@@ -175,9 +175,9 @@ impl Balanced {
     /// B^T) P + Q = 0 is the filter equation of (A^T, B^T, Q); the
     /// eigenvalues of A - BK by a dense Schur decomposition.
     fn by_sign_function(&self) -> Option<(DMatrix<f64>, Vec<C64>)> {
-        let x = crate::hamiltonian::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
+        let x = crate::numeric::riccati::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
         let closed = &self.a - &self.b * self.gain(&x);
-        let mut all = crate::observer::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
+        let mut all = crate::estimate::observer::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
         all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)));
         Some((x, all))
     }

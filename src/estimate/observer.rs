@@ -29,17 +29,17 @@
 //! Where the iteration cannot converge (repeated eigenvalues, gains so large
 //! that modes become overdamped) a dense Schur decomposition takes over.
 
-use crate::galerkin::Galerkin;
+use crate::model::galerkin::Galerkin;
 use crate::error::InputError;
-use crate::limits::DENSE_LIMIT;
+use crate::scenario::limits::DENSE_LIMIT;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
 
 /// Iteration caps of the anchored and the unanchored (dense fallback)
 /// secular iterations: the work model (limits.rs) counts them.
-pub const MAX_ITERATIONS: usize = crate::limits::SECULAR_ITERATIONS;
-const POLISH_ITERATIONS: usize = crate::limits::POLISH_ITERATIONS;
+pub const MAX_ITERATIONS: usize = crate::scenario::limits::SECULAR_ITERATIONS;
+const POLISH_ITERATIONS: usize = crate::scenario::limits::POLISH_ITERATIONS;
 
 /// The observer gain and the error spectrum.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,12 +55,12 @@ pub struct Observer {
     pub slowest_decay_rate: f64,
     /// "secular" (Aberth on the secular equation) or "dense" (Schur)
     pub method: &'static str,
-    /// what the eigenvectors of A - FC are built from ([`crate::modal`])
+    /// what the eigenvectors of A - FC are built from ([`crate::estimate::modal`])
     pub spectrum: ErrorSpectrum,
 }
 
 /// The error matrix in balanced coordinates, J - G G^T, and its roots with
-/// what gives their eigenvectors in closed form ([`crate::modal`]).
+/// what gives their eigenvectors in closed form ([`crate::estimate::modal`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ErrorSpectrum {
     /// omega_j of every mode
@@ -169,7 +169,7 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
 /// the q rows.
 pub fn balanced_error_matrix(omega: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
     let n = omega.len();
-    let mut b = crate::kernel::oscillators(omega);
+    let mut b = crate::numeric::kernel::oscillators(omega);
     for j in 0..n {
         for k in 0..n {
             b[(2 * j, 2 * k)] -= g[j].iter().zip(&g[k]).map(|(x, y)| x * y).sum::<f64>();
@@ -227,7 +227,7 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
     // sweeps run)
     let gaps: Vec<f64> = (0..n).map(|a| neighbour_gap(omega, a)).collect();
     let newton = |k: usize, t: C64| if t.norm() > gaps[k] { None } else { work.newton_step(omega, g, k, t) };
-    if !crate::aberth::refine_with_conjugates(&anchors, &mut tau, MAX_ITERATIONS, newton) {
+    if !crate::numeric::aberth::refine_with_conjugates(&anchors, &mut tau, MAX_ITERATIONS, newton) {
         return None;
     }
     let roots: Vec<C64> = (0..n).map(|k| C64::new(tau[k].re, omega[k] + tau[k].im)).collect();
@@ -240,7 +240,7 @@ fn secular_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
 /// Distance from omega_a to its nearest other pole (+-i omega_j or the
 /// conjugate of itself, 2 omega_a away).
 fn neighbour_gap(omega: &[f64], a: usize) -> f64 {
-    crate::aberth::anchor_gap(omega, a, 2.0 * omega[a])
+    crate::numeric::aberth::anchor_gap(omega, a, 2.0 * omega[a])
 }
 
 /// The eigenvalues of a small dense matrix by a Schur decomposition of at

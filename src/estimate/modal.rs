@@ -23,7 +23,7 @@
 //! to 1e-9 and gives up otherwise (the caller then uses the matrix
 //! exponential).
 
-use crate::observer::{ErrorSpectrum, balanced_error_matrix};
+use crate::estimate::observer::{ErrorSpectrum, balanced_error_matrix};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;

@@ -141,7 +141,7 @@ fn expm(d: f64) -> f64 {
 /// squarings are bounded, the plant's omega h by the simulation's phase
 /// limit and the gains' part by the loop's resolution limit, to 55 at worst
 /// (about 8 d^3). A step input takes two more (to its onset and on to the
-/// next sample, [`crate::propagate`]).
+/// next sample, [`crate::simulate::propagate`]).
 fn loop_expm(d: f64) -> f64 {
     8.0 * d * d * d
 }

@@ -28,12 +28,12 @@
 //! (exosystem, exponential propagation).
 
 use crate::error::InputError;
-use crate::galerkin::Galerkin;
-use crate::kernel::{oscillator_scale, oscillators};
-use crate::lqr;
-use crate::modes::Mode;
-use crate::observer::{Observer, slowest_decay_rate};
-use crate::propagate::{Exosystem, propagate};
+use crate::model::galerkin::Galerkin;
+use crate::numeric::kernel::{oscillator_scale, oscillators};
+use crate::control::lqr;
+use crate::model::modes::Mode;
+use crate::estimate::observer::{Observer, slowest_decay_rate};
+use crate::simulate::propagate::{Exosystem, propagate};
 use crate::scenario::{Control, Initial, Input, SimulationSpec};
 use crate::simulate::{ControlSeries, PlantResponse, Simulation, assemble, time_grid};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -97,7 +97,7 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
             let r = lqr::lqr(&model, *state_weight, input_weight)?;
             // the Riccati roots are eig(A - BK) of the exact optimum: only
             // where K is that to rounding (else the loop's from K itself)
-            let regulated = (r.residual <= crate::limits::TRUSTED_RESIDUAL).then_some(r.eigenvalues);
+            let regulated = (r.residual <= crate::scenario::limits::TRUSTED_RESIDUAL).then_some(r.eigenvalues);
             (r.gain, Some(r.residual), r.method, regulated, r.uncontrollable)
         }
         Control::Gain { k } => {
@@ -201,12 +201,12 @@ impl Blocks {
 /// Refuses a loop matrix `m` (balanced coordinates) whose eigenvalues a
 /// dense Schur decomposition cannot tell from rounding: it is backward
 /// stable, exact for a matrix within about eps ||m||_F, and that must stay
-/// below [`crate::limits::LOOP_RESOLUTION`] of the plant's lowest
+/// below [`crate::scenario::limits::LOOP_RESOLUTION`] of the plant's lowest
 /// frequency. The field named is the larger part of ||m||: the gain's
 /// (B K, `control`) or the observer's (F C, `observer.gamma`).
 fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<(), InputError> {
     let omega_1 = plant.lambda[0].sqrt();
-    let allowed = crate::limits::LOOP_RESOLUTION * omega_1 / f64::EPSILON;
+    let allowed = crate::scenario::limits::LOOP_RESOLUTION * omega_1 / f64::EPSILON;
     let size = m.norm();
     if size <= allowed {
         return Ok(());
@@ -236,7 +236,7 @@ fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, giv
 fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
     resolvable(&blocks.a_bk, plant, n, blocks, given)?;
     let noise = 64.0 * f64::EPSILON * blocks.a_bk.norm();
-    let mut values = crate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)?;
+    let mut values = crate::estimate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)?;
     // a real part of rounding size is none (a mode no input moves)
     for z in values.iter_mut().filter(|z| z.re.abs() <= noise) {
         z.re = 0.0;
@@ -249,7 +249,7 @@ fn unsolved() -> InputError {
 }
 
 /// Refuses an LQR gain that is only near the optimum (its Riccati residual
-/// above [`crate::limits::TRUSTED_RESIDUAL`]) and does not stabilise the
+/// above [`crate::scenario::limits::TRUSTED_RESIDUAL`]) and does not stabilise the
 /// model it was designed for: an eigenvalue of A - BK with Re >= 0 other
 /// than the +-i omega_j of the modes no input moves.
 fn stabilises(lambda: &[f64], regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
@@ -297,7 +297,7 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     let dimension = whole.nrows();
     let size = whole.norm();
     let trace = whole.trace();
-    let located = crate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
+    let located = crate::estimate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
     crate::progress::report(0.8);
     let eigenvalues = refined(plant, n, blocks, located, size);
     // the roots' sum is the loop's trace: a root counted twice, or lost,
@@ -349,7 +349,7 @@ fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, s
         let z = located[i];
         // the nearest plant pole, and half the gap to its neighbours
         let l = (0..total).min_by(|&a, &b| (z.im - omega[a]).abs().total_cmp(&(z.im - omega[b]).abs())).expect("a plant mode");
-        let gap = crate::aberth::anchor_gap(&omega, l, 2.0 * omega[l]);
+        let gap = crate::numeric::aberth::anchor_gap(&omega, l, 2.0 * omega[l]);
         let start = z - C64::new(0.0, omega[l]);
         if start.norm() >= 0.5 * gap {
             continue;
@@ -453,7 +453,7 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
     };
     let i_omega = C64::new(0.0, omega);
     let mut tau = start;
-    for _ in 0..crate::limits::REST_MODE_ITERATIONS {
+    for _ in 0..crate::scenario::limits::REST_MODE_ITERATIONS {
         let (value, slope) = drive(i_omega + tau)?;
         let h = tau * (2.0 * i_omega + tau) + value;
         let h_prime = 2.0 * i_omega + 2.0 * tau + slope;

@@ -50,9 +50,9 @@
 //! decomposition gives the eigenvalues.
 
 use crate::error::InputError;
-use crate::galerkin::Galerkin;
-use crate::hamiltonian::{Secular, Weight, filter_riccati, riccati_residual};
-use crate::observer::error_matrix;
+use crate::model::galerkin::Galerkin;
+use crate::numeric::riccati::{Secular, Weight, filter_riccati, riccati_residual};
+use crate::estimate::observer::error_matrix;
 use crate::simulate::error_energy;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
@@ -197,7 +197,7 @@ impl Balanced {
                 format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
             ));
         }
-        let d = crate::kernel::oscillator_scale(&galerkin.lambda, 0);
+        let d = crate::numeric::kernel::oscillator_scale(&galerkin.lambda, 0);
         let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
             let (mi, mj) = (i / 2, j / 2);
             if mi != mj {
@@ -232,7 +232,7 @@ impl Balanced {
         let gain = self.gain(&p);
         let error = error_matrix_full(galerkin, &gain);
         let dimension = error.nrows();
-        let error_eigenvalues = crate::observer::dense_eigenvalues(error, 100 * dimension.max(10))
+        let error_eigenvalues = crate::estimate::observer::dense_eigenvalues(error, 100 * dimension.max(10))
             .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
         Ok(Filter { gain, residual: self.residual(&p), error_eigenvalues, method: "sign" })
     }
@@ -240,7 +240,7 @@ impl Balanced {
 
 /// The stabilising P of the filter Riccati equation (balanced coordinates)
 /// and the eigenvalues of A - LC, two per mode in mode order (Im >= 0 first),
-/// from the secular equation (module doc, [`crate::hamiltonian`]); None
+/// from the secular equation (module doc, [`crate::numeric::riccati`]); None
 /// where Aberth's iteration does not converge cleanly.
 fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
     // M is positive definite for real zeta, so no root is real
@@ -285,7 +285,7 @@ pub fn noisy_error(
     let mut augmented = DMatrix::zeros(n + sensors, n + sensors);
     augmented.view_mut((0, 0), (n, n)).copy_from(error);
     augmented.view_mut((0, n), (n, sensors)).copy_from(&(-gain));
-    let step = crate::expm::expm(&(augmented * h));
+    let step = crate::numeric::expm::expm(&(augmented * h));
     let phi = step.view((0, 0), (n, n)).clone_owned();
     let gamma = step.view((0, n), (n, sensors)).clone_owned();
     let mut e = DVector::from_column_slice(e0);

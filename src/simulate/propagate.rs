@@ -7,9 +7,9 @@
 //! propagator ([`Modal`]) used where one is given (model.md, "Time
 //! propagation").
 
-use crate::galerkin::Galerkin;
-use crate::kernel::multiply_columns;
-use crate::modal::Modal;
+use crate::model::galerkin::Galerkin;
+use crate::numeric::kernel::multiply_columns;
+use crate::estimate::modal::Modal;
 use crate::scenario::{Input, Signal};
 use nalgebra::{DMatrix, DVector};
 
@@ -207,7 +207,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
     };
     let exp = |t: f64| match exact {
         Some(modal) => modal.propagator(t),
-        None => exact_rotations(crate::expm::expm(&(m * t)), t),
+        None => exact_rotations(crate::numeric::expm::expm(&(m * t)), t),
     };
     // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring (or directly in closed
     // form), when there are blocks

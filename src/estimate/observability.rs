@@ -8,13 +8,13 @@
 //! decades already at N = 6, so its numerical rank means nothing.
 //!
 //! "c_sj != 0" is judged relative to the sensor's scale
-//! ([`crate::galerkin::sensor_scale`]): a sensor on a node of a mode to within
+//! ([`crate::model::galerkin::sensor_scale`]): a sensor on a node of a mode to within
 //! rounding (l0 = 1.4 on a beam of 1.875 is the node 56/75 of mode 75) does
 //! not see it.
 
-use crate::galerkin::{Galerkin, sensor_scale};
-pub use crate::galerkin::MARGIN_TOLERANCE;
-use crate::modes::Mode;
+use crate::model::galerkin::{Galerkin, sensor_scale};
+pub use crate::model::galerkin::MARGIN_TOLERANCE;
+use crate::model::modes::Mode;
 use crate::scenario::Sensor;
 use nalgebra::DMatrix;
 

@@ -34,7 +34,7 @@
 //! body tuned near lambda_n^0 squeezes a root between two poles 1e-12
 //! apart. So every root is refined, and then kept, as theta = n pi + delta
 //! with n pi exact and delta a double of its own, D evaluated from the
-//! exactly reduced sin(n pi alpha) ([`crate::beam::sin_n_pi`]), small-angle
+//! exactly reduced sin(n pi alpha) ([`crate::model::beam::sin_n_pi`]), small-angle
 //! functions of delta, and the body pole's offset theta_b - n pi
 //! ([`Beam::body_pole_offset`]): with S = sin(theta alpha) sin(theta
 //! alpha') / sin theta,
@@ -47,10 +47,10 @@
 //!
 //! s, c = sin, cos(n pi alpha). Newton's iteration runs on sin(delta) (delta_b
 //! - delta) D, without the poles at the interval's ends, so delta comes out
-//! to full relative accuracy; [`crate::modes`] builds the shape from the same
+//! to full relative accuracy; [`crate::model::modes`] builds the shape from the same
 //! (n, delta).
 
-use crate::beam::{Beam, cos_n_pi};
+use crate::model::beam::{Beam, cos_n_pi};
 use std::f64::consts::PI;
 
 /// pi's rounding: PI + PI_LO is pi to about 32 digits.

@@ -1,0 +1,5 @@
+//! The control wing: the LQR of the observer's model and the
+//! observer-based feedback loop with its spillover.
+
+pub mod feedback;
+pub mod lqr;
