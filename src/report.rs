@@ -1,10 +1,18 @@
 //! The analysis of `contract.md`: everything the tool reports about one
-//! scenario, in the JSON shape shared by the command line and the wasm API.
+//! scenario, in the JSON shape shared by the command line, the wasm API and
+//! Python, assembled from the wings' results ([`analysis`]), with the notes
+//! on what the tool decided on the user's behalf.
 
+use crate::control::feedback::Feedback;
+use crate::design::{Kalman, Placement, Tuning};
 use crate::estimate::observability::Observability;
 use crate::estimate::observer::Observer;
-use crate::simulate::Simulation;
+use crate::model::galerkin::Galerkin;
+use crate::model::modes::Mode;
 use crate::model::spectrum::ModeKind;
+use crate::scenario::Scenario;
+use crate::scenario::limits::{MAX_SIMULATED_MODES, TRUSTED_RESIDUAL};
+use crate::simulate::Simulation;
 use serde::Serialize;
 
 /// The analysis JSON (contract.md, "Analysis").
@@ -28,13 +36,13 @@ pub struct Analysis {
     pub shapes: Option<Shapes>,
     /// the gain sweep, when `design.tuning` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub tuning: Option<crate::design::Tuning>,
+    pub tuning: Option<Tuning>,
     /// the placement map, when `design.placement` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub placement: Option<crate::design::Placement>,
+    pub placement: Option<Placement>,
     /// the Kalman-Bucy filter for comparison, when `design.kalman` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub kalman: Option<crate::estimate::kalman::Kalman>,
+    pub kalman: Option<Kalman>,
     /// observer-based feedback, when `control` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
     pub control: Option<crate::control::feedback::ControlReport>,
@@ -127,9 +135,9 @@ pub struct ObserverReport {
 impl ObserverReport {
     pub fn new(o: &Observer, gamma: &[f64]) -> ObserverReport {
         let sensors = gamma.len();
-        let mut f = Vec::with_capacity(2 * o.f.len());
-        for row in &o.f {
-            f.push(row.clone());
+        let mut f = Vec::with_capacity(2 * o.f.nrows());
+        for row in o.f.row_iter() {
+            f.push(row.iter().copied().collect());
             f.push(vec![0.0; sensors]);
         }
         let slowest_mode = o
@@ -176,5 +184,91 @@ pub fn kind_name(kind: ModeKind) -> &'static str {
         ModeKind::Node(_) => "node",
         ModeKind::Coincident(_) => "coincident",
         ModeKind::Bare(_) => "bare",
+    }
+}
+
+/// What the wings computed for one scenario, for [`analysis`].
+pub struct Parts<'a> {
+    pub scenario: &'a Scenario,
+    /// the observer's N modes
+    pub modes: &'a [Mode],
+    /// the observer's Galerkin model
+    pub galerkin: &'a Galerkin,
+    pub observability: Observability,
+    pub observer: &'a Observer,
+    pub feedback: Option<Feedback>,
+    pub simulation: Option<Simulation>,
+    pub kalman: Option<Kalman>,
+    pub tuning: Option<Tuning>,
+    pub placement: Option<Placement>,
+}
+
+/// The analysis JSON of the wings' results: the mode table, the reports,
+/// the series the scenario keeps, and the notes.
+pub fn analysis(parts: Parts) -> Analysis {
+    let Parts { scenario, modes, galerkin, observability, observer, feedback, mut simulation, kalman, tuning, placement } = parts;
+    let (n, beam) = (scenario.modes, &scenario.beam);
+    let mut notes = Vec::new();
+    if scenario.simulation.is_none() && n > MAX_SIMULATED_MODES {
+        notes.push(format!("no simulation: {n} modes exceed the {MAX_SIMULATED_MODES} a simulation propagates"));
+    }
+    if let Some(residual) = feedback.as_ref().and_then(|f| f.report.residual)
+        && residual > TRUSTED_RESIDUAL
+    {
+        notes.push(format!(
+            "control: the Riccati residual is {residual:.1e} (above {TRUSTED_RESIDUAL:.0e}): weights this far apart make the regulator equation stiff, so K is only near the optimum; the loop's eigenvalues and simulation are those of this K"
+        ));
+    }
+    if let Some(k) = &kalman
+        && k.residual > TRUSTED_RESIDUAL
+    {
+        notes.push(format!(
+            "design.kalman: the Riccati residual is {:.1e} (above {TRUSTED_RESIDUAL:.0e}): noise intensities this far apart make the filter equation stiff, so its gain is approximate",
+            k.residual
+        ));
+    }
+    if let Some(s) = simulation.as_mut()
+        && !scenario.output.modal_series
+    {
+        s.q = Default::default();
+        s.p = Default::default();
+        s.q_hat.clear();
+        s.p_hat.clear();
+    }
+    let mode_rows = modes
+        .iter()
+        .enumerate()
+        .map(|(j, mode)| {
+            let omega = mode.lambda.sqrt();
+            ModeReport {
+                index: mode.index,
+                lambda: mode.lambda,
+                omega,
+                hz: omega / (2.0 * std::f64::consts::PI),
+                w_l0: galerkin.b[(j, 0)],
+                c: galerkin.c_row(j),
+                b: galerkin.b_row(j),
+                kind: kind_name(mode.kind),
+                margin: observability.margin[j],
+                observed: !observability.unobservable_modes.contains(&(j + 1)),
+                decay_rate: observer.decay_rate[j],
+            }
+        })
+        .collect();
+    Analysis {
+        eigenvalues: galerkin.lambda.clone(),
+        pinned_eigenvalues: (1..=n).map(|k| beam.pinned_eigenvalue(k)).collect(),
+        body_eigenvalue: (beam.m > 0.0).then(|| beam.kappa / beam.m),
+        modes: mode_rows,
+        galerkin: scenario.output.galerkin.then(|| GalerkinReport { A: galerkin.a_dense(), B: galerkin.b_dense(), C: galerkin.c_dense() }),
+        observability: ObservabilityReport::from(&observability),
+        observer: ObserverReport::new(observer, &scenario.gamma),
+        simulation,
+        shapes: scenario.output.shapes.map(|points| Shapes::sample(modes, beam.l, points)),
+        tuning,
+        placement,
+        kalman,
+        control: feedback.map(|f| f.report),
+        notes,
     }
 }

@@ -100,8 +100,8 @@ impl Loop {
                 0.0
             }
         });
-        let b = DMatrix::from_fn(2 * modes, p.inputs(), |i, u| if i % 2 == 1 { p.b[i / 2][u] } else { 0.0 });
-        let c = DMatrix::from_fn(p.sensors(), 2 * modes, |s, j| if j % 2 == 0 { p.c[j / 2][s] } else { 0.0 });
+        let b = DMatrix::from_fn(2 * modes, p.inputs(), |i, u| if i % 2 == 1 { p.b[(i / 2, u)] } else { 0.0 });
+        let c = DMatrix::from_fn(p.sensors(), 2 * modes, |s, j| if j % 2 == 0 { p.c[(j / 2, s)] } else { 0.0 });
         (a, b, c)
     }
 
@@ -204,10 +204,10 @@ fn loop_ode(l: &Loop, omega: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
         }
     }
     for j in 0..total {
-        ode[2 * j + 1][d - 2] = l.plant.b[j][0];
+        ode[2 * j + 1][d - 2] = l.plant.b[(j, 0)];
     }
     for j in 0..l.n {
-        ode[2 * total + 2 * j + 1][d - 2] = l.plant.b[j][0];
+        ode[2 * total + 2 * j + 1][d - 2] = l.plant.b[(j, 0)];
     }
     ode[d - 2][d - 1] = omega;
     ode[d - 1][d - 2] = -omega;
@@ -364,7 +364,7 @@ fn a_large_given_gain_gives_the_closed_form_loop_or_is_refused_naming_control_k(
     let json = |k: f64| format!(r#"{{"modes": 2, "simulation": false, "control": {{"kind": "gain", "K": [[{k:e}, 0, 0, 0]]}}}}"#);
     let base = run(&json(0.0));
     let plant = Loop::of(&json(0.0), &base).plant;
-    let (lambda, b1) = (&plant.lambda, plant.b[0][0]);
+    let (lambda, b1) = (&plant.lambda, plant.b[(0, 0)]);
     let (mut exact, mut refused) = (0, 0);
     for exponent in (-2..=300).step_by(3) {
         for sign in [1.0, -1.0] {

@@ -106,7 +106,7 @@ fn theorem_1_lyapunov_identity() {
         let dv: f64 = (0..12).map(|j| g.lambda[j] * e[2 * j] * de[2 * j] + e[2 * j + 1] * de[2 * j + 1]).sum();
         let expected: f64 = -(0..3)
             .map(|s| {
-                let y: f64 = (0..12).map(|j| g.c[j][s] * e[2 * j]).sum();
+                let y: f64 = (0..12).map(|j| g.c[(j, s)] * e[2 * j]).sum();
                 gamma[s] * y * y
             })
             .sum::<f64>();
@@ -137,7 +137,7 @@ fn check_error_spectrum(json: &str) {
     assert_eq!(o.method, "secular", "{json}");
     let n = g.modes();
     assert_eq!(o.error_eigenvalues.len(), 2 * n);
-    let trace: f64 = -(0..n).map(|j| (0..s.gamma.len()).map(|k| s.gamma[k] * g.c[j][k] * g.c[j][k] / g.lambda[j]).sum::<f64>()).sum::<f64>();
+    let trace: f64 = -(0..n).map(|j| (0..s.gamma.len()).map(|k| s.gamma[k] * g.c[(j, k)] * g.c[(j, k)] / g.lambda[j]).sum::<f64>()).sum::<f64>();
     let sum: f64 = o.error_eigenvalues.iter().map(|z| z.re).sum();
     assert!((sum - trace).abs() <= 1e-9 * trace.abs(), "{json}: sum {sum} vs trace {trace}");
     for z in &o.error_eigenvalues {

@@ -31,20 +31,20 @@ fn closed_loop(json: &str, amplitude: f64, omega: f64) -> (Vec<Vec<f64>>, Vec<f6
     for j in 0..plant_modes {
         m[2 * j][2 * j + 1] = 1.0;
         m[2 * j + 1][2 * j] = -plant.lambda[j];
-        m[2 * j + 1][np + no] = plant.b[j][0];
+        m[2 * j + 1][np + no] = plant.b[(j, 0)];
     }
     for j in 0..n {
         let r = np + 2 * j;
         m[r][r + 1] = 1.0;
         m[r + 1][r] = -plant.lambda[j];
-        m[r + 1][np + no] = plant.b[j][0];
+        m[r + 1][np + no] = plant.b[(j, 0)];
         for sensor in 0..s.sensors.len() {
-            let f = o.f[j][sensor];
+            let f = o.f[(j, sensor)];
             for k in 0..n {
-                m[r][np + 2 * k] -= f * plant.c[k][sensor];
+                m[r][np + 2 * k] -= f * plant.c[(k, sensor)];
             }
             for k in 0..plant_modes {
-                m[r][2 * k] += f * plant.c[k][sensor];
+                m[r][2 * k] += f * plant.c[(k, sensor)];
             }
         }
     }

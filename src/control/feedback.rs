@@ -24,21 +24,18 @@
 //! tau (2 i omega_l + tau) + b_l^T K_x N_l(s)^-1 F_x c_l = 0, s = i omega_l +
 //! tau, N_l = sI - A_hat + F_x T_(j != l)(s) K_x, by Newton's iteration in
 //! tau, carried on its own: the spillover's shift of Re s keeps its digits
-//! and its sign however small. The loop is simulated exactly like the rest
-//! (exosystem, exponential propagation).
+//! and its sign however small. The loop is simulated by the one simulator
+//! (`simulate`), given K.
 
-use crate::error::InputError;
-use crate::model::galerkin::Galerkin;
-use crate::numeric::kernel::{oscillator_scale, oscillators};
 use crate::control::lqr;
-use crate::model::modes::Mode;
-use crate::estimate::observer::{Observer, slowest_decay_rate};
-use crate::simulate::propagate::{Exosystem, propagate};
-use crate::scenario::{Control, Initial, Input, SimulationSpec};
-use crate::simulate::{ControlSeries, PlantResponse, Simulation, assemble, time_grid};
+use crate::error::InputError;
+use crate::estimate::observer::Observer;
+use crate::model::balanced::Balanced;
+use crate::model::galerkin::Galerkin;
+use crate::numeric::eigen::{dense_eigenvalues, slowest_decay_rate};
+use crate::scenario::Control;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
-use std::sync::Arc;
 
 type C64 = Complex<f64>;
 
@@ -156,6 +153,22 @@ fn in_order(mut values: Vec<C64>) -> Vec<C64> {
     values
 }
 
+impl Feedback {
+    /// Refuses an unstable loop before it is simulated where its state
+    /// would grow beyond double precision over `horizon` (e^x, x above
+    /// [`crate::scenario::limits::MAX_GROWTH_EXPONENT`]).
+    pub fn simulable(&self, horizon: f64) -> Result<(), InputError> {
+        let growth = -self.report.slowest_decay_rate;
+        if growth * horizon > crate::scenario::limits::MAX_GROWTH_EXPONENT {
+            return Err(InputError::new(
+                "control",
+                format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {horizon} s its state would grow by e^{:.0} and its energy by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", growth * horizon, 2.0 * growth * horizon),
+            ));
+        }
+        Ok(())
+    }
+}
+
 fn nearest(values: &[C64], target: C64) -> C64 {
     *values.iter().min_by(|a, b| (*a - target).norm().total_cmp(&(*b - target).norm())).expect("a spectrum")
 }
@@ -183,11 +196,11 @@ impl Blocks {
         let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
         let (inputs, sensors) = (plant.inputs(), plant.sensors());
         let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
-        let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[r / 2][s] } else { 0.0 });
-        let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[j][i] * k[(i, c)]).sum::<f64>());
-        let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[j][s] / omega[j]).sum::<f64>() } else { 0.0 });
+        let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[(r / 2, s)] } else { 0.0 });
+        let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[(j, i)] * k[(i, c)]).sum::<f64>());
+        let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[(j, s)] / omega[j]).sum::<f64>() } else { 0.0 });
         // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
-        let mut a_bk = oscillators(&omega[..n]);
+        let mut a_bk = Balanced::new(&plant.lambda[..n]).j();
         for j in 0..n {
             for c in 0..2 * n {
                 a_bk[(2 * j + 1, c)] -= bk[(j, c)];
@@ -236,7 +249,7 @@ fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, giv
 fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
     resolvable(&blocks.a_bk, plant, n, blocks, given)?;
     let noise = 64.0 * f64::EPSILON * blocks.a_bk.norm();
-    let mut values = crate::estimate::observer::dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)?;
+    let mut values = dense_eigenvalues(blocks.a_bk.clone(), 100 * (2 * n).max(10)).ok_or_else(unsolved)?;
     // a real part of rounding size is none (a mode no input moves)
     for z in values.iter_mut().filter(|z| z.re.abs() <= noise) {
         z.re = 0.0;
@@ -297,7 +310,7 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     let dimension = whole.nrows();
     let size = whole.norm();
     let trace = whole.trace();
-    let located = crate::estimate::observer::dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
+    let located = dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
     crate::progress::report(0.8);
     let eigenvalues = refined(plant, n, blocks, located, size);
     // the roots' sum is the loop's trace: a root counted twice, or lost,
@@ -390,8 +403,7 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
     let total = plant.modes();
     let d = 2 * total + 2 * n;
     let mut m = DMatrix::zeros(d, d);
-    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
-    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&oscillators(&omega));
+    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&Balanced::new(&plant.lambda).j());
     for j in 0..total {
         for c in 0..2 * n {
             m[(2 * j + 1, 2 * total + c)] = -blocks.bk[(j, c)];
@@ -415,7 +427,7 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let dimension = 2 * n;
     let bk = DVector::from_fn(dimension, |c, _| C64::new(blocks.bk[(l, c)], 0.0)).transpose();
-    let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[l][s]).sum::<f64>(), 0.0));
+    let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[(l, s)]).sum::<f64>(), 0.0));
     if bk.iter().all(|z| z.norm() == 0.0) || fc.iter().all(|z| z.norm() == 0.0) {
         // neither moved nor seen: the feedback leaves it where it was
         return Some(C64::new(0.0, omega));
@@ -431,7 +443,7 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
             let pole = (s * s + plant.lambda[j]).inv();
             for a in 0..sensors {
                 for b in 0..inputs {
-                    let cb = plant.c[j][a] * plant.b[j][b];
+                    let cb = plant.c[(j, a)] * plant.b[(j, b)];
                     t[(a, b)] += cb * pole;
                     t_prime[(a, b)] -= cb * 2.0 * s * pole * pole;
                 }
@@ -467,119 +479,6 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
         }
     }
     None
-}
-
-/// The loop simulated exactly, in the plant's and the error's coordinates
-/// [z; e; exosystem], e = z_N - z_hat: u = u_ext - K z_hat = u_ext - K
-/// (z_N - e), and the error obeys e' = (A - FC) e - F C_rest z_rest whatever
-/// K (the observer knows the u it applies). Without spillover the error is
-/// autonomous: it is propagated on its own in closed form, exactly as
-/// without feedback (so Theorem 1's V(e) is measured the same way with and
-/// without it), and the plant driven by it through the exponential of the
-/// loop's matrix; with spillover [z; e; exosystem] is propagated whole. The
-/// estimate is z_N - e, the inputs applied follow from it, and the plant's
-/// energy is reported with and without feedback (the latter from the
-/// open-loop response).
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    plant: &Galerkin,
-    modes: &[Mode],
-    n: usize,
-    observer: &Observer,
-    gain: &DMatrix<f64>,
-    open_loop: &PlantResponse,
-    input: &Input,
-    initial: &Initial,
-    spec: &SimulationSpec,
-    kappa: f64,
-    m: f64,
-) -> Result<Simulation, InputError> {
-    let total = plant.modes();
-    let (inputs, sensors) = (plant.inputs(), plant.sensors());
-    let samples = spec.samples;
-    let (t, h) = time_grid(spec);
-    let exo = Exosystem::new(input);
-    let (np, nh) = (2 * total, 2 * n);
-    let d = np + nh + exo.dimension;
-    let bk = |j: usize, c: usize| -> f64 { (0..inputs).map(|i| plant.b[j][i] * gain[(i, c)]).sum() };
-    let fc = |j: usize, k: usize| -> f64 { (0..sensors).map(|s| observer.f[j][s] * plant.c[k][s]).sum() };
-    // the loop in the model's coordinates (propagate balances it)
-    let mut mz = DMatrix::zeros(d, d);
-    for j in 0..total {
-        exo.write_mode(&mut mz, 2 * j, plant, j, np + nh);
-        for c in 0..nh {
-            let v = bk(j, c);
-            mz[(2 * j + 1, c)] -= v;
-            mz[(2 * j + 1, np + c)] += v;
-        }
-    }
-    for j in 0..n {
-        let (qr, pr) = (np + 2 * j, np + 2 * j + 1);
-        mz[(qr, pr)] = 1.0;
-        mz[(pr, qr)] = -plant.lambda[j];
-        for k in 0..n {
-            mz[(qr, np + 2 * k)] -= fc(j, k);
-        }
-        for k in n..total {
-            mz[(qr, 2 * k)] -= fc(j, k);
-        }
-    }
-    exo.write(&mut mz, np + nh);
-    let mut scale = oscillator_scale(&plant.lambda, 0);
-    scale.extend(oscillator_scale(&plant.lambda[..n], exo.dimension));
-    let error_scale = oscillator_scale(&plant.lambda[..n], 0);
-    let e0 = DVector::from_vec(crate::simulate::initial_error(initial, n));
-    let mut x0 = DVector::zeros(if total == n { np } else { d });
-    for j in 0..total {
-        x0[2 * j] = initial.q.value(j);
-        x0[2 * j + 1] = initial.p.value(j);
-    }
-    let rotations: Vec<(usize, f64)> = exo.rotations_at(np + nh).collect();
-    let (states, errors) = if total == n {
-        // the error alone in closed form, then the plant driven by it
-        let errors = crate::simulate::error_response(plant, observer, &e0, h, samples);
-        let exo_states = exo.states(h, samples);
-        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
-        let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
-        (states, errors.as_slice().to_vec())
-    } else {
-        x0.rows_mut(np, nh).copy_from(&e0);
-        x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
-        let mut errors = Vec::with_capacity(nh * samples);
-        for column in states.as_slice().chunks_exact(d) {
-            errors.extend_from_slice(&column[np..np + nh]);
-        }
-        (states, errors)
-    };
-    // unbalanced plant coordinates
-    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
-    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
-    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
-    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
-        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
-    };
-    let plant_energy = energy(&q, &p);
-    let mut simulation = assemble(plant, modes, n, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p), kappa, m);
-    let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
-    let applied: Vec<Vec<f64>> = exo
-        .inputs(h, samples)
-        .into_iter()
-        .enumerate()
-        .map(|(i, external)| {
-            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
-        })
-        .collect();
-    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p) });
-    if !simulation.is_finite() {
-        return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
-    }
-    // the observer knows the u it applies: its error obeys Theorem 1 still
-    if total == n {
-        crate::simulate::lyapunov_holds(&simulation)?;
-    }
-    Ok(simulation)
 }
 
 #[cfg(test)]

@@ -36,7 +36,7 @@
 use crate::error::InputError;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::riccati::{Secular, Weight, riccati_residual};
-use crate::numeric::kernel::{oscillator_scale, oscillators};
+use crate::model::balanced::Balanced;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -75,9 +75,10 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
         let eigenvalues = (0..n).flat_map(undamped).collect();
         return Ok(Regulator { gain: DMatrix::zeros(galerkin.inputs(), 2 * n), residual: 0.0, eigenvalues, method: "none", uncontrollable });
     }
-    let lambda: Vec<f64> = controllable.iter().map(|&j| galerkin.lambda[j]).collect();
-    let b: Vec<Vec<f64>> = controllable.iter().map(|&j| galerkin.b[j].clone()).collect();
-    let problem = Balanced::new(&lambda, &b, s, r);
+    let moved = galerkin.selected(&controllable);
+    let b: Vec<Vec<f64>> = (0..moved.modes()).map(|k| moved.b_row(k)).collect();
+    let lambda = moved.lambda.clone();
+    let problem = Problem::new(&moved, s, r);
     let solved = match secular(&lambda, &b, s, r) {
         Some((x, eigenvalues)) if problem.residual(&x) < SECULAR_RESIDUAL => Some((x, eigenvalues, "secular")),
         other => {
@@ -105,7 +106,7 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
     }
     // K_x = R^-1 B^T X in balanced coordinates, then K_z = K_x D
     let k_balanced = problem.gain(&x);
-    let d = oscillator_scale(&galerkin.lambda, 0);
+    let d = Balanced::new(&galerkin.lambda).scale;
     let inputs = galerkin.inputs();
     let mut gain = DMatrix::zeros(inputs, 2 * n);
     for (k, &j) in controllable.iter().enumerate() {
@@ -140,23 +141,22 @@ fn secular(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Option<(DMatrix
     })
 }
 
-/// The control problem in balanced coordinates: A = J skew, B in the p
-/// rows, Q = s I, R = diag(r).
-struct Balanced {
+/// The control problem in balanced coordinates (`model::balanced`): A = J
+/// skew, B in the p rows, Q = s I, R = diag(r).
+struct Problem {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     r_inv: DMatrix<f64>,
     q: DMatrix<f64>,
 }
 
-impl Balanced {
-    fn new(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Balanced {
-        let n = lambda.len();
+impl Problem {
+    fn new(model: &Galerkin, s: f64, r: &[f64]) -> Problem {
+        let n = model.modes();
         let inputs = r.len();
-        let a = oscillators(&lambda.iter().map(|l| l.sqrt()).collect::<Vec<_>>());
-        let b = DMatrix::from_fn(2 * n, inputs, |row, i| if row % 2 == 1 { b[row / 2][i] } else { 0.0 });
+        let balanced = Balanced::new(&model.lambda);
         let r_inv = DMatrix::from_fn(inputs, inputs, |i, j| if i == j { 1.0 / r[i] } else { 0.0 });
-        Balanced { a, b, r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
+        Problem { a: balanced.j(), b: balanced.b(model), r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
     }
 
     /// ||A^T X + X A - X B R^-1 B^T X + Q|| relative to its terms: the
@@ -177,7 +177,7 @@ impl Balanced {
     fn by_sign_function(&self) -> Option<(DMatrix<f64>, Vec<C64>)> {
         let x = crate::numeric::riccati::filter_riccati(&self.a.transpose(), &self.b.transpose(), &self.r_inv, &self.q)?;
         let closed = &self.a - &self.b * self.gain(&x);
-        let mut all = crate::estimate::observer::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
+        let mut all = crate::numeric::eigen::dense_eigenvalues(closed, 100 * self.a.nrows().max(10))?;
         all.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.im.total_cmp(&x.im)));
         Some((x, all))
     }

@@ -1,6 +1,6 @@
-//! A second observer for comparison: the steady-state Kalman-Bucy filter
-//! (LQE) of the Galerkin model, and both observers driven by the same noisy
-//! measurement.
+//! A second observer, the steady-state Kalman-Bucy filter (LQE) of the
+//! Galerkin model (its comparison with Theorem 1's observer on one noisy
+//! measurement is `design::comparison`).
 //!
 //! Model: z' = A z + B u + G w, y = C z + v, with w a white force on every
 //! mode (G = the p rows, intensity `process`) and v white measurement noise
@@ -50,83 +50,11 @@
 //! decomposition gives the eigenvalues.
 
 use crate::error::InputError;
+use crate::estimate::observer::error_matrix;
+use crate::model::balanced::Balanced;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::riccati::{Secular, Weight, filter_riccati, riccati_residual};
-use crate::estimate::observer::error_matrix;
-use crate::simulate::error_energy;
-use nalgebra::{Complex, DMatrix, DVector};
-use serde::Serialize;
-
-
-/// The Kalman-Bucy filter and its comparison with Theorem 1's observer.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[allow(non_snake_case)]
-pub struct Kalman {
-    /// 2N x S gain, state order (q_1, p_1, ...)
-    pub L: Vec<Vec<f64>>,
-    /// [re, im] of the eigenvalues of A - LC
-    pub error_eigenvalues: Vec<[f64; 2]>,
-    pub slowest_decay_rate: f64,
-    /// ||Riccati(P)||_F / (||A P||_F + ||P A^T||_F + ||P C^T R^-1 C P||_F + ||G Q G^T||_F)
-    pub residual: f64,
-    /// "secular" or "sign" (module doc)
-    pub method: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub simulation: Option<NoisySimulation>,
-}
-
-/// Both observers on the same noisy y (the plant itself is noise-free).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct NoisySimulation {
-    pub seed: u64,
-    /// ||e||^2 of the Kalman filter (contract.md's error_norm2 measure)
-    pub error_norm2: Vec<f64>,
-    /// ||e||^2 of Theorem 1's observer with the same noise
-    pub paper_error_norm2: Vec<f64>,
-    /// the measurement noise added to y_s at t_k
-    pub noise: Vec<Vec<f64>>,
-}
-
-/// Gaussian numbers from a seeded PCG32 and Box-Muller: the same seed gives
-/// the same sequence on every platform.
-pub struct Gaussian {
-    state: u64,
-    spare: Option<f64>,
-}
-
-impl Gaussian {
-    pub fn new(seed: u64) -> Gaussian {
-        let mut g = Gaussian { state: seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407), spare: None };
-        g.next_u32();
-        g
-    }
-
-    fn next_u32(&mut self) -> u32 {
-        let old = self.state;
-        self.state = old.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
-        let rot = (old >> 59) as u32;
-        xorshifted.rotate_right(rot)
-    }
-
-    /// Uniform in (0, 1].
-    fn uniform(&mut self) -> f64 {
-        let bits = (u64::from(self.next_u32()) << 21) ^ u64::from(self.next_u32() >> 11);
-        (bits as f64 + 1.0) / (1u64 << 53) as f64
-    }
-
-    /// A standard normal number.
-    pub fn normal(&mut self) -> f64 {
-        if let Some(s) = self.spare.take() {
-            return s;
-        }
-        let (u, v) = (self.uniform(), self.uniform());
-        let radius = (-2.0 * u.ln()).sqrt();
-        let angle = 2.0 * std::f64::consts::PI * v;
-        self.spare = Some(radius * angle.sin());
-        radius * angle.cos()
-    }
-}
+use nalgebra::{Complex, DMatrix};
 
 /// The steady-state Kalman-Bucy filter of a Galerkin model.
 #[derive(Clone, Debug, PartialEq)]
@@ -152,8 +80,9 @@ const SECULAR_RESIDUAL: f64 = 1e-11;
 /// secular equation, or where that does not give a residual below 1e-11 by
 /// [`lqe_by_sign_function`] (the one with the smaller residual is kept).
 pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Filter, InputError> {
-    let balanced = Balanced::new(galerkin, process, measurement)?;
-    let secular = secular_riccati(&galerkin.lambda, &galerkin.c, process, measurement).map(|(p, error_eigenvalues)| Filter {
+    let balanced = Problem::new(galerkin, process, measurement)?;
+    let rows: Vec<Vec<f64>> = (0..galerkin.modes()).map(|j| galerkin.c_row(j)).collect();
+    let secular = secular_riccati(&galerkin.lambda, &rows, process, measurement).map(|(p, error_eigenvalues)| Filter {
         gain: balanced.gain(&p),
         residual: balanced.residual(&p),
         error_eigenvalues,
@@ -174,12 +103,12 @@ pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Fil
 /// eigenvalues by a dense Schur decomposition (the fallback of [`lqe`],
 /// and an independent check of it).
 pub fn lqe_by_sign_function(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Filter, InputError> {
-    Balanced::new(galerkin, process, measurement)?.by_sign_function(galerkin)
+    Problem::new(galerkin, process, measurement)?.by_sign_function(galerkin)
 }
 
-/// The filter problem in balanced coordinates x = D z, D = diag(omega_j, 1),
+/// The filter problem in balanced coordinates x = D z (`model::balanced`),
 /// where A is skew.
-struct Balanced {
+struct Problem {
     d: Vec<f64>,
     a: DMatrix<f64>,
     c: DMatrix<f64>,
@@ -187,33 +116,20 @@ struct Balanced {
     w: DMatrix<f64>,
 }
 
-impl Balanced {
-    fn new(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Balanced, InputError> {
+impl Problem {
+    fn new(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Problem, InputError> {
         let n = galerkin.modes();
         let sensors = galerkin.sensors();
-        if let Some(j) = galerkin.c.iter().position(|cj| cj.iter().all(|&x| x == 0.0)) {
+        if let Some(j) = (0..n).position(|j| galerkin.c.row(j).iter().all(|&x| x == 0.0)) {
             return Err(InputError::new(
                 "design.kalman",
                 format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
             ));
         }
-        let d = crate::numeric::kernel::oscillator_scale(&galerkin.lambda, 0);
-        let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
-            let (mi, mj) = (i / 2, j / 2);
-            if mi != mj {
-                0.0
-            } else if i % 2 == 0 && j % 2 == 1 {
-                d[i] / d[j]
-            } else if i % 2 == 1 && j % 2 == 0 {
-                -galerkin.lambda[mi] * d[i] / d[j]
-            } else {
-                0.0
-            }
-        });
-        let c = DMatrix::from_fn(sensors, 2 * n, |s, j| if j % 2 == 0 { galerkin.c[j / 2][s] / d[j] } else { 0.0 });
+        let balanced = Balanced::new(&galerkin.lambda);
         let r_inv = DMatrix::from_fn(sensors, sensors, |i, j| if i == j { 1.0 / measurement[i] } else { 0.0 });
         let w = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i == j && i % 2 == 1 { process } else { 0.0 });
-        Ok(Balanced { d, a, c, r_inv, w })
+        Ok(Problem { a: balanced.j(), c: balanced.c(galerkin), d: balanced.scale, r_inv, w })
     }
 
     fn residual(&self, p: &DMatrix<f64>) -> f64 {
@@ -232,7 +148,7 @@ impl Balanced {
         let gain = self.gain(&p);
         let error = error_matrix_full(galerkin, &gain);
         let dimension = error.nrows();
-        let error_eigenvalues = crate::estimate::observer::dense_eigenvalues(error, 100 * dimension.max(10))
+        let error_eigenvalues = crate::numeric::eigen::dense_eigenvalues(error, 100 * dimension.max(10))
             .ok_or_else(|| InputError::new("design.kalman", "the eigenvalues of A - LC could not be computed"))?;
         Ok(Filter { gain, residual: self.residual(&p), error_eigenvalues, method: "sign" })
     }
@@ -256,44 +172,12 @@ fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[
 
 /// The error matrix A - LC for a full 2N x S gain.
 pub fn error_matrix_full(galerkin: &Galerkin, l: &DMatrix<f64>) -> DMatrix<f64> {
-    let zero_gain: Vec<Vec<f64>> = vec![vec![0.0; galerkin.sensors()]; galerkin.modes()];
-    let mut m = error_matrix(galerkin, &zero_gain);
+    let mut m = error_matrix(galerkin, &DMatrix::zeros(galerkin.modes(), galerkin.sensors()));
+    let lc = crate::model::galerkin::row_products(l, &galerkin.c);
     for i in 0..m.nrows() {
         for k in 0..galerkin.modes() {
-            let lc: f64 = (0..galerkin.sensors()).map(|s| l[(i, s)] * galerkin.c[k][s]).sum();
-            m[(i, 2 * k)] -= lc;
+            m[(i, 2 * k)] -= lc[(i, k)];
         }
     }
     m
-}
-
-/// e_{k+1} = exp(E h) e_k + Gamma v_k with v held over each interval
-/// (zero-order hold of the sampled noise), exactly; returns ||e||^2.
-pub fn noisy_error(
-    error: &DMatrix<f64>,
-    gain: &DMatrix<f64>,
-    e0: &[f64],
-    noise: &[Vec<f64>],
-    h: f64,
-    kappa: f64,
-    m: f64,
-) -> Vec<f64> {
-    let n = error.nrows();
-    let sensors = gain.ncols();
-    let samples = noise.first().map_or(0, Vec::len);
-    // [[E, -L], [0, 0]] h exponentiated: [[Phi, Gamma], [0, I]]
-    let mut augmented = DMatrix::zeros(n + sensors, n + sensors);
-    augmented.view_mut((0, 0), (n, n)).copy_from(error);
-    augmented.view_mut((0, n), (n, sensors)).copy_from(&(-gain));
-    let step = crate::numeric::expm::expm(&(augmented * h));
-    let phi = step.view((0, 0), (n, n)).clone_owned();
-    let gamma = step.view((0, n), (n, sensors)).clone_owned();
-    let mut e = DVector::from_column_slice(e0);
-    let mut out = Vec::with_capacity(samples);
-    for k in 0..samples {
-        out.push((0..n / 2).map(|j| error_energy(kappa, m, e[2 * j], e[2 * j + 1])).sum());
-        let v = DVector::from_fn(sensors, |s, _| noise[s][k]);
-        e = &phi * &e + &gamma * v;
-    }
-    out
 }

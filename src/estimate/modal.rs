@@ -23,7 +23,8 @@
 //! to 1e-9 and gives up otherwise (the caller then uses the matrix
 //! exponential).
 
-use crate::estimate::observer::{ErrorSpectrum, balanced_error_matrix};
+use crate::estimate::observer::ErrorSpectrum;
+use crate::numeric::secular;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -117,19 +118,11 @@ impl Modal {
         out
     }
 
-    /// exp(B t), exact but for rounding whatever ||B t||.
-    pub fn propagator(&self, t: f64) -> DMatrix<f64> {
-        self.function(|s| {
-            let magnitude = (s.re * t).exp();
-            let (sin, cos) = (s.im * t).sin_cos();
-            C64::new(magnitude * cos, magnitude * sin)
-        })
-    }
 
     /// True when sum_k v_k w_k^T = I and sum_k s_k v_k w_k^T = B to
     /// [`RECONSTRUCTION`] of their size.
     fn rebuilds(&self, spectrum: &ErrorSpectrum) -> bool {
-        let exact = balanced_error_matrix(&spectrum.omega, &spectrum.g);
+        let exact = secular::matrix(&spectrum.omega, &spectrum.g);
         let identity = self.function(|_| C64::new(1.0, 0.0));
         let b = self.function(|s| s);
         let d = exact.nrows();
@@ -137,5 +130,16 @@ impl Modal {
         let worst_b = (&b - &exact).amax();
         let finite = identity.iter().chain(b.iter()).all(|x| x.is_finite());
         finite && worst_i <= RECONSTRUCTION && worst_b <= RECONSTRUCTION * exact.amax()
+    }
+}
+
+impl crate::numeric::expm::Propagator for Modal {
+    /// exp(B t), exact but for rounding whatever ||B t||.
+    fn propagator(&self, t: f64) -> DMatrix<f64> {
+        self.function(|s| {
+            let magnitude = (s.re * t).exp();
+            let (sin, cos) = (s.im * t).sin_cos();
+            C64::new(magnitude * cos, magnitude * sin)
+        })
     }
 }

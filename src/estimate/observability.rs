@@ -12,10 +12,9 @@
 //! rounding (l0 = 1.4 on a beam of 1.875 is the node 56/75 of mode 75) does
 //! not see it.
 
-use crate::model::galerkin::{Galerkin, sensor_scale};
 pub use crate::model::galerkin::MARGIN_TOLERANCE;
+use crate::model::galerkin::{Galerkin, Sensor, sensor_scale};
 use crate::model::modes::Mode;
-use crate::scenario::Sensor;
 use nalgebra::DMatrix;
 
 /// Two eigenvalues closer than this (relative) count as one repeated eigenvalue.
@@ -48,15 +47,15 @@ pub fn observability(galerkin: &Galerkin, modes: &[Mode], sensors: &[Sensor], am
     // sensor_margins[j][s] = |c_sj| / scale of sensor s
     let sensor_margins: Vec<Vec<f64>> = modes
         .iter()
-        .zip(&galerkin.c)
-        .map(|(mode, cj)| sensors.iter().zip(cj).map(|(sensor, &c)| sensor_margin(mode, sensor, c, amplitude)).collect())
+        .enumerate()
+        .map(|(j, mode)| sensors.iter().enumerate().map(|(s, sensor)| sensor_margin(mode, sensor, galerkin.c[(j, s)], amplitude)).collect())
         .collect();
     let margin: Vec<f64> = sensor_margins.iter().map(|mj| mj.iter().copied().fold(0.0, f64::max)).collect();
     // scaled[j][s] = c_sj / scale, zeroed where the sensor does not see the mode
     let scaled: Vec<Vec<f64>> = sensor_margins
         .iter()
-        .zip(&galerkin.c)
-        .map(|(mj, cj)| mj.iter().zip(cj).map(|(&m, &c)| if m > MARGIN_TOLERANCE { c.signum() * m } else { 0.0 }).collect())
+        .enumerate()
+        .map(|(j, mj)| mj.iter().enumerate().map(|(s, &m)| if m > MARGIN_TOLERANCE { galerkin.c[(j, s)].signum() * m } else { 0.0 }).collect())
         .collect();
 
     let mut unobservable = vec![false; n];

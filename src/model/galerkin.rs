@@ -8,9 +8,32 @@
 //! i.e. z' = A z + B u, y = C z with z = (q_1, p_1, ..., q_N, p_N),
 //! A = diag([[0, 1], [-lambda_j, 0]]), B rows p_j = b_j, C columns q_j = c_j.
 //! The modes have unit H-norm, so b_j0 = W_j(l0) for the shaker force.
+//! The sensors and actuators the scenario names live here, with what they
+//! read of a mode and how it moves them.
 
 use crate::model::modes::Mode;
-use crate::scenario::{Actuator, Sensor};
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+/// A sensor of `outp`: what the output row c_s measures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Sensor {
+    /// w(at, t): c_sj = W_j(at) (the paper's y0 at at = l0)
+    Displacement { at: f64 },
+    /// strain gauge w''(at, t): c_sj = W_j''(at)
+    Strain { at: f64 },
+    /// distributed strain sensor, integral of w'' over [from, to]:
+    /// c_sj = W_j'(to) - W_j'(from)
+    StrainPatch { from: f64, to: f64 },
+}
+
+/// A piezo actuator of `Hamilton_beam` with uniform shape psi = 1 on [from, to].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Actuator {
+    PiezoPatch { from: f64, to: f64 },
+}
 
 /// A mode is moved by an input (seen by a sensor) when its margin, the
 /// coefficient over the input's (sensor's) scale, exceeds this: one rule
@@ -77,10 +100,10 @@ pub fn input_margin(mode: &Mode, b: &[f64]) -> f64 {
 pub struct Galerkin {
     /// lambda_j, ascending
     pub lambda: Vec<f64>,
-    /// b[j][i] = b_ji
-    pub b: Vec<Vec<f64>>,
-    /// c[j][s] = c_sj (indexed by mode first, like `modes[j].c` of the contract)
-    pub c: Vec<Vec<f64>>,
+    /// b[(j, i)] = b_ji: modes x inputs (the force, then the patches)
+    pub b: DMatrix<f64>,
+    /// c[(j, s)] = c_sj: modes x sensors (mode first, like `modes[j].c` of the contract)
+    pub c: DMatrix<f64>,
     /// per mode: the controllability margin ([`input_margin`])
     pub input_margin: Vec<f64>,
 }
@@ -89,12 +112,14 @@ impl Galerkin {
     /// Builds the model from normalised modes, the shaker position l0 and the
     /// sensors and actuators.
     pub fn new(modes: &[Mode], l0: f64, sensors: &[Sensor], actuators: &[Actuator]) -> Galerkin {
-        let b: Vec<Vec<f64>> = modes.iter().map(|m| input_coefficients(m, l0, actuators)).collect();
+        let rows: Vec<Vec<f64>> = modes.iter().map(|m| input_coefficients(m, l0, actuators)).collect();
+        let b = DMatrix::from_fn(modes.len(), 1 + actuators.len(), |j, i| rows[j][i]);
+        let c = DMatrix::from_fn(modes.len(), sensors.len(), |j, s| sensor_coefficient(&modes[j], &sensors[s], l0));
         Galerkin {
             lambda: modes.iter().map(|m| m.lambda).collect(),
-            input_margin: modes.iter().zip(&b).map(|(m, bj)| input_margin(m, bj)).collect(),
+            input_margin: modes.iter().zip(&rows).map(|(m, bj)| input_margin(m, bj)).collect(),
             b,
-            c: modes.iter().map(|m| sensors.iter().map(|s| sensor_coefficient(m, s, l0)).collect()).collect(),
+            c,
         }
     }
 
@@ -105,7 +130,23 @@ impl Galerkin {
 
     /// The model of the first n modes (the observer's, when the plant has more).
     pub fn truncated(&self, n: usize) -> Galerkin {
-        Galerkin { lambda: self.lambda[..n].to_vec(), b: self.b[..n].to_vec(), c: self.c[..n].to_vec(), input_margin: self.input_margin[..n].to_vec() }
+        Galerkin {
+            lambda: self.lambda[..n].to_vec(),
+            b: self.b.rows(0, n).clone_owned(),
+            c: self.c.rows(0, n).clone_owned(),
+            input_margin: self.input_margin[..n].to_vec(),
+        }
+    }
+
+    /// The model of the modes `chosen` (0-based, ascending): the modes an
+    /// input moves, for the regulator.
+    pub fn selected(&self, chosen: &[usize]) -> Galerkin {
+        Galerkin {
+            lambda: chosen.iter().map(|&j| self.lambda[j]).collect(),
+            b: self.b.select_rows(chosen),
+            c: self.c.select_rows(chosen),
+            input_margin: chosen.iter().map(|&j| self.input_margin[j]).collect(),
+        }
     }
 
     /// Number of modes N.
@@ -115,12 +156,22 @@ impl Galerkin {
 
     /// Number of sensors (rows of C).
     pub fn sensors(&self) -> usize {
-        self.c.first().map_or(0, Vec::len)
+        self.c.ncols()
     }
 
     /// Number of inputs (columns of B).
     pub fn inputs(&self) -> usize {
-        self.b.first().map_or(0, Vec::len)
+        self.b.ncols()
+    }
+
+    /// b_j, mode j's input coefficients (one per input).
+    pub fn b_row(&self, j: usize) -> Vec<f64> {
+        self.b.row(j).iter().copied().collect()
+    }
+
+    /// c_j, what each sensor reads of mode j.
+    pub fn c_row(&self, j: usize) -> Vec<f64> {
+        self.c.row(j).iter().copied().collect()
     }
 
     /// Dense A (2N x 2N), rows of a nested Vec.
@@ -137,17 +188,22 @@ impl Galerkin {
     /// Dense B (2N x inputs): b_j in the p_j rows.
     pub fn b_dense(&self) -> Vec<Vec<f64>> {
         let mut b = Vec::with_capacity(2 * self.modes());
-        for bj in &self.b {
-            b.push(vec![0.0; bj.len()]);
-            b.push(bj.clone());
+        for j in 0..self.modes() {
+            b.push(vec![0.0; self.inputs()]);
+            b.push(self.b_row(j));
         }
         b
     }
 
     /// Dense C (sensors x 2N): c_sj in the q_j columns.
     pub fn c_dense(&self) -> Vec<Vec<f64>> {
-        (0..self.sensors())
-            .map(|s| self.c.iter().flat_map(|cj| [cj[s], 0.0]).collect())
-            .collect()
+        (0..self.sensors()).map(|s| (0..self.modes()).flat_map(|j| [self.c[(j, s)], 0.0]).collect()).collect()
     }
+}
+
+/// X Y^T, each entry x_i . y_j summed in index order: F C^T (the gain's
+/// rows against the sensors' coefficients of each mode), B K^T and their
+/// like, written once.
+pub fn row_products(x: &DMatrix<f64>, y: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(x.nrows(), y.nrows(), |i, j| (0..x.ncols()).map(|k| x[(i, k)] * y[(j, k)]).sum())
 }

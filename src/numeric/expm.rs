@@ -52,6 +52,13 @@ fn pade_coefficients(m: usize) -> &'static [f64] {
     }
 }
 
+/// exp(M t) of one system in closed form (the observer's error in its own
+/// modes, `estimate::modal`), exact where scaling and squaring would round
+/// with ||M t||: the propagation uses it instead of [`expm`] where given.
+pub trait Propagator {
+    fn propagator(&self, t: f64) -> DMatrix<f64>;
+}
+
 fn product(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(a.nrows(), b.ncols());
     multiply_columns(a, b.as_slice(), out.as_mut_slice());

@@ -1,7 +1,6 @@
-//! The dense kernels the propagation, the matrix exponential and the
-//! filter share: products of column-major blocks (Y = Phi X), tiled for
-//! wasm where matrixmultiply has only a scalar fallback, and the balanced
-//! coordinates of a state of oscillators.
+//! The dense kernels the propagation and the matrix exponential share:
+//! products of column-major blocks (Y = Phi X), tiled for wasm where
+//! matrixmultiply has only a scalar fallback.
 
 use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut};
 
@@ -107,20 +106,3 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
 
 /// Outputs up to this length accumulate on the stack in [`apply`].
 const SMALL_DIMENSION: usize = 16;
-
-/// J = blockdiag([[0, omega_j], [-omega_j, 0]]): undamped modes in the
-/// balanced coordinates (omega_j q_j, p_j), where A is skew.
-pub fn oscillators(omega: &[f64]) -> DMatrix<f64> {
-    let mut j = DMatrix::zeros(2 * omega.len(), 2 * omega.len());
-    for (k, &w) in omega.iter().enumerate() {
-        j[(2 * k, 2 * k + 1)] = w;
-        j[(2 * k + 1, 2 * k)] = -w;
-    }
-    j
-}
-
-/// The balancing scale of a state made of `lambda.len()` (q, p) pairs and
-/// `extra` other states: (sqrt(lambda_j), 1) per pair, 1 for the rest.
-pub fn oscillator_scale(lambda: &[f64], extra: usize) -> Vec<f64> {
-    lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
-}

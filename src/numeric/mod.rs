@@ -1,9 +1,12 @@
 //! The numerical tools, one per file, none of which knows the beam: the
-//! dense kernels of the propagation, the matrix exponential, Aberth's
-//! simultaneous iteration, and the Riccati equations of undamped modal
-//! systems.
+//! dense kernels of the propagation, the matrix exponential, dense
+//! eigenvalues, Aberth's simultaneous iteration, the secular equation of a
+//! skew matrix minus a low-rank update (the observer's error spectrum), and
+//! the Riccati equations of undamped modal systems.
 
 pub mod aberth;
+pub mod eigen;
 pub mod expm;
 pub mod kernel;
 pub mod riccati;
+pub mod secular;

@@ -64,7 +64,7 @@ pub struct Anchored {
     pub u: DVector<C64>,
 }
 
-const MAX_ITERATIONS: usize = crate::scenario::limits::SECULAR_ITERATIONS;
+const MAX_ITERATIONS: usize = crate::numeric::secular::MAX_ITERATIONS;
 
 impl Secular<'_> {
     /// Distance from -lambda_a to its nearest other pole (or to zero).

@@ -37,10 +37,10 @@ pub const DENSE_LIMIT: usize = 400;
 /// Largest model the Riccati solver takes.
 pub const MAX_KALMAN_MODES: usize = 60;
 
-/// Iteration caps of the observer's secular iterations (anchored, and the
-/// dense fallback's unanchored refinement, which runs up to twice).
-pub const SECULAR_ITERATIONS: usize = 100;
-pub const POLISH_ITERATIONS: usize = 60;
+/// Iteration caps of the secular iterations (the observer's anchored one,
+/// the dense fallback's unanchored refinement, which runs up to twice, and
+/// the Riccati equations'): the numerical tools' own.
+pub use crate::numeric::secular::{MAX_ITERATIONS as SECULAR_ITERATIONS, POLISH_ITERATIONS};
 /// Newton's iteration cap for each plant mode beyond N in a feedback loop
 /// (from the first-order guess it settles in one or two steps).
 pub const REST_MODE_ITERATIONS: usize = 8;

@@ -4,6 +4,7 @@
 //! a [`Scenario`] that exists is valid.
 
 use crate::model::beam::Beam;
+pub use crate::model::galerkin::{Actuator, Sensor};
 use crate::error::InputError;
 use json::{Field, Json, get};
 use limits::{DENSE_GALERKIN_MODES, MAX_MODES};
@@ -13,26 +14,6 @@ pub mod json;
 pub mod limits;
 mod read;
 use read::*;
-
-/// A sensor of `outp`: what the output row c_s measures.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Sensor {
-    /// w(at, t): c_sj = W_j(at) (the paper's y0 at at = l0)
-    Displacement { at: f64 },
-    /// strain gauge w''(at, t): c_sj = W_j''(at)
-    Strain { at: f64 },
-    /// distributed strain sensor, integral of w'' over [from, to]:
-    /// c_sj = W_j'(to) - W_j'(from)
-    StrainPatch { from: f64, to: f64 },
-}
-
-/// A piezo actuator of `Hamilton_beam` with uniform shape psi = 1 on [from, to].
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Actuator {
-    PiezoPatch { from: f64, to: f64 },
-}
 
 /// An input signal u_i(t).
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -157,22 +157,22 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
         m[(2 * j, 2 * j + 1)] = 1.0;
         m[(2 * j + 1, 2 * j)] = -plant.lambda[j];
         for col in 0..2 * n {
-            m[(2 * j + 1, np + col)] = -(0..inputs).map(|i| plant.b[j][i] * c.K[i][col]).sum::<f64>();
+            m[(2 * j + 1, np + col)] = -(0..inputs).map(|i| plant.b[(j, i)] * c.K[i][col]).sum::<f64>();
         }
     }
     for row in 0..2 * n {
         for k in 0..total {
-            m[(np + row, 2 * k)] += (0..sensors).map(|s| f(row, s) * plant.c[k][s]).sum::<f64>();
+            m[(np + row, 2 * k)] += (0..sensors).map(|s| f(row, s) * plant.c[(k, s)]).sum::<f64>();
         }
         for k in 0..n {
-            m[(np + row, np + 2 * k)] -= (0..sensors).map(|s| f(row, s) * plant.c[k][s]).sum::<f64>();
+            m[(np + row, np + 2 * k)] -= (0..sensors).map(|s| f(row, s) * plant.c[(k, s)]).sum::<f64>();
         }
         if row % 2 == 0 {
             m[(np + row, np + row + 1)] += 1.0;
         } else {
             m[(np + row, np + row - 1)] -= plant.lambda[row / 2];
             for col in 0..2 * n {
-                m[(np + row, np + col)] -= (0..inputs).map(|i| plant.b[row / 2][i] * c.K[i][col]).sum::<f64>();
+                m[(np + row, np + col)] -= (0..inputs).map(|i| plant.b[(row / 2, i)] * c.K[i][col]).sum::<f64>();
             }
         }
     }

@@ -1,0 +1,53 @@
+//! The balanced coordinates of the undamped modes, x = D z, D = diag(omega_j,
+//! 1) per mode: (omega_j q_j, p_j). There an oscillator block is the
+//! rotation [[0, omega_j], [-omega_j, 0]] (A is the skew J), a mode's energy
+//! (lambda_j q_j^2 + p_j^2) / 2 is |x_j|^2 / 2, and an exponential keeps full
+//! accuracy for high modes, as no entry is of size lambda_j. Every wing
+//! computes there: the observer's error matrix J - G G^T, the Riccati
+//! equations of the filter and the regulator, the feedback loop, the
+//! propagation. Here are the scale, J and the model's B and C in them, once.
+
+use crate::model::galerkin::Galerkin;
+use nalgebra::DMatrix;
+
+/// The balanced form of a Galerkin model's modes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Balanced {
+    /// omega_j = sqrt(lambda_j)
+    pub omega: Vec<f64>,
+    /// D's diagonal: (omega_j, 1) per mode
+    pub scale: Vec<f64>,
+}
+
+impl Balanced {
+    pub fn new(lambda: &[f64]) -> Balanced {
+        Balanced { omega: lambda.iter().map(|l| l.sqrt()).collect(), scale: scale(lambda, 0) }
+    }
+
+    /// J = blockdiag([[0, omega_j], [-omega_j, 0]]): A in these coordinates.
+    pub fn j(&self) -> DMatrix<f64> {
+        let n = self.omega.len();
+        let mut j = DMatrix::zeros(2 * n, 2 * n);
+        for (k, &w) in self.omega.iter().enumerate() {
+            j[(2 * k, 2 * k + 1)] = w;
+            j[(2 * k + 1, 2 * k)] = -w;
+        }
+        j
+    }
+
+    /// B_x = D B (2N x inputs): b_j in the p rows (D leaves them as they are).
+    pub fn b(&self, model: &Galerkin) -> DMatrix<f64> {
+        DMatrix::from_fn(2 * self.omega.len(), model.inputs(), |row, i| if row % 2 == 1 { model.b[(row / 2, i)] } else { 0.0 })
+    }
+
+    /// C_x = C D^-1 (sensors x 2N): c_j / omega_j in the q columns.
+    pub fn c(&self, model: &Galerkin) -> DMatrix<f64> {
+        DMatrix::from_fn(model.sensors(), 2 * self.omega.len(), |s, col| if col % 2 == 0 { model.c[(col / 2, s)] / self.scale[col] } else { 0.0 })
+    }
+}
+
+/// The scale of a state made of `lambda.len()` (q, p) pairs and `extra`
+/// other states (an exosystem's): (sqrt(lambda_j), 1) per pair, 1 for the rest.
+pub fn scale(lambda: &[f64], extra: usize) -> Vec<f64> {
+    lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
+}

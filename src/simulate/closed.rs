@@ -1,0 +1,116 @@
+//! The plant and Theorem 1's observer in a feedback loop, u = u_ext - K
+//! z_hat, simulated exactly in the plant's and the error's coordinates.
+
+use crate::error::InputError;
+use crate::model::balanced;
+use crate::simulate::exosystem::Exosystem;
+use crate::simulate::observed::error_response;
+use crate::simulate::plant::PlantResponse;
+use crate::simulate::propagate::propagate;
+use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
+use crate::simulate::{Loop, Run};
+use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
+
+/// The loop simulated exactly, in the plant's and the error's coordinates
+/// [z; e; exosystem], e = z_N - z_hat: u = u_ext - K z_hat = u_ext - K
+/// (z_N - e), and the error obeys e' = (A - FC) e - F C_rest z_rest whatever
+/// K (the observer knows the u it applies). Without spillover the error is
+/// autonomous: it is propagated on its own in closed form, exactly as
+/// without feedback (so Theorem 1's V(e) is measured the same way with and
+/// without it), and the plant driven by it through the exponential of the
+/// loop's matrix; with spillover [z; e; exosystem] is propagated whole. The
+/// estimate is z_N - e, the inputs applied follow from it, and the plant's
+/// energy is reported with and without feedback (the latter from the
+/// open-loop response).
+pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResponse) -> Result<Simulation, InputError> {
+    let (plant, observer, n) = (lp.plant, lp.observer, lp.n());
+    let (input, initial, spec) = (run.input, run.initial, run.spec);
+    let total = plant.modes();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
+    let samples = spec.samples;
+    let (t, h) = time_grid(spec);
+    let exo = Exosystem::new(input);
+    let (np, nh) = (2 * total, 2 * n);
+    let d = np + nh + exo.dimension;
+    let bk = |j: usize, c: usize| -> f64 { (0..inputs).map(|i| plant.b[(j, i)] * gain[(i, c)]).sum() };
+    let fc = |j: usize, k: usize| -> f64 { (0..sensors).map(|s| observer.f[(j, s)] * plant.c[(k, s)]).sum() };
+    // the loop in the model's coordinates (propagate balances it)
+    let mut mz = DMatrix::zeros(d, d);
+    for j in 0..total {
+        exo.write_mode(&mut mz, 2 * j, plant, j, np + nh);
+        for c in 0..nh {
+            let v = bk(j, c);
+            mz[(2 * j + 1, c)] -= v;
+            mz[(2 * j + 1, np + c)] += v;
+        }
+    }
+    for j in 0..n {
+        let (qr, pr) = (np + 2 * j, np + 2 * j + 1);
+        mz[(qr, pr)] = 1.0;
+        mz[(pr, qr)] = -plant.lambda[j];
+        for k in 0..n {
+            mz[(qr, np + 2 * k)] -= fc(j, k);
+        }
+        for k in n..total {
+            mz[(qr, 2 * k)] -= fc(j, k);
+        }
+    }
+    exo.write(&mut mz, np + nh);
+    let mut scale = balanced::scale(&plant.lambda, 0);
+    scale.extend(balanced::scale(&plant.lambda[..n], exo.dimension));
+    let error_scale = balanced::scale(&plant.lambda[..n], 0);
+    let e0 = DVector::from_vec(initial_error(initial, n));
+    let mut x0 = DVector::zeros(if total == n { np } else { d });
+    for j in 0..total {
+        x0[2 * j] = initial.q.value(j);
+        x0[2 * j + 1] = initial.p.value(j);
+    }
+    let rotations: Vec<(usize, f64)> = exo.rotations_at(np + nh).collect();
+    let (states, errors) = if total == n {
+        // the error alone in closed form, then the plant driven by it
+        let errors = error_response(plant, observer, &e0, h, samples);
+        let exo_states = exo.states(h, samples);
+        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
+        let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
+        (states, errors.as_slice().to_vec())
+    } else {
+        x0.rows_mut(np, nh).copy_from(&e0);
+        x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+        let mut errors = Vec::with_capacity(nh * samples);
+        for column in states.as_slice().chunks_exact(d) {
+            errors.extend_from_slice(&column[np..np + nh]);
+        }
+        (states, errors)
+    };
+    // unbalanced plant coordinates
+    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
+    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
+    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
+    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
+        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
+    };
+    let plant_energy = energy(&q, &p);
+    let mut simulation = assemble(lp, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p));
+    let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
+    let applied: Vec<Vec<f64>> = exo
+        .inputs(h, samples)
+        .into_iter()
+        .enumerate()
+        .map(|(i, external)| {
+            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
+        })
+        .collect();
+    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p) });
+    if !simulation.is_finite() {
+        return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
+    }
+    // the observer knows the u it applies: its error obeys Theorem 1 still
+    if total == n {
+        lyapunov_holds(&simulation)?;
+    }
+    Ok(simulation)
+}
+
