@@ -4,7 +4,7 @@
 // simulation. Usage: node benches/wasm.mjs
 import init, { analyze, Analyzer } from "../pkg/beam_observer.js";
 import { readFileSync } from "node:fs";
-import { paperScenario, requestFor } from "../www/state.js";
+import { paperScenario, requestFor } from "../www/scenario.js";
 import os from "node:os";
 
 await init({ module_or_path: readFileSync(new URL("../pkg/beam_observer_bg.wasm", import.meta.url)) });

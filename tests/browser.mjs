@@ -6,11 +6,12 @@
 
 import { chromium } from "playwright-core";
 import { spawn } from "node:child_process";
-import { mkdirSync } from "node:fs";
+import { mkdirSync, readFileSync } from "node:fs";
 
 export const root = new URL("../", import.meta.url).pathname;
 
-export const PAPER = [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
+/** The paper preset's eigenvalues (model.md), from the fixture every suite reads. */
+export const PAPER = JSON.parse(readFileSync(new URL("./fixtures/paper.json", import.meta.url), "utf8")).eigenvalues;
 
 export function launch() {
   return chromium.launch({

@@ -9,8 +9,11 @@ use js_sys::{Array, Float64Array, JSON, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
-const PAPER_EIGENVALUES: [f64; 6] =
-    [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
+/// The paper preset's eigenvalues (model.md), from the fixture every suite reads.
+fn paper_eigenvalues() -> Vec<f64> {
+    let fixture: serde_json::Value = serde_json::from_str(include_str!("fixtures/paper.json")).expect("tests/fixtures/paper.json");
+    serde_json::from_value(fixture["eigenvalues"].clone()).expect("six eigenvalues")
+}
 
 fn js(text: &str) -> JsValue {
     JSON::parse(text).expect("test JSON parses")
@@ -36,7 +39,7 @@ fn paper_preset_eigenvalues() {
     let analysis = analyze(js("{}")).map_err(JsValue::from).expect("analysis");
     let eigenvalues = numbers(&get(&analysis, "eigenvalues"));
     assert_eq!(eigenvalues.len(), 6);
-    for (e, r) in eigenvalues.iter().zip(PAPER_EIGENVALUES) {
+    for (e, r) in eigenvalues.iter().zip(paper_eigenvalues()) {
         assert!(relative(*e, r) < 1e-12, "{e} vs {r}");
     }
     let error_norm2 = get(&analysis, "simulation.error_norm2");
@@ -90,7 +93,7 @@ fn analyzer_keeps_the_spectrum_while_only_gains_change() {
         let analysis = analyzer.analyze(scenario, None).map_err(JsValue::from).expect("analysis");
         let f = Array::from(&Array::from(&get(&analysis, "observer.F")).get(0)).get(0).as_f64().expect("F");
         let c = numbers(&get(&Array::from(&get(&analysis, "modes")).get(0), "c"))[0];
-        assert!(relative(f, gamma * c / PAPER_EIGENVALUES[0]) < 1e-12);
+        assert!(relative(f, gamma * c / paper_eigenvalues()[0]) < 1e-12);
     }
     assert_eq!(analyzer.solves(), 1);
     analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#), None).map_err(JsValue::from).expect("analysis");

@@ -97,7 +97,7 @@ fn cli_prints_the_analysis_of_the_paper_preset() {
     assert_eq!(code, 0, "{stderr}");
     let analysis: serde_json::Value = serde_json::from_str(&stdout).expect("JSON on stdout");
     let eigenvalues = analysis["eigenvalues"].as_array().expect("eigenvalues");
-    for (e, r) in eigenvalues.iter().zip(PAPER_EIGENVALUES) {
+    for (e, r) in eigenvalues.iter().zip(*PAPER_EIGENVALUES) {
         assert!(relative(e.as_f64().expect("number"), r) < 1e-12);
     }
     for key in ["pinned_eigenvalues", "modes", "galerkin", "observability", "observer", "simulation"] {

@@ -174,7 +174,7 @@ fn unseen_modes_keep_their_error_energy() {
 #[test]
 fn resonant_forcing_grows_linearly_as_the_closed_form_says() {
     // q'' + lambda q = b sin(omega_1 t) from rest: q = b (sin wt - wt cos wt) / (2 w^2)
-    let w = 767.132573719425f64.sqrt();
+    let w = PAPER_EIGENVALUES[0].sqrt();
     let json = format!(
         r#"{{"modes": 1, "initial": {{"q": 0, "p": 0}}, "input": {{"force": {{"kind": "sine", "amplitude": 1, "omega": {w}}}}},
              "simulation": {{"horizon": 10, "samples": 101}}}}"#

@@ -36,7 +36,7 @@ fn bare_beam_eigenvalues_are_the_pinned_ones() {
 #[test]
 fn paper_preset_matches_the_50_digit_reference() {
     let ev = eigenvalues(&Beam::paper(), 6);
-    for (e, r) in ev.iter().zip(PAPER_EIGENVALUES) {
+    for (e, r) in ev.iter().zip(*PAPER_EIGENVALUES) {
         assert!(relative(e.lambda, r) < 1e-12, "{} vs {}", e.lambda, r);
     }
 }

@@ -2,7 +2,7 @@
 // marimo), over the model's traits (contract.md, "Notebook hosts"):
 // - `scenario`: set from Python, every view loads it; edits in a view go
 //   back to Python, debounced, as the scenario Python set with the edited
-//   fields changed (state.js mergeEdit), never as the widget's full form;
+//   fields changed (scenario.js mergeEdit), never as the widget's full form;
 // - `summary`, `error`: the kernel computes them (the same core, run by
 //   wasmtime), so that a notebook reads them with no front end at all; the
 //   views only draw (each computes what it shows in its own worker).
@@ -10,7 +10,7 @@
 // the widget's worker.
 
 import { mount } from "./widget.js";
-import { completeScenario, mergeEdit, unrenderable } from "./state.js";
+import { completeScenario, mergeEdit, unrenderable } from "./scenario.js";
 
 /** Edits reach the kernel at most this often. */
 const SEND_AFTER_MS = 300;

@@ -4,6 +4,9 @@
 
 import { formatTicks } from "./scale.js";
 
+/** The series colours, in order. */
+export const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"];
+
 /** Viridis-like colour for t in [0, 1]. */
 export function heatColour(t) {
   const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];

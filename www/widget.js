@@ -14,16 +14,18 @@
 //   (remove an unknown field, reset) and does not overwrite the link.
 
 import { Computer } from "./compute.js";
-import { Controls } from "./controls.js";
 import { seriesColumns, toCsv } from "./csv.js";
+import { element } from "./dom.js";
+import { addSensor, withNumber, withSimulation } from "./edits.js";
+import { fieldOfError, unknownFieldOf } from "./field-values.js";
+import { Fields } from "./fields.js";
+import { FIGURES } from "./figures.js";
+import { decodeHash, encodeHash } from "./hash.js";
+import { clone, withoutPath } from "./paths.js";
 import { styleNode } from "./platform.js";
-import {
-  DESIGN_AIDS_MODES, addSensor, clone, completeScenario as complete, decodeHash, encodeHash, fieldOfError, requestFor, summaryOf,
-  unknownFieldOf, unrenderable, withNumber, withSimulation, withoutPath,
-} from "./state.js";
-import { ClosedLoopPlot, ControlEnergyPlot } from "./control-views.js";
-import { BeamAnimation, Diagnosis, EigenvaluePlot, ErrorPlot, KalmanPlot, ModeErrorPlot, ModeTable, PlacementMap, ShapePlot, TuningPlot, element } from "./views.js";
 import { formatValue } from "./scale.js";
+import { completeScenario as complete, requestFor, unrenderable } from "./scenario.js";
+import { summaryOf } from "./summary.js";
 
 /** Undo keeps this many earlier scenarios. */
 const HISTORY = 50;
@@ -103,11 +105,6 @@ export class Widget {
     controls.addEventListener("submit", (e) => e.preventDefault());
     this.staleNote = element("p", { class: "bo-stale-note", "data-role": "stale", hidden: "" });
     const figures = element("div", { class: "bo-figures", "data-role": "figures" });
-    const panel = (role) => {
-      const p = element("section", { class: "bo-panel", "data-role": role });
-      figures.append(p);
-      return p;
-    };
     const file = element("input", { type: "file", accept: "application/json,.json", hidden: "", "aria-label": "scenario file to import" });
     file.addEventListener("change", () => this.importFile(file));
     const tools = element("div", { class: "bo-tools", role: "toolbar", "aria-label": "scenario and exports" },
@@ -126,7 +123,7 @@ export class Widget {
       this.notes,
       element("div", { class: "bo-layout" }, element("div", { class: "bo-results" }, this.staleNote, figures), controls),
     );
-    this.controls = new Controls(controls, {
+    this.controls = new Fields(controls, {
       onNumber: (path, value) => {
         const next = withNumber(this.scenario, path, value);
         this.change(next, { path });
@@ -137,25 +134,28 @@ export class Widget {
       // the LQR's K of the figures shown, to start an own gain from
       lastGain: () => (this.current && this.analysis && this.analysis.control ? this.analysis.control.K : null),
     });
-    const save = (name, blob) => download(this.root, `${this.name}-${name}`, blob);
-    this.table = new ModeTable(panel("table"));
-    const fig1 = panel("error");
-    this.error = new ErrorPlot(fig1, save);
-    this.diagnosis = new Diagnosis(fig1, (gamma) => {
-      const s = clone(this.scenario);
-      s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
-      this.change(s, { render: true, focus: "observer.gamma[0]" });
-    });
-    this.closedLoop = new ClosedLoopPlot(panel("closed-loop"), save);
-    this.controlEnergy = new ControlEnergyPlot(panel("control-energy"), save);
-    this.modeError = new ModeErrorPlot(panel("mode-error"), save);
-    this.eigen = new EigenvaluePlot(panel("eigenvalues"), save);
-    this.shapes = new ShapePlot(panel("shapes"), save);
-    this.beam = new BeamAnimation(panel("beam"), save);
-    this.tuning = new TuningPlot(panel("tuning"), save);
-    this.placement = new PlacementMap(panel("placement"), (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }), save);
-    this.kalman = new KalmanPlot(panel("kalman"), save);
-    this.plots = [this.error.plot, this.closedLoop.plot, this.controlEnergy.plot, this.modeError.plot, this.eigen.plot, this.shapes.plot, this.beam.plot, this.tuning.plot, this.placement.plot, this.kalman.plot];
+    const actions = {
+      save: (name, blob) => download(this.root, `${this.name}-${name}`, blob),
+      useGamma: (gamma) => {
+        const s = clone(this.scenario);
+        s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
+        this.change(s, { render: true, focus: "observer.gamma[0]" });
+      },
+      addSensor: (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }),
+    };
+    // the figures of the registry, each in its panel
+    this.figures = new Map();
+    for (const f of FIGURES) {
+      const panel = element("section", { class: "bo-panel", "data-role": f.id });
+      figures.append(panel);
+      this.figures.set(f.id, f.make(panel, actions));
+    }
+    this.plots = [...this.figures.values()].map((f) => f.plot).filter(Boolean);
+  }
+
+  /** The figure of the registry with this id (figures.js). */
+  figure(id) {
+    return this.figures.get(id);
   }
 
   tool(text, name, onClick, role) {
@@ -354,26 +354,10 @@ export class Widget {
     this.root.dispatchEvent(new CustomEvent("summary", { detail: summary }));
   }
 
-  /** The figures' drawing, one step per figure, the key ones first. */
+  /** The figures' drawing, one step per figure, in the registry's order (the key ones first). */
   drawing() {
-    const a = this.analysis;
-    const s = this.analysed;
-    return [
-      () => this.table.show(a),
-      () => {
-        this.diagnosis.show(a, DESIGN_AIDS_MODES);
-        this.error.show(a);
-      },
-      () => this.closedLoop.show(a),
-      () => this.controlEnergy.show(a),
-      () => this.modeError.show(a),
-      () => this.eigen.show(a),
-      () => this.shapes.show(a, s),
-      () => this.beam.show(a, s),
-      () => this.tuning.show(a, DESIGN_AIDS_MODES),
-      () => this.placement.show(a, DESIGN_AIDS_MODES),
-      () => this.kalman.show(a),
-    ];
+    const [a, s] = [this.analysis, this.analysed];
+    return FIGURES.map((f) => () => f.draw(this.figures.get(f.id), a, s));
   }
 
   /** Draws every figure at once. */
@@ -434,7 +418,7 @@ export class Widget {
     this.computer.destroy();
     for (const cleanup of this.cleanups.splice(0)) cleanup();
     for (const plot of this.plots) plot.destroy();
-    this.beam.stop();
+    this.figure("beam").stop();
     this.root.replaceChildren();
     this.root.classList.remove("bo-widget");
     delete this.root.dataset.state;

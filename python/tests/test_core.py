@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 
 import beam_observer
+from conftest import PAPER
 from beam_observer import ScenarioError, analyze
 from beam_observer import _core
 
 REPO = Path(__file__).resolve().parents[2]
 CLI = REPO / "target" / "release" / "beam-observer"
 CASES = REPO / "target" / "release" / "examples" / "case"
-PAPER = [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044]
 
 
 def native(scenario_text):

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 import beam_observer
+from conftest import PAPER
 from beam_observer import BUNDLE, CORE, BeamObserver, analyze, to_control
 
 REPO = Path(__file__).resolve().parents[2]
-PAPER = [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044]
 
 
 def test_the_kernel_sets_summary_and_error_before_the_statement_returns():

@@ -5,9 +5,12 @@
 use beam_observer::scenario::Scenario;
 
 /// The paper preset's first eigenvalues from an independent 50-digit
-/// computation (model.md).
-pub const PAPER_EIGENVALUES: [f64; 6] =
-    [767.132573719425, 6532.846209805488, 15231.117935172424, 40392.54285398035, 96946.69753431003, 194805.0270574044];
+/// computation (model.md), from tests/fixtures/paper.json, the one copy
+/// every suite reads.
+pub static PAPER_EIGENVALUES: std::sync::LazyLock<[f64; 6]> = std::sync::LazyLock::new(|| {
+    let fixture: serde_json::Value = serde_json::from_str(include_str!("../fixtures/paper.json")).expect("tests/fixtures/paper.json");
+    serde_json::from_value(fixture["eigenvalues"].clone()).expect("six eigenvalues")
+});
 
 pub fn scenario(json: &str) -> Scenario {
     match Scenario::from_text(json) {

@@ -3,6 +3,7 @@
 // tests/e2e/artifacts/. Fails on any console error or failed request.
 
 import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
+import { FIGURES } from "../../www/figures.js";
 import { controlTests } from "./control.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
@@ -34,13 +35,15 @@ async function tableLambdas(page) {
 }
 
 /** Per canvas: how many distinct colours it holds (a blank one has 1). */
+/** The number of colours in each figure's canvas, by its panel's role (figures.js). */
 async function canvasColours(page) {
-  return page.$$eval(".bo-plot canvas", (canvases) => canvases.map((c) => {
+  return page.$$eval(".bo-panel", (panels) => Object.fromEntries(panels.filter((p) => p.querySelector(".bo-plot canvas")).map((p) => {
+    const c = p.querySelector(".bo-plot canvas");
     const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
     const colours = new Set();
     for (let i = 0; i < data.length; i += 4 * 97) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
-    return colours.size;
-  }));
+    return [p.dataset.role, colours.size];
+  })));
 }
 
 /** A fingerprint of each figure's canvas, by its panel's role. */
@@ -71,10 +74,10 @@ await test("every plot canvas has been drawn", async () => {
   const page = await newPage();
   await page.waitForTimeout(300);
   const colours = await canvasColours(page);
-  assert.equal(colours.length, 10);
-  // the feedback's figures (canvases 1, 2) and the Kalman comparison (9)
-  // are hidden until switched on
-  colours.forEach((n, i) => assert.ok([1, 2, 9].includes(i) || n > 3, `canvas ${i} looks blank (${n} colours)`));
+  const plotted = FIGURES.filter((f) => f.id !== "table");
+  assert.deepEqual(Object.keys(colours), plotted.map((f) => f.id), "a canvas per figure of the registry, in its order");
+  // the optional ones (the feedback's, the Kalman comparison) are hidden until switched on
+  for (const f of plotted) assert.ok(f.optional || colours[f.id] > 3, `${f.id} looks blank (${colours[f.id]} colours)`);
   await page.close();
 });
 
@@ -222,7 +225,7 @@ await test("the Kalman filter comparison draws both observers on noisy data", as
   assert.ok(rates[0] > 1e3 * rates[1], summary);
   assert.match(summary, /solved by the secular equation/);
   const colours = await canvasColours(page);
-  assert.ok(colours[7] > 3, "Kalman plot drawn");
+  assert.ok(colours.kalman > 3, "Kalman plot drawn");
   assert.match(await page.evaluate(() => location.hash), /kalman/);
   await page.screenshot({ path: `${artifacts}kalman.png`, fullPage: true });
   await page.close();

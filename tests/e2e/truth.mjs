@@ -274,7 +274,7 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     for (const c of checks) assert.ok(c.ok, `${c.title}: the legend overlaps the frame`);
     assert.deepEqual(checks.find((c) => c.title.startsWith("Eigenvalues")).markers, ["circle", "dash", null]);
     const labels = await page.evaluate(() => {
-      const svg = document.querySelector(".bo-widget").beamObserver.eigen.plot.toSvg();
+      const svg = document.querySelector(".bo-widget").beamObserver.figure("eigenvalues").plot.toSvg();
       const doc = new DOMParser().parseFromString(svg, "image/svg+xml");
       return [...doc.querySelectorAll('text[text-anchor="end"]')].map((t) => t.textContent);
     });
@@ -327,7 +327,7 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     const box = await canvas.boundingBox();
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
     await page.mouse.wheel(0, -300);
-    const view = () => page.evaluate(() => document.querySelector(".bo-widget").beamObserver.error.plot.view);
+    const view = () => page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("error").plot.view);
     const zoomed = await view();
     assert.ok(zoomed && zoomed.x[1] - zoomed.x[0] < 20, `zoomed in: ${JSON.stringify(zoomed)}`);
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
@@ -339,7 +339,7 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     await canvas.dblclick();
     assert.equal(await view(), null, "reset");
     await page.click('[data-role="error"] .bo-plot-tools button:has-text("linear y")');
-    assert.equal(await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.error.plot.options.logY), false);
+    assert.equal(await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("error").plot.scale("y")), "linear");
     await page.close();
   });
 
@@ -373,9 +373,9 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
 
   await test("the placement map has a colour bar and places a sensor from the keyboard", async () => {
     const page = await newPage();
-    const bar = await page.evaluate(() => Boolean(document.querySelector(".bo-widget").beamObserver.placement.plot.data.heat.scale));
+    const bar = await page.evaluate(() => Boolean(document.querySelector(".bo-widget").beamObserver.figure("placement").plot.data.heat.scale));
     assert.ok(bar, "a colour bar");
-    const svg = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.placement.plot.toSvg());
+    const svg = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("placement").plot.toSvg());
     assert.match(svg, />margin</);
     await page.focus('[data-role="placement"] canvas');
     for (let i = 0; i < 5; i++) await page.keyboard.press("ArrowRight");

@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { linearPart, modeList, verdictOf } from "../../www/control-views.js";
+import { linearPart, modeList, verdictOf } from "../../www/feedback-figures.js";
 
 test("the modes a verdict names: one, a few, or many shortened", () => {
   assert.equal(modeList([4]), "mode 4");

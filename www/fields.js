@@ -1,4 +1,4 @@
-// The control panel: one labelled field (with its unit) per scenario value,
+// The form: one labelled field (with its unit) per scenario value,
 // lists of sensors and patches, signals, presets, the simulation switch.
 // Editing a number reports (path, value); structural edits (add/remove,
 // kinds, presets, switches) report a new scenario. Every control has an
@@ -7,11 +7,11 @@
 // keeps the keyboard focus on the control the user used, or moves it to
 // the one that replaced it.
 
-import {
-  PRESETS, addActuator, addSensor, formatField, getPath, presetOf, removeActuator, removeSensor, setPath, signalOfKind, stepped, withControl, withKalman,
-  withSimulation,
-} from "./state.js";
-import { element } from "./views.js";
+import { element } from "./dom.js";
+import { addActuator, addSensor, removeActuator, removeSensor, signalOfKind, withControl, withKalman, withSimulation } from "./edits.js";
+import { formatField, stepped } from "./field-values.js";
+import { getPath, setPath } from "./paths.js";
+import { PRESETS, presetOf } from "./presets.js";
 
 // [key, symbol, unit, name, {min, integer}]
 const BEAM_FIELDS = [
@@ -28,7 +28,7 @@ const SENSOR_NAMES = { displacement: "displacement w(x)", strain: "strain gauge 
 
 let ids = 0;
 
-export class Controls {
+export class Fields {
   /**
    * @param {HTMLElement} container
    * @param {{onNumber: (path: string, value: number) => void, onScenario: (s: object, focus?: string) => void,

@@ -2,10 +2,13 @@
 // presets and derived edits.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import {
-  PRESETS, addActuator, addSensor, clone, completeScenario, decodeHash, encodeHash, fieldOfError, getPath, mergeEdit, paperScenario,
-  parsePath, removeSensor, requestFor, setPath, signalOfKind, withControl, withNumber, withSimulation,
-} from "../../www/state.js";
+import { addActuator, addSensor, fitGain, removeActuator, removeSensor, signalOfKind, withControl, withKalman, withNumber, withSimulation } from "../../www/edits.js";
+import { fieldOfError } from "../../www/field-values.js";
+import { decodeHash, encodeHash } from "../../www/hash.js";
+import { clone, getPath, parsePath, setPath } from "../../www/paths.js";
+import { PRESETS } from "../../www/presets.js";
+import { completeScenario, mergeEdit, paperScenario, requestFor, unrenderable } from "../../www/scenario.js";
+import { summaryOf } from "../../www/summary.js";
 
 test("paths split into keys and indices", () => {
   assert.deepEqual(parsePath("sensors[1].at"), ["sensors", 1, "at"]);
@@ -33,7 +36,6 @@ test("the URL hash round-trips a scenario and reports bad JSON", () => {
 });
 
 test("each widget keeps its scenario under its own key of the hash", async () => {
-  const { encodeHash, decodeHash } = await import("../../www/state.js");
   const left = { modes: 3 };
   const right = { modes: 4, beam: { l0: 0.9 } };
   let hash = encodeHash(left, "left", "");
@@ -51,7 +53,6 @@ test("each widget keeps its scenario under its own key of the hash", async () =>
 });
 
 test("the summary a host reads back: small, fixed, null numbers for a refused scenario", async () => {
-  const { summaryOf } = await import("../../www/state.js");
   const analysis = {
     eigenvalues: [767.1, 6532.8],
     observability: { observable: true, rank: 4, dimension: 4, unobservable_modes: [], margin: [1, 1] },
@@ -126,7 +127,6 @@ test("every preset is a full scenario", () => {
 });
 
 test("the Kalman comparison switches on with defaults and off cleanly", async () => {
-  const { withKalman } = await import("../../www/state.js");
   const on = withKalman(paperScenario(), true);
   assert.deepEqual(on.design.kalman, { process: 1, measurement: 1e-8, seed: 1 });
   const request = requestFor(on);
@@ -136,7 +136,6 @@ test("the Kalman comparison switches on with defaults and off cleanly", async ()
 });
 
 test("a partial scenario is completed for the controls", async () => {
-  const { completeScenario } = await import("../../www/state.js");
   const s = completeScenario({ modes: 9, observer: { gamma: 7 }, actuators: [{ kind: "piezo_patch", from: 0.3, to: 0.5 }], design: { kalman: true, tuning: true } });
   assert.equal(s.simulation.plant_modes, 9, "the plant has at least N modes");
   assert.deepEqual(s.observer.gamma, [7]);
@@ -152,7 +151,6 @@ test("a partial scenario is completed for the controls", async () => {
 });
 
 test("the feedback switches between off, the LQR and a given gain of the scenario's shape", async () => {
-  const { withControl, fitGain, removeActuator, unrenderable } = await import("../../www/state.js");
   const lqr = withControl(paperScenario(), "lqr");
   assert.deepEqual(lqr.control, { kind: "lqr", state_weight: 1, input_weight: 1 });
   assert.deepEqual(withControl({ ...lqr, control: { kind: "lqr", state_weight: 7, input_weight: 2 } }, "lqr").control.state_weight, 7, "weights kept");

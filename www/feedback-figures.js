@@ -7,7 +7,8 @@
 
 import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
-import { NO_SIMULATION, element } from "./views.js";
+import { element } from "./dom.js";
+import { NO_SIMULATION } from "./estimate-figures.js";
 
 const SPILLOVER = "#d62728";
 
@@ -44,7 +45,7 @@ export class ControlEnergyPlot {
   constructor(container, onExport) {
     this.plot = new Plot(container, {
       title: "Plant energy with and without feedback", name: "control-energy", xLabel: "t (s)", yLabel: "E = Σ λⱼqⱼ² + pⱼ² (1/s²)",
-      x: { symbol: "t", unit: "s" }, y: { symbol: "E", unit: "1/s²" }, logY: true, logToggle: true, onExport,
+      x: { symbol: "t", unit: "s" }, y: { symbol: "E", unit: "1/s²", scale: "log", toggle: true }, onExport,
     });
     this.container = container;
   }
@@ -80,8 +81,8 @@ export class ClosedLoopPlot {
   constructor(container, onExport) {
     this.plot = new Plot(container, {
       title: "Closed-loop eigenvalues (upper half plane)", name: "closed-loop", xLabel: "Re s (1/s)", yLabel: "Im s (rad/s)",
-      x: { symbol: "Re s", unit: "1/s" }, y: { symbol: "Im s", unit: "rad/s" }, onExport,
-      symlogX: true, symlogToggle: true, onAxis: () => this.analysis && this.show(this.analysis),
+      x: { symbol: "Re s", unit: "1/s", scale: "symlog", toggle: true }, y: { symbol: "Im s", unit: "rad/s" }, onExport,
+      onScale: () => this.analysis && this.show(this.analysis),
     });
     this.text = element("p", { class: "bo-why", "data-role": "control-verdict", "aria-live": "polite" });
     container.append(this.text);
@@ -100,7 +101,7 @@ export class ClosedLoopPlot {
     const open = c.open_loop_eigenvalues.filter(([, im]) => im >= 0);
     const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0);
     const spilled = c.spillover_modes.map((m) => m.closed_loop);
-    const symlog = this.plot.options.symlogX;
+    const symlog = this.plot.types.x === "symlog";
     const oscillatory = upper.filter(([, im]) => im > 0);
     const res = (symlog || !oscillatory.length ? upper : oscillatory).map(([re]) => re);
     const left = Math.min(...res, 0);
@@ -116,7 +117,7 @@ export class ClosedLoopPlot {
       vlines: [{ x: 0, color: "#999" }],
       xRange: [left, right],
       xPad: 0.06,
-      xLinearWithin: linearPart(upper.map(([re]) => re)),
+      constant: { x: linearPart(upper.map(([re]) => re)) },
     });
     this.text.textContent = verdictOf(analysis) + (beyond ? ` ${beyond} real eigenvalue${beyond > 1 ? "s lie" : " lies"} further left, outside the view (zoom out).` : "");
     this.plot.describe(this.text.textContent);

@@ -1,0 +1,45 @@
+// The widget's figures in one registry, in the order the page shows them:
+// each has an id (its panel's data-role), what it makes in its panel, how
+// it draws an analysis, and whether it shows only when the scenario asks
+// for it (the feedback's, the Kalman comparison). The widget builds and
+// draws from this list, the exports walk it, the tests address figures by
+// its ids.
+
+import { DESIGN_AIDS_MODES } from "./scenario.js";
+import { PlacementMap, TuningPlot } from "./design-figures.js";
+import { BeamAnimation, Diagnosis, ErrorPlot, KalmanPlot, ModeErrorPlot } from "./estimate-figures.js";
+import { ClosedLoopPlot, ControlEnergyPlot } from "./feedback-figures.js";
+import { EigenvaluePlot, ModeTable, ShapePlot } from "./model-figures.js";
+
+/**
+ * @typedef {{save: (name: string, blob: Blob) => void, useGamma: (gamma: number[]) => void,
+ *   addSensor: (kind: string, at: number) => void}} Actions what a figure may ask the widget to do
+ */
+
+/** Fig. 1 with the box that says why it decays as it does. */
+class ErrorFigure {
+  constructor(panel, actions) {
+    this.error = new ErrorPlot(panel, actions.save);
+    this.plot = this.error.plot;
+    this.diagnosis = new Diagnosis(panel, actions.useGamma);
+  }
+
+  show(analysis) {
+    this.diagnosis.show(analysis, DESIGN_AIDS_MODES);
+    this.error.show(analysis);
+  }
+}
+
+export const FIGURES = [
+  { id: "table", make: (panel) => new ModeTable(panel), draw: (f, a) => f.show(a) },
+  { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a) => f.show(a) },
+  { id: "closed-loop", optional: true, make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "control-energy", optional: true, make: (panel, actions) => new ControlEnergyPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "mode-error", make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "eigenvalues", make: (panel, actions) => new EigenvaluePlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "shapes", make: (panel, actions) => new ShapePlot(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
+  { id: "beam", make: (panel, actions) => new BeamAnimation(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
+  { id: "tuning", make: (panel, actions) => new TuningPlot(panel, actions.save), draw: (f, a) => f.show(a, DESIGN_AIDS_MODES) },
+  { id: "placement", make: (panel, actions) => new PlacementMap(panel, actions.addSensor, actions.save), draw: (f, a) => f.show(a, DESIGN_AIDS_MODES) },
+  { id: "kalman", optional: true, make: (panel, actions) => new KalmanPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+];

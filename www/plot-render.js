@@ -1,0 +1,134 @@
+// What a Plot draws, on a canvas or on the SVG recorder: the title, the
+// frame with its ticks and grid, the axis labels, reference lines and
+// spans, the series (marks.js), the heat map and its colour bar, the
+// legend, the hover highlight; or the empty frame with its reason.
+
+import { COLORS, drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
+import { formatTick } from "./scale.js";
+
+/** The frame's margins around the plot area, and a legend row's height. */
+export const MARGIN = { left: 64, right: 14, top: 24, bottom: 42 };
+export const LEGEND_ROW = 15;
+
+/** Draws `plot`'s figure on `ctx` (a canvas context or an SvgContext). */
+export function render(plot, ctx, width, height, highlight = null) {
+  const o = plot.options;
+  ctx.clearRect(0, 0, width, height);
+  ctx.fillStyle = "#fff";
+  ctx.fillRect(0, 0, width, height);
+  ctx.font = "600 12px system-ui, sans-serif";
+  ctx.fillStyle = "#111";
+  ctx.textAlign = "left";
+  ctx.textBaseline = "top";
+  ctx.fillText(o.title, MARGIN.left, 6);
+  if (!plot.data) {
+    const frame = { left: MARGIN.left, right: width - MARGIN.right, top: MARGIN.top, bottom: height - MARGIN.bottom };
+    ctx.strokeStyle = "#bbb";
+    ctx.lineWidth = 1;
+    ctx.strokeRect(frame.left, frame.top, frame.right - frame.left, frame.bottom - frame.top);
+    ctx.font = "12px system-ui, sans-serif";
+    ctx.fillStyle = "#555";
+    ctx.textAlign = "center";
+    ctx.textBaseline = "middle";
+    ctx.fillText(plot.reason || "nothing to show yet", (frame.left + frame.right) / 2, (frame.top + frame.bottom) / 2);
+    return;
+  }
+  ctx.font = "11px system-ui, sans-serif";
+  const { x, y, frame, legend } = plot.layout(width, height, (t) => ctx.measureText(t).width);
+  const { left, right, top, bottom } = frame;
+  const d = plot.data;
+
+  if (d.heat) drawHeat(ctx, d.heat, x, y, frame);
+  for (const span of d.spans || []) {
+    ctx.fillStyle = span.color || "rgba(255, 165, 0, 0.18)";
+    ctx.fillRect(Math.min(x(span.from), x(span.to)), top, Math.abs(x(span.to) - x(span.from)), bottom - top);
+  }
+  ctx.font = "11px system-ui, sans-serif";
+  ctx.strokeStyle = "#e5e5e5";
+  ctx.fillStyle = "#333";
+  ctx.lineWidth = 1;
+  ctx.setLineDash([]);
+  const xTicks = x.ticks(Math.max(3, Math.floor((right - left) / 80))).filter((t) => x(t) >= left - 0.5 && x(t) <= right + 0.5);
+  const yTicks = y.ticks(Math.max(4, Math.floor((bottom - top) / 36))).filter((t) => y(t) >= top - 0.5 && y(t) <= bottom + 0.5);
+  ctx.textAlign = "center";
+  ctx.textBaseline = "top";
+  x.format(xTicks).forEach((label, i) => {
+    const px = x(xTicks[i]);
+    ctx.beginPath();
+    ctx.moveTo(px, top);
+    ctx.lineTo(px, bottom);
+    ctx.stroke();
+    ctx.fillText(label, px, bottom + 4);
+  });
+  ctx.textAlign = "right";
+  ctx.textBaseline = "middle";
+  y.format(yTicks).forEach((label, i) => {
+    const py = y(yTicks[i]);
+    ctx.beginPath();
+    ctx.moveTo(left, py);
+    ctx.lineTo(right, py);
+    ctx.stroke();
+    ctx.fillText(label, left - 5, py);
+  });
+  ctx.strokeStyle = "#444";
+  ctx.strokeRect(left, top, right - left, bottom - top);
+  ctx.fillStyle = "#111";
+  ctx.textAlign = "center";
+  ctx.textBaseline = "bottom";
+  ctx.fillText(plot.scale("x") === "symlog" ? `${o.xLabel}, signed log: linear within ±${formatTick(d.constant.x)}` : o.xLabel, (left + right) / 2, height - 4);
+  ctx.save();
+  ctx.translate(13, (top + bottom) / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = "middle";
+  ctx.fillText(o.yLabel, 0, 0);
+  ctx.restore();
+
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(left, top, right - left, bottom - top);
+  ctx.clip();
+  for (const h of d.hlines || []) {
+    ctx.strokeStyle = h.color || "#999";
+    ctx.setLineDash([5, 4]);
+    ctx.beginPath();
+    ctx.moveTo(left, y(h.y));
+    ctx.lineTo(right, y(h.y));
+    ctx.stroke();
+  }
+  for (const v of d.vlines || []) {
+    ctx.strokeStyle = v.color || "#999";
+    ctx.setLineDash([3, 3]);
+    ctx.beginPath();
+    ctx.moveTo(x(v.x), top);
+    ctx.lineTo(x(v.x), bottom);
+    ctx.stroke();
+  }
+  ctx.setLineDash([]);
+  d.series.forEach((s, i) => {
+    const color = s.color || COLORS[i % COLORS.length];
+    ctx.strokeStyle = color;
+    ctx.fillStyle = color;
+    ctx.lineWidth = s.width || 1.5;
+    ctx.setLineDash(s.dash || []);
+    if (s.mode === "points") drawPoints(ctx, s, x, y, s.marker || "circle");
+    else drawLine(ctx, s, x, y, plot.scale("y") === "log");
+  });
+  ctx.setLineDash([]);
+  if (d.cursor) {
+    ctx.strokeStyle = "#000";
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x(d.cursor.x), top);
+    ctx.lineTo(x(d.cursor.x), bottom);
+    ctx.stroke();
+  }
+  if (highlight) {
+    ctx.fillStyle = "#000";
+    ctx.beginPath();
+    ctx.arc(x(highlight.x), y(highlight.y), 3.5, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+  ctx.restore();
+  if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame);
+  drawLegend(ctx, legend, MARGIN.top, LEGEND_ROW);
+}
