@@ -63,6 +63,7 @@ struct PlantKey {
     horizon: f64,
     samples: usize,
     plant_modes: usize,
+    damping: model::beam::Damping,
 }
 
 impl Model {
@@ -80,7 +81,7 @@ impl Model {
 
     /// True when this model already holds what `scenario` needs.
     pub fn covers(&self, scenario: &Scenario) -> bool {
-        self.beam == scenario.beam && self.modes.len() >= Model::modes_needed(scenario)
+        self.beam.undamped() == scenario.beam.undamped() && self.modes.len() >= Model::modes_needed(scenario)
     }
 
     /// The full analysis of `scenario` on this model (a model that does not
@@ -91,10 +92,11 @@ impl Model {
         if !self.covers(scenario) {
             return Model::new(&scenario.beam, Model::modes_needed(scenario)).analyze(scenario);
         }
-        let (n, beam) = (scenario.modes, &self.beam);
+        // the scenario's beam: the model's but for its damping, which the modes do not depend on
+        let (n, beam) = (scenario.modes, &scenario.beam);
         let all = &self.modes[..Model::modes_needed(scenario)];
         let observed = &all[..n];
-        let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators);
+        let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators).damped(&beam.damping);
         let galerkin = plant.truncated(n);
         let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
         let observability = estimate::observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
@@ -148,6 +150,7 @@ impl Model {
             horizon: spec.horizon,
             samples: spec.samples,
             plant_modes: plant.modes(),
+            damping: scenario.beam.damping,
         };
         let mut cache = self.plant_cache.borrow_mut();
         if let Some((cached, response)) = cache.as_ref()

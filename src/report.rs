@@ -74,6 +74,9 @@ pub struct ModeReport {
     pub observed: bool,
     /// -Re of the mode's error eigenvalue (1/s)
     pub decay_rate: f64,
+    /// zeta_j = (alpha / omega_j + beta omega_j) / 2, the mode's damping ratio
+    /// (`beam.damping`; 0 undamped)
+    pub zeta: f64,
 }
 
 /// Dense A, B, C, row-major.
@@ -252,6 +255,7 @@ pub fn analysis(parts: Parts) -> Analysis {
                 margin: observability.margin[j],
                 observed: !observability.unobservable_modes.contains(&(j + 1)),
                 decay_rate: observer.decay_rate[j],
+                zeta: beam.damping.zeta(mode.lambda),
             }
         })
         .collect();

@@ -37,6 +37,7 @@ fn mode_shapes_match_the_100_digit_reference_next_to_nodes_and_coincident_poles(
             rho: number(&b["rho"]),
             m: number(&b["m"]),
             kappa: number(&b["kappa"]),
+            damping: Default::default(),
         })
         .expect("a valid beam");
         let modes = case["modes"].as_array().unwrap();

@@ -109,28 +109,26 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     let regulated = match (regulated, residual) {
         (None, Some(residual)) => {
             let from_gain = regulated_spectrum(plant, n, &blocks, false)?;
-            stabilises(&plant.lambda, &from_gain, &uncontrollable, residual)?;
+            stabilises(&Balanced::of(&model), &from_gain, &uncontrollable, residual)?;
             Some(from_gain)
         }
         (regulated, _) => regulated,
     };
     let eigenvalues = in_order(loop_spectrum(plant, n, observer, &blocks, regulated, given)?);
     let slowest = slowest_decay_rate(&eigenvalues);
+    let balanced = Balanced::of(plant);
     let spillover_modes = (n..plant.modes())
         .filter_map(|l| {
-            let omega = plant.lambda[l].sqrt();
-            let root = nearest(&eigenvalues, C64::new(0.0, omega));
-            (root.re > 0.0).then(|| SpilloverMode { mode: l + 1, open_loop: [0.0, omega], closed_loop: [root.re, root.im], shift: root.re })
+            let [open, _] = balanced.poles(l);
+            let root = nearest(&eigenvalues, open);
+            (root.re > 0.0).then(|| SpilloverMode { mode: l + 1, open_loop: [open.re, open.im], closed_loop: [root.re, root.im], shift: root.re - open.re })
         })
         .collect();
     let report = ControlReport {
         K: (0..gain.nrows()).map(|i| gain.row(i).iter().copied().collect()).collect(),
         closed_loop_eigenvalues: eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
         open_loop_eigenvalues: (0..plant.modes())
-            .flat_map(|j| {
-                let omega = plant.lambda[j].sqrt();
-                [[0.0, omega], [0.0, -omega]]
-            })
+            .flat_map(|j| balanced.poles(j).map(|z| [z.re, z.im]))
             .chain(observer.error_eigenvalues.iter().map(|z| [z.re, z.im]))
             .collect(),
         slowest_decay_rate: slowest,
@@ -200,7 +198,7 @@ impl Blocks {
         let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[(j, i)] * k[(i, c)]).sum::<f64>());
         let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[(j, s)] / omega[j]).sum::<f64>() } else { 0.0 });
         // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
-        let mut a_bk = Balanced::new(&plant.lambda[..n]).j();
+        let mut a_bk = Balanced::of(&plant.truncated(n)).a();
         for j in 0..n {
             for c in 0..2 * n {
                 a_bk[(2 * j + 1, c)] -= bk[(j, c)];
@@ -265,11 +263,10 @@ fn unsolved() -> InputError {
 /// above [`crate::scenario::limits::TRUSTED_RESIDUAL`]) and does not stabilise the
 /// model it was designed for: an eigenvalue of A - BK with Re >= 0 other
 /// than the +-i omega_j of the modes no input moves.
-fn stabilises(lambda: &[f64], regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
+fn stabilises(model: &Balanced, regulated: &[C64], uncontrollable: &[usize], residual: f64) -> Result<(), InputError> {
     let mut left: Vec<C64> = regulated.to_vec();
     for &mode in uncontrollable {
-        let omega = lambda[mode - 1].sqrt();
-        for target in [C64::new(0.0, omega), C64::new(0.0, -omega)] {
+        for target in model.poles(mode - 1) {
             if let Some((i, _)) = left.iter().enumerate().min_by(|a, b| (*a.1 - target).norm().total_cmp(&(*b.1 - target).norm())) {
                 left.swap_remove(i);
             }
@@ -302,7 +299,8 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
         // block triangular, its spectrum the plant's +-i omega_j and the
         // observer's error spectrum, A_hat = A - FC (exact; a dense Schur
         // decomposition of it converged slowly on the uncoupled blocks)
-        let poles = plant.lambda.iter().flat_map(|l| [C64::new(0.0, l.sqrt()), C64::new(0.0, -l.sqrt())]);
+        let balanced = Balanced::of(plant);
+        let poles = (0..total).flat_map(|j| balanced.poles(j));
         return Ok(poles.chain(observer.error_eigenvalues.iter().copied()).collect());
     }
     let whole = balanced_loop(plant, n, blocks);
@@ -338,8 +336,12 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
 /// located value, never from the open-loop pole (from i omega_l a strongly
 /// coupled mode's Newton iteration could settle on another mode's root).
 fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, size: f64) -> Vec<C64> {
-    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
-    let total = omega.len();
+    let balanced = Balanced::of(plant);
+    // the plant's poles in the upper half plane (i omega_l undamped); an
+    // overdamped mode's are real and anchor nothing here
+    let upper_poles: Vec<C64> = (0..plant.modes()).map(|l| balanced.poles(l)[0]).collect();
+    let anchors: Vec<usize> = (0..upper_poles.len()).filter(|&l| upper_poles[l].im > 0.0).collect();
+    let heights: Vec<f64> = anchors.iter().map(|&l| upper_poles[l].im).collect();
     let noise = 64.0 * f64::EPSILON * size;
     // the upper values, each with its conjugate's index (Schur gives exact pairs)
     let mut partner = vec![usize::MAX; located.len()];
@@ -361,9 +363,10 @@ fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, s
         crate::progress::report(0.8 + 0.2 * count as f64 / upper.len() as f64);
         let z = located[i];
         // the nearest plant pole, and half the gap to its neighbours
-        let l = (0..total).min_by(|&a, &b| (z.im - omega[a]).abs().total_cmp(&(z.im - omega[b]).abs())).expect("a plant mode");
-        let gap = crate::numeric::aberth::anchor_gap(&omega, l, 2.0 * omega[l]);
-        let start = z - C64::new(0.0, omega[l]);
+        let Some(k) = (0..anchors.len()).min_by(|&a, &b| (z.im - heights[a]).abs().total_cmp(&(z.im - heights[b]).abs())) else { continue };
+        let l = anchors[k];
+        let gap = crate::numeric::aberth::anchor_gap(&heights, k, 2.0 * heights[k]);
+        let start = z - upper_poles[l];
         if start.norm() >= 0.5 * gap {
             continue;
         }
@@ -403,7 +406,7 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
     let total = plant.modes();
     let d = 2 * total + 2 * n;
     let mut m = DMatrix::zeros(d, d);
-    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&Balanced::new(&plant.lambda).j());
+    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&Balanced::of(plant).a());
     for j in 0..total {
         for c in 0..2 * n {
             m[(2 * j + 1, 2 * total + c)] = -blocks.bk[(j, c)];
@@ -423,14 +426,15 @@ fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
 /// from `start`; the identity holds for every plant mode (those of the
 /// observer's model too). None where it does not settle.
 fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) -> Option<C64> {
-    let omega = plant.lambda[l].sqrt();
+    // the mode's pole in the upper half plane (i omega_l undamped)
+    let pole = Balanced::of(plant).poles(l)[0];
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let dimension = 2 * n;
     let bk = DVector::from_fn(dimension, |c, _| C64::new(blocks.bk[(l, c)], 0.0)).transpose();
     let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[(l, s)]).sum::<f64>(), 0.0));
     if bk.iter().all(|z| z.norm() == 0.0) || fc.iter().all(|z| z.norm() == 0.0) {
         // neither moved nor seen: the feedback leaves it where it was
-        return Some(C64::new(0.0, omega));
+        return Some(pole);
     }
     let f = blocks.f.map(|x| C64::new(x, 0.0));
     let k = blocks.k.map(|x| C64::new(x, 0.0));
@@ -440,12 +444,13 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
         let mut t = DMatrix::<C64>::zeros(sensors, inputs);
         let mut t_prime = DMatrix::<C64>::zeros(sensors, inputs);
         for j in (0..plant.modes()).filter(|&j| j != l) {
-            let pole = (s * s + plant.lambda[j]).inv();
+            let d = plant.damping[j];
+            let inverse = (s * s + d * s + plant.lambda[j]).inv();
             for a in 0..sensors {
                 for b in 0..inputs {
                     let cb = plant.c[(j, a)] * plant.b[(j, b)];
-                    t[(a, b)] += cb * pole;
-                    t_prime[(a, b)] -= cb * 2.0 * s * pole * pole;
+                    t[(a, b)] += cb * inverse;
+                    t_prime[(a, b)] -= cb * (2.0 * s + d) * inverse * inverse;
                 }
             }
         }
@@ -463,12 +468,13 @@ fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) 
         let y = lu.solve(&(&nl_prime * &x))?;
         Some((value, -(&bk * &y)[(0, 0)]))
     };
-    let i_omega = C64::new(0.0, omega);
+    // (s - pole)(s - conj(pole)) = tau (tau + pole - conj(pole)): 2 i omega_l undamped
+    let (i_omega, span) = (pole, pole - pole.conj());
     let mut tau = start;
     for _ in 0..crate::scenario::limits::REST_MODE_ITERATIONS {
         let (value, slope) = drive(i_omega + tau)?;
-        let h = tau * (2.0 * i_omega + tau) + value;
-        let h_prime = 2.0 * i_omega + 2.0 * tau + slope;
+        let h = tau * (span + tau) + value;
+        let h_prime = span + 2.0 * tau + slope;
         let step = h / h_prime;
         if !(step.re.is_finite() && step.im.is_finite()) {
             return None;
@@ -490,7 +496,7 @@ mod tests {
     /// eigenvalue must lie left of it.
     #[test]
     fn an_approximate_gain_must_stabilise_all_but_the_modes_no_input_moves() {
-        let lambda = [4.0, 100.0];
+        let lambda = Balanced::new(&[4.0, 100.0]);
         let damped = [C64::new(-1.0, 2.0), C64::new(-1.0, -2.0)];
         let undamped = [C64::new(1e-15, 10.0), C64::new(1e-15, -10.0)];
         let both = [damped, undamped].concat();

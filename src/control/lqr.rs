@@ -67,10 +67,9 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
     // the modes an input moves; the others stay out of the design
     let controllable: Vec<usize> = (0..n).filter(|&j| galerkin.controllable(j)).collect();
     let uncontrollable: Vec<usize> = (0..n).filter(|j| !controllable.contains(j)).map(|j| j + 1).collect();
-    let undamped = |j: usize| {
-        let omega = galerkin.lambda[j].sqrt();
-        [C64::new(0.0, omega), C64::new(0.0, -omega)]
-    };
+    // a mode no input moves keeps its own poles (+-i omega_j undamped)
+    let balanced = Balanced::of(galerkin);
+    let undamped = |j: usize| balanced.poles(j);
     if controllable.is_empty() {
         let eigenvalues = (0..n).flat_map(undamped).collect();
         return Ok(Regulator { gain: DMatrix::zeros(galerkin.inputs(), 2 * n), residual: 0.0, eigenvalues, method: "none", uncontrollable });
@@ -79,7 +78,10 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
     let b: Vec<Vec<f64>> = (0..moved.modes()).map(|k| moved.b_row(k)).collect();
     let lambda = moved.lambda.clone();
     let problem = Problem::new(&moved, s, r);
-    let solved = match secular(&lambda, &b, s, r) {
+    // the secular equation is that of undamped modes (A skew); with damping
+    // the sign function of the dual filter problem solves it
+    let secular_solution = if moved.is_damped() { None } else { secular(&lambda, &b, s, r) };
+    let solved = match secular_solution {
         Some((x, eigenvalues)) if problem.residual(&x) < SECULAR_RESIDUAL => Some((x, eigenvalues, "secular")),
         other => {
             let sign = problem.by_sign_function();
@@ -106,7 +108,7 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
     }
     // K_x = R^-1 B^T X in balanced coordinates, then K_z = K_x D
     let k_balanced = problem.gain(&x);
-    let d = Balanced::new(&galerkin.lambda).scale;
+    let d = &balanced.scale;
     let inputs = galerkin.inputs();
     let mut gain = DMatrix::zeros(inputs, 2 * n);
     for (k, &j) in controllable.iter().enumerate() {
@@ -154,9 +156,9 @@ impl Problem {
     fn new(model: &Galerkin, s: f64, r: &[f64]) -> Problem {
         let n = model.modes();
         let inputs = r.len();
-        let balanced = Balanced::new(&model.lambda);
+        let balanced = Balanced::of(model);
         let r_inv = DMatrix::from_fn(inputs, inputs, |i, j| if i == j { 1.0 / r[i] } else { 0.0 });
-        Problem { a: balanced.j(), b: balanced.b(model), r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
+        Problem { a: balanced.a(), b: balanced.b(model), r_inv, q: DMatrix::identity(2 * n, 2 * n) * s }
     }
 
     /// ||A^T X + X A - X B R^-1 B^T X + Q|| relative to its terms: the

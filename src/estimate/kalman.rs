@@ -82,7 +82,9 @@ const SECULAR_RESIDUAL: f64 = 1e-11;
 pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Filter, InputError> {
     let balanced = Problem::new(galerkin, process, measurement)?;
     let rows: Vec<Vec<f64>> = (0..galerkin.modes()).map(|j| galerkin.c_row(j)).collect();
-    let secular = secular_riccati(&galerkin.lambda, &rows, process, measurement).map(|(p, error_eigenvalues)| Filter {
+    // the secular equation is that of undamped modes (A skew); with damping
+    // the sign function solves the filter equation
+    let secular = (!galerkin.is_damped()).then(|| secular_riccati(&galerkin.lambda, &rows, process, measurement)).flatten().map(|(p, error_eigenvalues)| Filter {
         gain: balanced.gain(&p),
         residual: balanced.residual(&p),
         error_eigenvalues,
@@ -126,10 +128,10 @@ impl Problem {
                 format!("mode {} is seen by no sensor but driven by the process noise: the Riccati equation has no stabilising solution", j + 1),
             ));
         }
-        let balanced = Balanced::new(&galerkin.lambda);
+        let balanced = Balanced::of(galerkin);
         let r_inv = DMatrix::from_fn(sensors, sensors, |i, j| if i == j { 1.0 / measurement[i] } else { 0.0 });
         let w = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i == j && i % 2 == 1 { process } else { 0.0 });
-        Ok(Problem { a: balanced.j(), c: balanced.c(galerkin), d: balanced.scale, r_inv, w })
+        Ok(Problem { a: balanced.a(), c: balanced.c(galerkin), d: balanced.scale, r_inv, w })
     }
 
     fn residual(&self, p: &DMatrix<f64>) -> f64 {

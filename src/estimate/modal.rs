@@ -61,12 +61,23 @@ impl Modal {
             s.push(root.s);
             weight.push(if root.s.im > 0.0 { 2.0 } else { 1.0 });
             if root.u.is_empty() {
-                // an unseen mode: its own rotation block, eigenvalue i omega_j
+                // an unseen mode: its own block; undamped its rotation's
+                // eigenvector [1, i], damped [omega, s] with the left one
+                // [s + d, omega] / (omega (2 s + d))
                 let (j, _, _) = root.anchor?;
-                v[(2 * j, k)] = C64::new(1.0, 0.0);
-                v[(2 * j + 1, k)] = i;
-                w[(k, 2 * j)] = C64::new(0.5, 0.0);
-                w[(k, 2 * j + 1)] = -0.5 * i;
+                let (omega, d) = (spectrum.omega[j], spectrum.damping[j]);
+                if d == 0.0 {
+                    v[(2 * j, k)] = C64::new(1.0, 0.0);
+                    v[(2 * j + 1, k)] = i;
+                    w[(k, 2 * j)] = C64::new(0.5, 0.0);
+                    w[(k, 2 * j + 1)] = -0.5 * i;
+                } else {
+                    let norm = (omega * (2.0 * root.s + d)).inv();
+                    v[(2 * j, k)] = C64::new(omega, 0.0);
+                    v[(2 * j + 1, k)] = root.s;
+                    w[(k, 2 * j)] = (root.s + d) * norm;
+                    w[(k, 2 * j + 1)] = omega * norm;
+                }
                 continue;
             }
             let mut norm = C64::new(0.0, 0.0);
@@ -75,16 +86,19 @@ impl Modal {
                 if gu == C64::new(0.0, 0.0) {
                     continue;
                 }
+                let d = spectrum.damping[j];
                 let denominator = match root.anchor {
                     Some((a, sign, tau)) if a == j => tau * (tau + C64::new(0.0, 2.0 * sign * omega)),
-                    _ => root.s * root.s + omega * omega,
+                    _ => root.s * root.s + d * root.s + omega * omega,
                 };
+                // v_j = c [s + d, -omega], w_j = c [s + d, omega]: (sI - J_j) v_j = -(g_j . u) e_1
                 let c = -gu / denominator;
-                v[(2 * j, k)] = c * root.s;
+                let first = root.s + d;
+                v[(2 * j, k)] = c * first;
                 v[(2 * j + 1, k)] = -c * omega;
-                w[(k, 2 * j)] = c * root.s;
+                w[(k, 2 * j)] = c * first;
                 w[(k, 2 * j + 1)] = c * omega;
-                norm += c * c * (root.s * root.s - omega * omega);
+                norm += c * c * (first * first - omega * omega);
             }
             if !(norm.norm() > 0.0 && norm.re.is_finite() && norm.im.is_finite()) {
                 return None;
@@ -122,7 +136,7 @@ impl Modal {
     /// True when sum_k v_k w_k^T = I and sum_k s_k v_k w_k^T = B to
     /// [`RECONSTRUCTION`] of their size.
     fn rebuilds(&self, spectrum: &ErrorSpectrum) -> bool {
-        let exact = secular::matrix(&spectrum.omega, &spectrum.g);
+        let exact = secular::matrix(&spectrum.omega, &spectrum.damping, &spectrum.g);
         let identity = self.function(|_| C64::new(1.0, 0.0));
         let b = self.function(|s| s);
         let d = exact.nrows();

@@ -19,7 +19,7 @@
 //! locates the roots and the secular equation refines them.
 
 use crate::error::InputError;
-use crate::model::balanced::Balanced;
+use crate::model::balanced::{Balanced, poles};
 use crate::model::galerkin::{Galerkin, row_products};
 use crate::numeric::eigen::slowest_decay_rate;
 use crate::numeric::secular;
@@ -53,6 +53,8 @@ pub struct Observer {
 pub struct ErrorSpectrum {
     /// omega_j of every mode
     pub omega: Vec<f64>,
+    /// d_j of every mode (its damping; 0 undamped)
+    pub damping: Vec<f64>,
     /// g_j (one row per mode, min(S, N) columns; zero for an unseen mode)
     pub g: Vec<Vec<f64>>,
     /// the 2N roots
@@ -64,7 +66,8 @@ pub struct ErrorSpectrum {
 pub struct Root {
     pub s: C64,
     /// (mode j, sign, tau) with s = sign i omega_j + tau, tau carried on its
-    /// own (the anchored iteration; an unseen mode's root has tau = 0)
+    /// own (the anchored iteration); for a mode no sensor sees (j, sign, 0)
+    /// and s its own pole (damped: -d_j/2 +- i sqrt(omega_j^2 - d_j^2/4))
     pub anchor: Option<(usize, f64, C64)>,
     /// the null vector u of M(s) (G^T v = u for the eigenvector v); empty
     /// for an unseen mode, whose eigenvectors are its own block
@@ -85,6 +88,9 @@ pub fn error_matrix(galerkin: &Galerkin, f: &DMatrix<f64>) -> DMatrix<f64> {
     for j in 0..n {
         m[(2 * j, 2 * j + 1)] = 1.0;
         m[(2 * j + 1, 2 * j)] = -galerkin.lambda[j];
+        if galerkin.damping[j] != 0.0 {
+            m[(2 * j + 1, 2 * j + 1)] = -galerkin.damping[j];
+        }
         for k in 0..n {
             m[(2 * j, 2 * k)] -= fc[(j, k)];
         }
@@ -102,16 +108,22 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
     let g = fewer_sensors(g);
     let seen: Vec<usize> = (0..n).filter(|&j| g[j].iter().any(|&x| x != 0.0)).collect();
 
+    let damping = &galerkin.damping;
     let seen_omega: Vec<f64> = seen.iter().map(|&j| omega[j]).collect();
+    let seen_damping: Vec<f64> = seen.iter().map(|&j| damping[j]).collect();
     let seen_g: Vec<Vec<f64>> = seen.iter().map(|&j| g[j].clone()).collect();
     let mut roots: Vec<Root> = Vec::with_capacity(2 * n);
+    // a mode no sensor sees keeps its own poles
+    let mut pairs: Vec<[C64; 2]> = omega.iter().zip(damping).map(|(&w, &d)| poles(w, d)).collect();
     for j in (0..n).filter(|j| !seen.contains(j)) {
-        for sign in [1.0, -1.0] {
-            roots.push(Root { s: C64::new(0.0, sign * omega[j]), anchor: Some((j, sign, C64::new(0.0, 0.0))), u: Vec::new() });
+        for (sign, pole) in [1.0, -1.0].into_iter().zip(pairs[j]) {
+            roots.push(Root { s: pole, anchor: Some((j, sign, C64::new(0.0, 0.0))), u: Vec::new() });
         }
     }
-    let mut pairs: Vec<[C64; 2]> = omega.iter().map(|&w| [C64::new(0.0, w), C64::new(0.0, -w)]).collect();
-    let method = match secular::anchored_roots(&seen_omega, &seen_g) {
+    // the anchored iteration is that of undamped poles; with damping the
+    // dense fallback (a Schur decomposition refined on the secular equation)
+    let anchored = if galerkin.is_damped() { None } else { secular::anchored_roots(&seen_omega, &seen_g) };
+    let method = match anchored {
         Some(tau) => {
             for (k, (&j, &t)) in seen.iter().zip(&tau).enumerate() {
                 let root = C64::new(t.re, omega[j] + t.im);
@@ -133,17 +145,17 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
             if 2 * seen.len() > DENSE_LIMIT {
                 return Err(refuse("too many modes for the dense fallback"));
             }
-            let found = secular::dense_roots(&seen_omega, &seen_g).map_err(refuse)?;
+            let found = secular::dense_roots(&seen_omega, &seen_damping, &seen_g).map_err(refuse)?;
             for (&j, pair) in seen.iter().zip(&found) {
                 pairs[j] = *pair;
             }
             for z in found.iter().flatten() {
-                roots.push(Root { s: *z, anchor: None, u: secular::null_vector(&seen_omega, &seen_g, *z) });
+                roots.push(Root { s: *z, anchor: None, u: secular::null_vector(&seen_omega, &seen_damping, &seen_g, *z) });
             }
             "dense"
         }
     };
-    let spectrum = ErrorSpectrum { omega: omega.clone(), g, roots };
+    let spectrum = ErrorSpectrum { omega: omega.clone(), damping: damping.clone(), g, roots };
     let error_eigenvalues: Vec<C64> = pairs.iter().flatten().copied().collect();
     let decay_rate: Vec<f64> = pairs.iter().map(|[x, y]| -x.re.max(y.re)).collect();
     let slowest_decay_rate = slowest_decay_rate(&error_eigenvalues);

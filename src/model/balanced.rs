@@ -8,7 +8,9 @@
 //! propagation. Here are the scale, J and the model's B and C in them, once.
 
 use crate::model::galerkin::Galerkin;
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
+
+type C64 = Complex<f64>;
 
 /// The balanced form of a Galerkin model's modes.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,14 +19,36 @@ pub struct Balanced {
     pub omega: Vec<f64>,
     /// D's diagonal: (omega_j, 1) per mode
     pub scale: Vec<f64>,
+    /// d_j, the damping of each mode (0 undamped)
+    pub damping: Vec<f64>,
 }
 
 impl Balanced {
+    /// The undamped modes of these eigenvalues.
     pub fn new(lambda: &[f64]) -> Balanced {
-        Balanced { omega: lambda.iter().map(|l| l.sqrt()).collect(), scale: scale(lambda, 0) }
+        Balanced { omega: lambda.iter().map(|l| l.sqrt()).collect(), scale: scale(lambda, 0), damping: vec![0.0; lambda.len()] }
     }
 
-    /// J = blockdiag([[0, omega_j], [-omega_j, 0]]): A in these coordinates.
+    /// A model's modes, with its damping.
+    pub fn of(model: &Galerkin) -> Balanced {
+        Balanced { damping: model.damping.clone(), ..Balanced::new(&model.lambda) }
+    }
+
+    /// The poles of mode j, s^2 + d_j s + omega_j^2 = 0 ([`poles`]).
+    pub fn poles(&self, j: usize) -> [C64; 2] {
+        poles(self.omega[j], self.damping[j])
+    }
+
+    /// A in these coordinates: J with -d_j in each p row's diagonal.
+    pub fn a(&self) -> DMatrix<f64> {
+        let mut a = self.j();
+        for (k, &d) in self.damping.iter().enumerate().filter(|(_, d)| **d != 0.0) {
+            a[(2 * k + 1, 2 * k + 1)] = -d;
+        }
+        a
+    }
+
+    /// J = blockdiag([[0, omega_j], [-omega_j, 0]]): A of the undamped modes.
     pub fn j(&self) -> DMatrix<f64> {
         let n = self.omega.len();
         let mut j = DMatrix::zeros(2 * n, 2 * n);
@@ -50,4 +74,22 @@ impl Balanced {
 /// other states (an exosystem's): (sqrt(lambda_j), 1) per pair, 1 for the rest.
 pub fn scale(lambda: &[f64], extra: usize) -> Vec<f64> {
     lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).chain(std::iter::repeat_n(1.0, extra)).collect()
+}
+
+/// The roots of s^2 + d s + omega^2, the upper (or the larger real) first:
+/// +-i omega undamped, -d/2 +- i sqrt(omega^2 - d^2/4) underdamped, two real
+/// roots overdamped (the smaller in size as c / q, without cancellation).
+pub fn poles(omega: f64, d: f64) -> [C64; 2] {
+    if d == 0.0 {
+        return [C64::new(0.0, omega), C64::new(0.0, -omega)];
+    }
+    let half = 0.5 * d;
+    let discriminant = (omega - half) * (omega + half);
+    if discriminant >= 0.0 {
+        let nu = discriminant.sqrt();
+        [C64::new(-half, nu), C64::new(-half, -nu)]
+    } else {
+        let large = -(half + (-discriminant).sqrt());
+        [C64::new(omega * omega / large, 0.0), C64::new(large, 0.0)]
+    }
 }

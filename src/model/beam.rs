@@ -40,6 +40,39 @@ pub struct Beam {
     pub m: f64,
     /// shaker stiffness kappa (N/m), kappa >= 0
     pub kappa: f64,
+    /// Rayleigh damping of the beam and the body (none by default)
+    #[serde(skip_serializing_if = "Damping::is_none")]
+    pub damping: Damping,
+}
+
+/// Rayleigh (proportional) damping, model.md: every inertia term gets alpha
+/// times its velocity and every stiffness term beta times its rate, the
+/// body's m and kappa included, rho (w_tt + alpha w_t) + EI (w + beta w_t)''''
+/// = f. The undamped modes stay modes, and mode j's equation is q_j'' +
+/// (alpha + beta lambda_j) q_j' + lambda_j q_j = b_j . u.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Damping {
+    /// alpha (1/s), of the inertia terms
+    pub alpha: f64,
+    /// beta (s), of the stiffness terms
+    pub beta: f64,
+}
+
+impl Damping {
+    /// 2 zeta omega = alpha + beta lambda of a mode of eigenvalue lambda.
+    pub fn of(&self, lambda: f64) -> f64 {
+        self.alpha + self.beta * lambda
+    }
+
+    /// zeta = (alpha / omega + beta omega) / 2 of a mode of eigenvalue lambda.
+    pub fn zeta(&self, lambda: f64) -> f64 {
+        let omega = lambda.sqrt();
+        0.5 * (self.alpha / omega + self.beta * omega)
+    }
+
+    pub fn is_none(&self) -> bool {
+        self.alpha == 0.0 && self.beta == 0.0
+    }
 }
 
 impl Beam {
@@ -53,6 +86,7 @@ impl Beam {
             rho: 2660.0 * 2.25e-4,
             m: 0.045,
             kappa: 2630.0,
+            damping: Damping::default(),
         }
     }
 
@@ -64,6 +98,8 @@ impl Beam {
         positive("beam.rho", b.rho)?;
         non_negative("beam.m", b.m)?;
         non_negative("beam.kappa", b.kappa)?;
+        non_negative("beam.damping.alpha", b.damping.alpha)?;
+        non_negative("beam.damping.beta", b.damping.beta)?;
         finite("beam.l0", b.l0)?;
         if !(b.l0 > 0.0 && b.l0 < b.l) {
             return Err(InputError::new(
@@ -91,6 +127,11 @@ impl Beam {
             ));
         }
         Ok(beam)
+    }
+
+    /// The same beam without damping: what its modes depend on.
+    pub fn undamped(&self) -> Beam {
+        Beam { damping: Damping::default(), ..self.clone() }
     }
 
     /// Bending stiffness EI.

@@ -6,11 +6,13 @@
 //! ```
 //!
 //! i.e. z' = A z + B u, y = C z with z = (q_1, p_1, ..., q_N, p_N),
-//! A = diag([[0, 1], [-lambda_j, 0]]), B rows p_j = b_j, C columns q_j = c_j.
+//! A = diag([[0, 1], [-lambda_j, -d_j]]) (d_j the Rayleigh damping, 0
+//! undamped), B rows p_j = b_j, C columns q_j = c_j.
 //! The modes have unit H-norm, so b_j0 = W_j(l0) for the shaker force.
 //! The sensors and actuators the scenario names live here, with what they
 //! read of a mode and how it moves them.
 
+use crate::model::beam::Damping;
 use crate::model::modes::Mode;
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -106,6 +108,9 @@ pub struct Galerkin {
     pub c: DMatrix<f64>,
     /// per mode: the controllability margin ([`input_margin`])
     pub input_margin: Vec<f64>,
+    /// per mode: d_j = alpha + beta lambda_j = 2 zeta_j omega_j, the damping
+    /// of its equation q_j'' + d_j q_j' + lambda_j q_j = b_j . u (0 undamped)
+    pub damping: Vec<f64>,
 }
 
 impl Galerkin {
@@ -118,9 +123,21 @@ impl Galerkin {
         Galerkin {
             lambda: modes.iter().map(|m| m.lambda).collect(),
             input_margin: modes.iter().zip(&rows).map(|(m, bj)| input_margin(m, bj)).collect(),
+            damping: vec![0.0; modes.len()],
             b,
             c,
         }
+    }
+
+    /// The model with Rayleigh damping: d_j = alpha + beta lambda_j.
+    pub fn damped(mut self, damping: &Damping) -> Galerkin {
+        self.damping = self.lambda.iter().map(|&l| damping.of(l)).collect();
+        self
+    }
+
+    /// True when some mode is damped.
+    pub fn is_damped(&self) -> bool {
+        self.damping.iter().any(|&d| d != 0.0)
     }
 
     /// True when some input moves mode j (its margin exceeds [`MARGIN_TOLERANCE`]).
@@ -135,6 +152,7 @@ impl Galerkin {
             b: self.b.rows(0, n).clone_owned(),
             c: self.c.rows(0, n).clone_owned(),
             input_margin: self.input_margin[..n].to_vec(),
+            damping: self.damping[..n].to_vec(),
         }
     }
 
@@ -146,6 +164,7 @@ impl Galerkin {
             b: self.b.select_rows(chosen),
             c: self.c.select_rows(chosen),
             input_margin: chosen.iter().map(|&j| self.input_margin[j]).collect(),
+            damping: chosen.iter().map(|&j| self.damping[j]).collect(),
         }
     }
 
@@ -181,6 +200,9 @@ impl Galerkin {
         for (j, &lambda) in self.lambda.iter().enumerate() {
             a[2 * j][2 * j + 1] = 1.0;
             a[2 * j + 1][2 * j] = -lambda;
+            if self.damping[j] != 0.0 {
+                a[2 * j + 1][2 * j + 1] = -self.damping[j];
+            }
         }
         a
     }

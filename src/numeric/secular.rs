@@ -40,11 +40,14 @@ pub fn skew_blocks(omega: &[f64]) -> DMatrix<f64> {
     j
 }
 
-/// B = J - G G^T: J skew with blocks [[0, omega_j], [-omega_j, 0]], G in
-/// the first row of each block.
-pub fn matrix(omega: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
+/// B = J - D - G G^T: J skew with blocks [[0, omega_j], [-omega_j, 0]], D
+/// the damping d_j of each block's second row, G in its first row.
+pub fn matrix(omega: &[f64], damping: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
     let n = omega.len();
     let mut b = skew_blocks(omega);
+    for (k, &d) in damping.iter().enumerate().filter(|(_, d)| **d != 0.0) {
+        b[(2 * k + 1, 2 * k + 1)] = -d;
+    }
     for j in 0..n {
         for k in 0..n {
             b[(2 * j, 2 * k)] -= g[j].iter().zip(&g[k]).map(|(x, y)| x * y).sum::<f64>();
@@ -103,17 +106,17 @@ fn neighbour_gap(omega: &[f64], a: usize) -> f64 {
 /// where that does not settle, each by Newton's iteration from its Schur
 /// value; then real roots made exactly real and complex ones exact conjugate
 /// pairs. None when neither gives distinct roots that pair up.
-fn polish(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64) -> Option<Vec<C64>> {
+fn polish(work: &mut Work, omega: &[f64], damping: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64) -> Option<Vec<C64>> {
     let omega_max = omega.iter().copied().fold(0.0, f64::max);
-    let together = aberth_all(work, omega, g, located, scale, omega_max).and_then(|z| paired(&z, omega_max));
+    let together = aberth_all(work, omega, damping, g, located, scale, omega_max).and_then(|z| paired(&z, omega_max));
     together.or_else(|| {
-        let each: Option<Vec<C64>> = located.iter().map(|&x| newton_from(work, omega, g, x, omega_max)).collect();
+        let each: Option<Vec<C64>> = located.iter().map(|&x| newton_from(work, omega, damping, g, x, omega_max)).collect();
         paired(&each?, omega_max)
     })
 }
 
 /// Aberth's iteration on all roots at once (see [`polish`]).
-fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64, omega_max: f64) -> Option<Vec<C64>> {
+fn aberth_all(work: &mut Work, omega: &[f64], damping: &[f64], g: &[Vec<f64>], located: &[C64], scale: f64, omega_max: f64) -> Option<Vec<C64>> {
     let count = located.len();
     let mut z: Vec<C64> = located
         .iter()
@@ -131,7 +134,7 @@ fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], s
             if done[k] {
                 continue;
             }
-            let newton = work.unanchored_step(omega, g, z[k])?;
+            let newton = work.unanchored_step(omega, damping, g, z[k])?;
             let repulsion: C64 = (0..count).filter(|&j| j != k).map(|j| (z[k] - z[j]).inv()).sum();
             let step = newton / (C64::new(1.0, 0.0) - newton * repulsion);
             if !(step.re.is_finite() && step.im.is_finite()) {
@@ -153,10 +156,10 @@ fn aberth_all(work: &mut Work, omega: &[f64], g: &[Vec<f64>], located: &[C64], s
 
 /// Newton's iteration on the secular equation from one Schur value; a real
 /// value stays real.
-fn newton_from(work: &mut Work, omega: &[f64], g: &[Vec<f64>], x: C64, omega_max: f64) -> Option<C64> {
+fn newton_from(work: &mut Work, omega: &[f64], damping: &[f64], g: &[Vec<f64>], x: C64, omega_max: f64) -> Option<C64> {
     let mut z = x;
     for iteration in 0..POLISH_ITERATIONS {
-        let mut step = work.unanchored_step(omega, g, z)?;
+        let mut step = work.unanchored_step(omega, damping, g, z)?;
         if x.im == 0.0 {
             step.im = 0.0;
         }
@@ -256,11 +259,11 @@ impl Work {
 
     /// The null vector of M(s) at an unanchored root, by two steps of
     /// inverse iteration; [1] for one sensor.
-    fn null_vector(&mut self, omega: &[f64], g: &[Vec<f64>], s: C64) -> Vec<C64> {
+    fn null_vector(&mut self, omega: &[f64], damping: &[f64], g: &[Vec<f64>], s: C64) -> Vec<C64> {
         if self.sensors == 1 {
             return vec![C64::new(1.0, 0.0)];
         }
-        self.unanchored_step(omega, g, s);
+        self.unanchored_step(omega, damping, g, s);
         let lu = self.r.clone().lu();
         let mut u = DMatrix::from_element(self.sensors, 1, C64::new(1.0, 0.0));
         for _ in 0..2 {
@@ -275,9 +278,11 @@ impl Work {
     }
 
     /// Newton's correction p(s) / p'(s) of the secular equation, unanchored:
-    /// p'/p = sum_j 2 s / (s^2 + omega_j^2) + tr(M^-1 M'); 0 where M(s) is
-    /// exactly singular (s is a root to rounding). Also leaves M(s) in `r`.
-    fn unanchored_step(&mut self, omega: &[f64], g: &[Vec<f64>], s: C64) -> Option<C64> {
+    /// p'/p = sum_j (2 s + d_j) / Delta_j + tr(M^-1 M'), Delta_j = s^2 + d_j s
+    /// + omega_j^2 and M = I + sum_j (s + d_j) / Delta_j g_j g_j^T; 0 where
+    /// M(s) is exactly singular (s is a root to rounding). Also leaves M(s)
+    /// in `r`.
+    fn unanchored_step(&mut self, omega: &[f64], damping: &[f64], g: &[Vec<f64>], s: C64) -> Option<C64> {
         let one = C64::new(1.0, 0.0);
         let zero = C64::new(0.0, 0.0);
         self.r.fill(zero);
@@ -286,11 +291,17 @@ impl Work {
             self.r[(i, i)] = one;
         }
         let mut poles = zero;
-        for (gj, &w) in g.iter().zip(omega) {
-            let (minus, plus) = ((s - C64::new(0.0, w)).inv(), (s + C64::new(0.0, w)).inv());
-            poles += minus + plus;
-            let value = 0.5 * (minus + plus);
-            let slope = -0.5 * (minus * minus + plus * plus);
+        for ((gj, &w), &d) in g.iter().zip(omega).zip(damping) {
+            let (value, slope) = if d == 0.0 {
+                // the poles +-i omega apart: no cancellation next to either
+                let (minus, plus) = ((s - C64::new(0.0, w)).inv(), (s + C64::new(0.0, w)).inv());
+                poles += minus + plus;
+                (0.5 * (minus + plus), -0.5 * (minus * minus + plus * plus))
+            } else {
+                let delta = (s * s + d * s + w * w).inv();
+                poles += (2.0 * s + d) * delta;
+                ((s + d) * delta, (delta - (s + d) * (2.0 * s + d) * delta * delta))
+            };
             for p in 0..self.sensors {
                 for q in 0..self.sensors {
                     let gg = gj[p] * gj[q];
@@ -369,23 +380,27 @@ impl Work {
 /// + omega_j^2) det M(s) itself ([`polish`]), whose slow overdamped roots (s
 /// ~ -omega^2 / g^2) are well-conditioned: the decay rates come out to full
 /// relative accuracy.
-/// Theorem 1 (Re s <= 0) and the trace (sum of the roots = -sum |g_j|^2) are
+/// With damping (d_j > 0) this is the only path: the poles of p are the
+/// damped ones, -d_j / 2 +- i sqrt(omega_j^2 - d_j^2 / 4), and the roots
+/// near them are known to eps |s|, which is relative accuracy of their decay
+/// rates to eps / zeta_j.
+/// Theorem 1 (Re s <= 0) and the trace (sum of the roots = -sum |g_j|^2 - sum d_j) are
 /// checked; where double precision cannot resolve the spectrum the gain is
 /// refused. Two per mode, modes in ascending order of |Im|, the one with Im
 /// >= 0 first.
-pub fn dense_roots(omega: &[f64], g: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, &'static str> {
+pub fn dense_roots(omega: &[f64], damping: &[f64], g: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, &'static str> {
     let n = omega.len();
     let refuse = |why: &'static str| why;
     if n == 0 {
         return Ok(Vec::new());
     }
     let sensors = g[0].len();
-    let b = matrix(omega, g);
+    let b = matrix(omega, damping, g);
     let trace = b.trace();
     let scale = b.norm();
     let located = crate::numeric::eigen::dense_eigenvalues(b, 10 * 2 * n.max(10)).ok_or_else(|| refuse("the Schur iteration did not converge"))?;
     let mut work = Work::new(sensors);
-    let mut roots = polish(&mut work, omega, g, &located, scale).ok_or_else(|| refuse("the secular iteration from the Schur values did not settle"))?;
+    let mut roots = polish(&mut work, omega, damping, g, &located, scale).ok_or_else(|| refuse("the secular iteration from the Schur values did not settle"))?;
     let sum: f64 = roots.iter().map(|z| z.re).sum();
     if roots.iter().any(|z| z.re > 0.0 || !z.re.is_finite() || !z.im.is_finite()) || (sum - trace).abs() > 1e-8 * trace.abs().max(scale) {
         return Err(refuse("the refined roots contradict Theorem 1 or the trace"));
@@ -403,6 +418,6 @@ pub fn anchored_null_vector(omega: &[f64], g: &[Vec<f64>], a: usize, tau: C64) -
 
 /// The null vector of M(s) at an unanchored root (two steps of inverse
 /// iteration; [1] for one sensor).
-pub fn null_vector(omega: &[f64], g: &[Vec<f64>], s: C64) -> Vec<C64> {
-    Work::new(g.first().map_or(0, Vec::len)).null_vector(omega, g, s)
+pub fn null_vector(omega: &[f64], damping: &[f64], g: &[Vec<f64>], s: C64) -> Vec<C64> {
+    Work::new(g.first().map_or(0, Vec::len)).null_vector(omega, damping, g, s)
 }

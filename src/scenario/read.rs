@@ -133,12 +133,23 @@ pub(super) fn read_control(value: Option<(&str, &Json)>, modes: usize, inputs: u
 pub(super) fn read_beam(value: Option<(&str, &Json)>) -> Result<Beam, InputError> {
     let mut beam = Beam::paper();
     if let Some((path, v)) = value {
-        let entries = Field { path, value: v }.object(&["l", "l0", "E", "I", "rho", "m", "kappa"])?;
+        let entries = Field { path, value: v }.object(&["l", "l0", "E", "I", "rho", "m", "kappa", "damping"])?;
         for (key, v) in entries {
             if matches!(v, Json::Null) {
                 continue;
             }
             let p = join(path, key);
+            if key == "damping" {
+                let entries = Field { path: &p, value: v }.object(&["alpha", "beta"])?;
+                for (k, d) in entries {
+                    if matches!(d, Json::Null) {
+                        continue;
+                    }
+                    let x = Field { path: &join(&p, k), value: d }.number()?;
+                    if k == "alpha" { beam.damping.alpha = x } else { beam.damping.beta = x }
+                }
+                continue;
+            }
             let x = Field { path: &p, value: v }.number()?;
             match key.as_str() {
                 "l" => beam.l = x,

@@ -49,6 +49,9 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         let (qr, pr) = (np + 2 * j, np + 2 * j + 1);
         mz[(qr, pr)] = 1.0;
         mz[(pr, qr)] = -plant.lambda[j];
+        if plant.damping[j] != 0.0 {
+            mz[(pr, pr)] = -plant.damping[j];
+        }
         for k in 0..n {
             mz[(qr, np + 2 * k)] -= fc(j, k);
         }
@@ -66,7 +69,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         x0[2 * j] = initial.q.value(j);
         x0[2 * j + 1] = initial.p.value(j);
     }
-    let rotations: Vec<(usize, f64)> = exo.rotations_at(np + nh).collect();
+    let rotations: Vec<(usize, f64, f64)> = exo.rotations_at(np + nh).collect();
     let (states, errors) = if total == n {
         // the error alone in closed form, then the plant driven by it
         let errors = error_response(plant, observer, &e0, h, samples);

@@ -61,17 +61,20 @@ impl Exosystem {
     }
 
     /// Writes mode j of `plant` as the oscillator [q, p]' = [[0, 1], [-lambda,
-    /// 0]] [q, p] plus [0, b_j . u] at rows/columns row, row + 1 of m, its
+    /// -d]] [q, p] plus [0, b_j . u] at rows/columns row, row + 1 of m, its
     /// inputs read from the exosystem at `offset`.
     pub fn write_mode(&self, m: &mut DMatrix<f64>, row: usize, plant: &Galerkin, j: usize, offset: usize) {
         m[(row, row + 1)] = 1.0;
         m[(row + 1, row)] = -plant.lambda[j];
+        if plant.damping[j] != 0.0 {
+            m[(row + 1, row + 1)] = -plant.damping[j];
+        }
         self.write_drive(m, row + 1, &plant.b_row(j), offset);
     }
 
     /// The rotation blocks (first state, omega) moved by `offset`.
-    pub fn rotations_at(&self, offset: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.rotations.iter().map(move |&(state, omega)| (state + offset, omega))
+    pub fn rotations_at(&self, offset: usize) -> impl Iterator<Item = (usize, f64, f64)> + '_ {
+        self.rotations.iter().map(move |&(state, omega)| (state + offset, omega, 0.0))
     }
 
     /// The exosystem's state at t_k = k h, k < samples, in closed form (one

@@ -59,7 +59,7 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         }
         exo.write(&mut mx, ne + nr);
         let scale = balanced::scale(&plant.lambda, exo.dimension);
-        let mut rotations: Vec<(usize, f64)> = (0..rest).map(|r| (ne + 2 * r, plant.lambda[n + r].sqrt())).collect();
+        let mut rotations: Vec<(usize, f64, f64)> = (0..rest).map(|r| (ne + 2 * r, plant.lambda[n + r].sqrt(), plant.damping[n + r])).collect();
         rotations.extend(exo.rotations_at(ne + nr));
         // [z_rest; exosystem] is the plant's own response, already known:
         // only the error's rows are propagated

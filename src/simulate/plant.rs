@@ -44,7 +44,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
             exo.write_mode(&mut mg, 2 * r, plant, j, g);
             x0[2 * r] = initial.q.value(j);
             x0[2 * r + 1] = initial.p.value(j);
-            rotations.push((2 * r, plant.lambda[j].sqrt()));
+            rotations.push((2 * r, plant.lambda[j].sqrt(), plant.damping[j]));
         }
         exo.write(&mut mg, g);
         x0.rows_mut(g, exo.dimension).copy_from_slice(&exo.initial);

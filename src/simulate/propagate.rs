@@ -25,11 +25,13 @@ const BLOCK: usize = 32;
 /// x_{k-B..k} (one matrix product each, few roundings per sample); an
 /// interval holding onsets is split at them.
 ///
-/// `rotations` lists the diagonal 2 x 2 blocks (first index, omega) of a
+/// `rotations` lists the diagonal 2 x 2 blocks (first index, omega, d) of a
 /// block upper triangular M that are free oscillators, [[0, omega],
-/// [-omega, 0]] once balanced: their block of exp(M t) is set to the exact
-/// rotation, so that a free mode keeps its energy to rounding over any
-/// number of steps.
+/// [-omega, -d]] once balanced: their block of exp(M t) is set to its closed
+/// form (the exact rotation undamped, the damped oscillator's block with
+/// damping, over- and critically damped ones included), so that a free mode
+/// keeps its energy, or loses it exactly as it should, over any number of
+/// steps.
 ///
 /// `known` = (r, rows): the states from row r on are already known at every
 /// sample (one unbalanced series per state), as for a block upper
@@ -41,7 +43,7 @@ const BLOCK: usize = 32;
 pub fn propagate(
     m: &DMatrix<f64>,
     scale: &[f64],
-    rotations: &[(usize, f64)],
+    rotations: &[(usize, f64, f64)],
     x0: &DVector<f64>,
     h: f64,
     samples: usize,
@@ -76,16 +78,16 @@ pub fn propagate(
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
 /// x0, and rows from `computed` on hold the known states.
-fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
+fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
     let samples = out.ncols();
     let d = out.nrows();
     let exact_rotations = |mut e: DMatrix<f64>, t: f64| -> DMatrix<f64> {
-        for &(i, omega) in rotations {
-            let (sin, cos) = (omega * t).sin_cos();
-            e[(i, i)] = cos;
-            e[(i, i + 1)] = sin;
-            e[(i + 1, i)] = -sin;
-            e[(i + 1, i + 1)] = cos;
+        for &(i, omega, d) in rotations {
+            let block = oscillator(omega, d, t);
+            e[(i, i)] = block[0][0];
+            e[(i, i + 1)] = block[0][1];
+            e[(i + 1, i)] = block[1][0];
+            e[(i + 1, i + 1)] = block[1][1];
         }
         e
     };
@@ -169,4 +171,37 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64)], out: &mut DM
         out.view_mut((0, segment_end), (computed, 1)).copy_from(&x.rows(0, computed));
         k = segment_end + 1;
     }
+}
+
+/// exp(t [[0, omega], [-omega, -d]]) in closed form: the rotation by omega t
+/// undamped; with damping e^(-d t/2) (C I + S N), N = [[d/2, omega], [-omega,
+/// -d/2]], N^2 = -nu^2 I with nu^2 = omega^2 - d^2/4, C = cos(nu t) and S =
+/// sin(nu t)/nu underdamped (their limits 1 and t at critical damping,
+/// cosh and sinh overdamped, written with the decaying exponentials of the
+/// two real roots so that nothing overflows).
+pub fn oscillator(omega: f64, d: f64, t: f64) -> [[f64; 2]; 2] {
+    if d == 0.0 {
+        let (sin, cos) = (omega * t).sin_cos();
+        return [[cos, sin], [-sin, cos]];
+    }
+    let half = 0.5 * d;
+    let nu2 = (omega - half) * (omega + half);
+    let (c, s) = if nu2 >= 0.0 {
+        let nu = nu2.sqrt();
+        let x = nu * t;
+        let decay = (-half * t).exp();
+        // sin(x) / nu = t sinc(x), its series where x is small
+        let sinc = if x.abs() < 1e-4 { 1.0 - x * x / 6.0 } else { x.sin() / x };
+        (decay * x.cos(), decay * t * sinc)
+    } else {
+        // the roots -d/2 +- kappa: the slow one without cancellation
+        let kappa = (-nu2).sqrt();
+        let slow = -omega * omega / (half + kappa);
+        let fast = -(half + kappa);
+        let (es, ef) = ((slow * t).exp(), (fast * t).exp());
+        // (e^(slow t) - e^(fast t)) / (2 kappa) = e^(slow t) (1 - e^(-2 kappa t)) / (2 kappa)
+        let sinh = es * (-(-2.0 * kappa * t).exp_m1()) / (2.0 * kappa);
+        (0.5 * (es + ef), sinh)
+    };
+    [[c + s * half, s * omega], [-s * omega, c - s * half]]
 }
