@@ -143,6 +143,12 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
                 )
             };
             if 2 * seen.len() > DENSE_LIMIT {
+                if galerkin.is_damped() {
+                    return Err(InputError::new(
+                        "beam.damping",
+                        format!("with damping the error spectrum comes from a dense decomposition, for at most {} observed modes (got {}); lower modes, or remove the damping", DENSE_LIMIT / 2, seen.len()),
+                    ));
+                }
                 return Err(refuse("too many modes for the dense fallback"));
             }
             let found = secular::dense_roots(&seen_omega, &seen_damping, &seen_g).map_err(refuse)?;

@@ -90,6 +90,8 @@ pub struct Demand {
     pub kalman: bool,
     /// observer-based feedback (`control`)
     pub control: bool,
+    /// Rayleigh damping: the error spectrum by the dense fallback, always
+    pub damped: bool,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -154,7 +156,7 @@ impl Demand {
         let inputs = 1.0 + self.actuators as f64;
         // the observer only sees C through C C^T: min(S, N) effective sensors
         let r = s.min(n);
-        let observer = observer(n, r, 2 * self.modes <= DENSE_LIMIT) + s * n * r;
+        let observer = if self.damped { schur(2.0 * n) + 2.0 * secular(POLISH_ITERATIONS, 2.0 * n, n, r) } else { observer(n, r, 2 * self.modes <= DENSE_LIMIT) } + s * n * r;
         let mut shares = vec![
             Share {
                 field: "modes",

@@ -293,6 +293,7 @@ impl Scenario {
             placement_points: self.design.placement.as_ref().map(|p| p.points),
             kalman: self.design.kalman.is_some(),
             control: self.control.is_some(),
+            damped: !self.beam.damping.is_none(),
         }
     }
 }

@@ -205,3 +205,32 @@ pub fn oscillator(omega: f64, d: f64, t: f64) -> [[f64; 2]; 2] {
     };
     [[c + s * half, s * omega], [-s * omega, c - s * half]]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::oscillator;
+    use nalgebra::DMatrix;
+
+    /// The closed-form block against the Pade exponential of its 2 x 2
+    /// matrix, under-, critically and overdamped, for short and long t.
+    #[test]
+    fn a_damped_oscillators_block_is_its_exponential() {
+        for (omega, d) in [(3.0, 0.0), (3.0, 0.01), (3.0, 2.0), (3.0, 6.0), (3.0, 6.0 + 1e-9), (3.0, 6.0 - 1e-9), (3.0, 40.0), (1e3, 1e-4)] {
+            for t in [1e-6, 0.01, 0.3, 2.0, 7.5] {
+                let a = DMatrix::from_row_slice(2, 2, &[0.0, omega, -omega, -d]) * t;
+                let exact = crate::numeric::expm::expm(&a);
+                let block = oscillator(omega, d, t);
+                let scale = exact.amax().max(1e-300);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        assert!((block[i][j] - exact[(i, j)]).abs() <= 1e-12 * scale, "omega {omega}, d {d}, t {t}: [{i}][{j}] {} vs {}", block[i][j], exact[(i, j)]);
+                    }
+                }
+            }
+        }
+        // heavily overdamped over a long time: the slow root's decay, no overflow
+        let block = oscillator(1.0, 1e6, 1e3);
+        assert!(block.iter().flatten().all(|v| v.is_finite()));
+        assert!((block[0][0] - (-1e-6 * 1e3f64).exp()).abs() < 1e-9, "{block:?}");
+    }
+}

@@ -180,7 +180,23 @@ pub fn legal(r: &mut Rng) -> Value {
         };
         s.insert("control".into(), control);
     }
+    // drawn after everything else: Rayleigh damping, light to overdamped
+    if r.chance(0.2) {
+        let damping = damping(r);
+        s["beam"]["damping"] = damping;
+    }
     Value::Object(s)
+}
+
+/// Rayleigh damping (issue 21): zeta of 1e-4 to 2e-2 at the first modes,
+/// and sometimes enough to overdamp them, either term alone or both.
+fn damping(r: &mut Rng) -> Value {
+    match r.int(0, 3) {
+        0 => json!({"alpha": r.log(1e-3, 10.0)}),
+        1 => json!({"beta": r.log(1e-8, 1e-3)}),
+        2 => json!({"alpha": r.log(1e-3, 10.0), "beta": r.log(1e-8, 1e-4)}),
+        _ => json!({"alpha": r.log(10.0, 1e4)}),
+    }
 }
 
 /// A legal scenario with one thing broken: a wrong type, a value out of
@@ -277,6 +293,9 @@ pub fn feedback(r: &mut Rng) -> Value {
         s["simulation"] = json!(false);
     } else {
         s["simulation"] = json!({"horizon": r.log(1e-2, 30.0), "samples": r.int(2, 301), "plant_modes": r.int(modes, 4 * modes)});
+    }
+    if r.chance(0.3) {
+        s["beam"]["damping"] = damping(r);
     }
     s["control"] = if r.chance(0.85) {
         json!({"kind": "lqr", "state_weight": r.log(1e-4, 1e8), "input_weight": r.log(1e-6, 1e4)})

@@ -147,6 +147,7 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
     }
     let model = beam_observer::Model::new(&scenario.beam, total);
     let plant = beam_observer::model::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators);
+    let damping = |j: usize| scenario.beam.damping.alpha + scenario.beam.damping.beta * plant.lambda[j];
     let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
     let scale: Vec<f64> = omega.iter().chain(&omega[..n]).flat_map(|&w| [w, 1.0]).collect();
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
@@ -156,6 +157,7 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
     for j in 0..total {
         m[(2 * j, 2 * j + 1)] = 1.0;
         m[(2 * j + 1, 2 * j)] = -plant.lambda[j];
+        m[(2 * j + 1, 2 * j + 1)] = -damping(j);
         for col in 0..2 * n {
             m[(2 * j + 1, np + col)] = -(0..inputs).map(|i| plant.b[(j, i)] * c.K[i][col]).sum::<f64>();
         }
@@ -171,6 +173,7 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
             m[(np + row, np + row + 1)] += 1.0;
         } else {
             m[(np + row, np + row - 1)] -= plant.lambda[row / 2];
+            m[(np + row, np + row)] -= damping(row / 2);
             for col in 0..2 * n {
                 m[(np + row, np + col)] -= (0..inputs).map(|i| plant.b[(row / 2, i)] * c.K[i][col]).sum::<f64>();
             }
