@@ -12,7 +12,9 @@
 //! - the wings, each a design over the model: `estimate` (Lemma 3, Theorem
 //!   1's observer, the Kalman filter), `control` (the LQR, the loop and its
 //!   spillover), `simulate` (one simulator for every loop), `design` (the
-//!   gain sweep, the placement map, the filter beside the observer);
+//!   gain sweep, the placement map, the filter beside the observer),
+//!   `frequency` (the transfer functions of the continuum, the model and
+//!   the loop);
 //! - `report`: the analysis JSON and its notes;
 //! - this file: [`Model`], which keeps the solved spectrum, and
 //!   [`analyze`], the pipeline scenario -> model -> designs -> loop ->
@@ -23,6 +25,7 @@ pub mod control;
 pub mod design;
 pub mod error;
 pub mod estimate;
+pub mod frequency;
 pub mod model;
 pub mod numeric;
 pub mod progress;
@@ -136,7 +139,14 @@ impl Model {
             None => None,
         };
         let placement = scenario.design.placement.as_ref().map(|spec| design::placement(observed, beam.l0, amplitude, spec));
-        Ok(report::analysis(Parts { scenario, modes: observed, galerkin: &galerkin, observability, observer: &observer, feedback, simulation, kalman, tuning, placement }))
+        let frequency = match &scenario.frequency {
+            Some(spec) => {
+                let parts = feedback.as_ref().map(|f| frequency::LoopParts { plant: &plant, observer: &observer, gain: &f.gain });
+                Some(frequency::response(beam, &scenario.sensors, &scenario.actuators, &galerkin, spec, parts)?)
+            }
+            None => None,
+        };
+        Ok(report::analysis(Parts { scenario, modes: observed, galerkin: &galerkin, observability, observer: &observer, feedback, simulation, kalman, tuning, placement, frequency }))
     }
 
     /// The plant's response for `scenario`, from the cache when only sensors

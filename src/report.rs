@@ -7,6 +7,7 @@ use crate::control::feedback::Feedback;
 use crate::design::{Kalman, Placement, Tuning};
 use crate::estimate::observability::Observability;
 use crate::estimate::observer::Observer;
+use crate::frequency::Frequency;
 use crate::model::galerkin::Galerkin;
 use crate::model::modes::Mode;
 use crate::model::spectrum::ModeKind;
@@ -46,6 +47,9 @@ pub struct Analysis {
     /// observer-based feedback, when `control` asks for it
     #[serde(skip_serializing_if = "Option::is_none")]
     pub control: Option<crate::control::feedback::ControlReport>,
+    /// the frequency response, when `frequency` asks for it
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<Frequency>,
     /// what the tool decided on the user's behalf (e.g. a skipped simulation)
     pub notes: Vec<String>,
 }
@@ -204,12 +208,13 @@ pub struct Parts<'a> {
     pub kalman: Option<Kalman>,
     pub tuning: Option<Tuning>,
     pub placement: Option<Placement>,
+    pub frequency: Option<Frequency>,
 }
 
 /// The analysis JSON of the wings' results: the mode table, the reports,
 /// the series the scenario keeps, and the notes.
 pub fn analysis(parts: Parts) -> Analysis {
-    let Parts { scenario, modes, galerkin, observability, observer, feedback, mut simulation, kalman, tuning, placement } = parts;
+    let Parts { scenario, modes, galerkin, observability, observer, feedback, mut simulation, kalman, tuning, placement, frequency } = parts;
     let (n, beam) = (scenario.modes, &scenario.beam);
     let mut notes = Vec::new();
     if scenario.simulation.is_none() && n > MAX_SIMULATED_MODES {
@@ -273,6 +278,7 @@ pub fn analysis(parts: Parts) -> Analysis {
         placement,
         kalman,
         control: feedback.map(|f| f.report),
+        frequency,
         notes,
     }
 }

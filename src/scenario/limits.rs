@@ -67,6 +67,10 @@ pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
 /// Riccati equation's roots (which belong to the exact optimum).
 pub const TRUSTED_RESIDUAL: f64 = 1e-9;
 
+/// Operations of one evaluation of the continuum's Green's function at its
+/// worst (the static part and the modal series at the lowest frequencies).
+pub const FREQUENCY_EVALUATION: f64 = 4.0e4;
+
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
 /// The memory budget: numbers one analysis holds.
@@ -92,6 +96,8 @@ pub struct Demand {
     pub control: bool,
     /// Rayleigh damping: the error spectrum by the dense fallback, always
     pub damped: bool,
+    /// the frequency response's points
+    pub frequency_points: Option<usize>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -202,6 +208,23 @@ impl Demand {
         }
         if self.control {
             shares.push(self.control_share());
+        }
+        if let Some(points) = self.frequency_points {
+            // per point: the continuum's Green's function for every sensor
+            // and input reading (a patch has two ends) and every pair, each
+            // at most FREQUENCY_EVALUATION; the N-mode model's sum; with
+            // feedback a complex solve of the observer's 2N x 2N matrix
+            let p = points as f64;
+            let (readings, inputs) = (2.0 * s, 2.0 * inputs);
+            let exact = p * (readings + inputs + readings * inputs) * FREQUENCY_EVALUATION;
+            let galerkin = p * n * s * inputs * 8.0;
+            let closed = if self.control { p * 32.0 * (2.0 * n).powi(3) } else { 0.0 };
+            shares.push(Share {
+                field: "frequency.points",
+                operations: exact + galerkin + closed,
+                values: p * s * inputs * 6.0,
+                what: format!("a frequency response of {points} points for {} sensors and {} inputs", self.sensors, 1 + self.actuators),
+            });
         }
         if let Some(sim) = &self.simulation {
             shares.extend(self.simulation_shares(sim, r));
@@ -389,6 +412,8 @@ const FIELD: Remedy = Remedy {
     },
 };
 
+const FREQUENCY: Remedy = Remedy { words: "lower frequency.points", apply: |d| d.frequency_points = d.frequency_points.map(|_| 2) };
+
 /// The changes that fit each share's field, in the order a refusal names
 /// them; the last entry serves the simulation's other shares.
 const REMEDIES: &[(&str, &[Remedy])] = &[
@@ -401,6 +426,7 @@ const REMEDIES: &[(&str, &[Remedy])] = &[
     ("design.kalman", &[MODES, SENSORS, SAMPLES, NO_KALMAN]),
     ("input", &[STEPS, PLANT, NO_SIMULATION]),
     ("simulation.field", &[FIELD]),
+    ("frequency.points", &[FREQUENCY, SENSORS, MODES]),
     ("control", &[PLANT, MODES, SAMPLES, STEPS, NO_SIMULATION, NO_CONTROL]),
     ("simulation.samples", &[SAMPLES, PLANT, SENSORS, NO_SIMULATION]),
 ];

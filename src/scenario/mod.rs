@@ -146,6 +146,31 @@ pub struct Scenario {
     pub design: Design,
     /// observer-based feedback (`control`), None without
     pub control: Option<Control>,
+    /// the frequency response (`frequency`), None without
+    pub frequency: Option<FrequencySpec>,
+}
+
+/// Log-spaced frequencies omega_k from `from` to `to` (rad/s), both ends
+/// included (`frequency`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrequencySpec {
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+}
+
+impl Default for FrequencySpec {
+    fn default() -> FrequencySpec {
+        FrequencySpec { from: 1.0, to: 1e4, points: 400 }
+    }
+}
+
+impl FrequencySpec {
+    /// omega_k = from (to / from)^(k / (points - 1)), the last exactly `to`.
+    pub fn omega(&self) -> Vec<f64> {
+        let (a, b) = (self.from.ln(), self.to.ln());
+        (0..self.points).map(|k| if k + 1 == self.points { self.to } else if k == 0 { self.from } else { (a + (b - a) * k as f64 / (self.points - 1) as f64).exp() }).collect()
+    }
 }
 
 /// The feedback u = u_ext - K z_hat through every input (the shaker force,
@@ -227,6 +252,7 @@ const SCENARIO_FIELDS: &[&str] = &[
     "output",
     "design",
     "control",
+    "frequency",
 ];
 
 impl Scenario {
@@ -267,7 +293,8 @@ impl Scenario {
         let output = read_output(field("output"), modes)?;
         let design = read_design(field("design"), modes, sensors.len())?;
         let control = read_control(field("control"), modes, 1 + actuators.len())?;
-        let scenario = Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design, control };
+        let frequency = read_frequency(field("frequency"))?;
+        let scenario = Scenario { beam, modes, sensors, actuators, gamma, input, initial, simulation, output, design, control, frequency };
         scenario.demand().check()?;
         Ok(scenario)
     }
@@ -294,6 +321,7 @@ impl Scenario {
             kalman: self.design.kalman.is_some(),
             control: self.control.is_some(),
             damped: !self.beam.damping.is_none(),
+            frequency_points: self.frequency.as_ref().map(|f| f.points),
         }
     }
 }

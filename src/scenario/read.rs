@@ -556,3 +556,29 @@ pub(super) fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<
     }
     Ok(output)
 }
+
+/// `frequency`: `true` (1 to 1e4 rad/s, 400 points), `false`, or
+/// `{"from", "to", "points"}` (rad/s, 0 < from < to, 2 to 2000 points).
+pub(super) fn read_frequency(value: Option<(&str, &Json)>) -> Result<Option<FrequencySpec>, InputError> {
+    let mut spec = FrequencySpec::default();
+    let entries = match value {
+        None | Some((_, Json::Bool(false))) | Some((_, Json::Null)) => return Ok(None),
+        Some((_, Json::Bool(true))) => return Ok(Some(spec)),
+        Some((path, v)) => Field { path, value: v }.object(&["from", "to", "points"])?,
+    };
+    for (key, slot) in [("from", &mut spec.from), ("to", &mut spec.to)] {
+        if let Some(v) = get(entries, key) {
+            let p = join("frequency", key);
+            *slot = Field { path: &p, value: v }.number()?;
+            positive(&p, *slot)?;
+        }
+    }
+    if spec.from >= spec.to {
+        return Err(InputError::new("frequency.to", format!("must be greater than from = {} (got {})", spec.from, spec.to)));
+    }
+    if let Some(v) = get(entries, "points") {
+        let p = join("frequency", "points");
+        spec.points = Field { path: &p, value: v }.integer(2, MAX_DESIGN_POINTS)?;
+    }
+    Ok(Some(spec))
+}

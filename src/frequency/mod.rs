@@ -1,0 +1,174 @@
+//! The frequency-response wing (`frequency`): on a log grid of omega, the
+//! transfer function from each input (the shaker force u_0, then each
+//! patch's torque) to each sensor of
+//!
+//! - the continuum itself, every mode included, with damping and the body
+//!   (`exact`, from `model::green`);
+//! - the observer's N-mode Galerkin model, sum_j c_sj b_ji / (s^2 + d_j s +
+//!   lambda_j) (`galerkin`): where the two part, the model stops being the
+//!   beam;
+//! - with feedback, the whole loop from u_ext to y with its plant of
+//!   plant_modes modes (`closed_loop`);
+//!
+//! and the real zeros of the undamped exact transfer function in the range
+//! (`zeros`, [`zeros`]).
+
+mod zeros;
+
+use crate::error::InputError;
+use crate::estimate::observer::Observer;
+use crate::model::beam::Beam;
+use crate::model::galerkin::{Actuator, Galerkin, Sensor};
+use crate::model::green::Continuum;
+use crate::scenario::FrequencySpec;
+use nalgebra::{Complex, DMatrix};
+use serde::Serialize;
+
+type C64 = Complex<f64>;
+
+/// A complex response over the grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Response {
+    pub re: Vec<f64>,
+    pub im: Vec<f64>,
+}
+
+/// The analysis's `frequency` (contract.md, "Damping and the frequency domain").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Frequency {
+    /// rad/s, log-spaced, both ends included
+    pub omega: Vec<f64>,
+    /// exact[s][i]: the continuum's transfer function from input i to sensor s
+    pub exact: Vec<Vec<Response>>,
+    /// galerkin[s][i]: the observer's N-mode model's
+    pub galerkin: Vec<Vec<Response>>,
+    /// zeros[s][i]: rad/s, ascending, the real zeros of the undamped exact
+    /// transfer function in [from, to]
+    pub zeros: Vec<Vec<Vec<f64>>>,
+    /// closed_loop[s][i]: from u_ext to y through the whole loop, with feedback
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closed_loop: Option<Vec<Vec<Response>>>,
+}
+
+/// What a sensor reads of the beam, or where an input acts on it: the
+/// derivative order and the points with their signs (a patch: the
+/// difference between its ends).
+#[derive(Clone, Debug)]
+pub(crate) struct Reading {
+    pub order: usize,
+    pub points: Vec<(f64, f64)>,
+}
+
+pub(crate) fn sensor_reading(sensor: &Sensor) -> Reading {
+    match *sensor {
+        Sensor::Displacement { at } => Reading { order: 0, points: vec![(at, 1.0)] },
+        Sensor::Strain { at } => Reading { order: 2, points: vec![(at, 1.0)] },
+        Sensor::StrainPatch { from, to } => Reading { order: 1, points: vec![(to, 1.0), (from, -1.0)] },
+    }
+}
+
+pub(crate) fn input_readings(l0: f64, actuators: &[Actuator]) -> Vec<Reading> {
+    std::iter::once(Reading { order: 0, points: vec![(l0, 1.0)] })
+        .chain(actuators.iter().map(|a| match *a {
+            Actuator::PiezoPatch { from, to } => Reading { order: 1, points: vec![(to, 1.0), (from, -1.0)] },
+        }))
+        .collect()
+}
+
+/// The continuum's H from `input` to `sensor` at one s, the body's
+/// correction factored (G(x, a) of each sensor point, G(a, xi) of each
+/// input point).
+pub(crate) fn exact_pair(c: &Continuum, sensor: &Reading, input: &Reading) -> C64 {
+    let mut total = C64::new(0.0, 0.0);
+    for &(x, sx) in &sensor.points {
+        for &(xi, si) in &input.points {
+            total += c.with_body(x, sensor.order, xi, input.order) * (sx * si);
+        }
+    }
+    total
+}
+
+/// The feedback loop the closed-loop response runs through: the plant of
+/// plant_modes modes, Theorem 1's observer of its first N and K.
+pub struct LoopParts<'a> {
+    pub plant: &'a Galerkin,
+    pub observer: &'a Observer,
+    pub gain: &'a DMatrix<f64>,
+}
+
+/// The frequency response of a scenario's beam, sensors and inputs
+/// (module doc); `model` is the observer's N-mode Galerkin model.
+pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: &Galerkin, spec: &FrequencySpec, feedback: Option<LoopParts>) -> Result<Frequency, InputError> {
+    let omega = spec.omega();
+    let readings: Vec<Reading> = sensors.iter().map(sensor_reading).collect();
+    let inputs = input_readings(beam.l0, actuators);
+    let (count, m) = (readings.len(), inputs.len());
+    let empty = || (0..count).map(|_| (0..m).map(|_| Response { re: Vec::with_capacity(omega.len()), im: Vec::with_capacity(omega.len()) }).collect::<Vec<_>>()).collect::<Vec<_>>();
+    let (mut exact, mut galerkin) = (empty(), empty());
+    let mut closed = feedback.as_ref().map(|_| empty());
+    for (k, &w) in omega.iter().enumerate() {
+        crate::progress::report(0.8 * k as f64 / omega.len() as f64);
+        let s = C64::new(0.0, w);
+        let continuum = Continuum::new(beam, s);
+        for (si, reading) in readings.iter().enumerate() {
+            for (ii, input) in inputs.iter().enumerate() {
+                let h = exact_pair(&continuum, reading, input);
+                let g = modal(model, si, ii, s, model.modes());
+                for (out, z) in [(&mut exact[si][ii], h), (&mut galerkin[si][ii], g)] {
+                    out.re.push(z.re);
+                    out.im.push(z.im);
+                }
+            }
+        }
+        if let (Some(parts), Some(closed)) = (&feedback, closed.as_mut()) {
+            let t = closed_loop(parts, s);
+            for si in 0..count {
+                for ii in 0..m {
+                    closed[si][ii].re.push(t[(si, ii)].re);
+                    closed[si][ii].im.push(t[(si, ii)].im);
+                }
+            }
+        }
+    }
+    if !exact.iter().flatten().chain(galerkin.iter().flatten()).all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
+        return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
+    }
+    crate::progress::report(0.8);
+    let zeros = zeros::zeros(beam, &readings, &inputs, spec.from, spec.to);
+    Ok(Frequency { omega, exact, galerkin, zeros, closed_loop: closed })
+}
+
+/// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin model.
+fn modal(model: &Galerkin, sensor: usize, input: usize, s: C64, count: usize) -> C64 {
+    (0..count).map(|j| (s * s + model.damping[j] * s + model.lambda[j]).inv() * (model.c[(j, sensor)] * model.b[(j, input)])).sum()
+}
+
+/// The loop's response from u_ext to y at s (sensors x inputs): the plant's
+/// T(s) (plant_modes modes), the observer z_hat = (sI - A + FC)^-1 (B u +
+/// F y) of the first N, u = u_ext - K z_hat: y = T (I + K X)^-1 u_ext with
+/// X = (sI - A + FC)^-1 (B + F T).
+fn closed_loop(parts: &LoopParts, s: C64) -> DMatrix<C64> {
+    let plant = parts.plant;
+    let (sensors, inputs, n) = (plant.sensors(), plant.inputs(), parts.observer.f.nrows());
+    let t = DMatrix::from_fn(sensors, inputs, |a, b| modal(plant, a, b, s, plant.modes()));
+    let model = plant.truncated(n);
+    let error = crate::estimate::observer::error_matrix(&model, &parts.observer.f);
+    let mut m = error.map(|x| C64::new(-x, 0.0));
+    for i in 0..2 * n {
+        m[(i, i)] += s;
+    }
+    // B + F T: B in the p rows, F in the q rows
+    let rhs = DMatrix::from_fn(2 * n, inputs, |r, b| {
+        if r % 2 == 1 { C64::new(model.b[(r / 2, b)], 0.0) } else { (0..sensors).map(|a| t[(a, b)] * parts.observer.f[(r / 2, a)]).sum() }
+    });
+    let Some(x) = m.lu().solve(&rhs) else { return DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)) };
+    let k = parts.gain.map(|v| C64::new(v, 0.0));
+    let mut inner = &k * x;
+    for i in 0..inputs {
+        inner[(i, i)] += C64::new(1.0, 0.0);
+    }
+    match inner.lu().try_inverse() {
+        Some(inverse) => t * inverse,
+        None => DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)),
+    }
+}

@@ -1,0 +1,89 @@
+//! The real zeros of the undamped exact transfer function in [from, to]:
+//! between the singular points of its formula (its poles, the beam's
+//! eigen-frequencies; the bare beam's and the body's, where the Green's
+//! function has poles that the body's correction cancels) H is real and
+//! smooth, so each sign change on a sampling of each interval (Chebyshev
+//! points, dense next to its ends) brackets a zero, refined by bisection to
+//! rounding. For the collocated pair (the force and a displacement sensor at
+//! l0) H = 1 / (1/G(a, a) + kc) vanishes where G(a, a) does, once between
+//! consecutive poles: the frequencies of the beam pinned at l0. Two zeros
+//! closer together than a sampling cell would be missed (never seen in the
+//! tests' sweeps; the collocated pair's interlacing makes it impossible
+//! there).
+
+use super::{Reading, exact_pair};
+use crate::model::beam::Beam;
+use crate::model::green::Continuum;
+use crate::scenario::limits::MAX_MODES;
+use nalgebra::Complex;
+use std::f64::consts::PI;
+
+/// Samples per interval between singular points.
+const SAMPLES: usize = 32;
+
+pub(super) fn zeros(beam: &Beam, readings: &[Reading], inputs: &[Reading], from: f64, to: f64) -> Vec<Vec<Vec<f64>>> {
+    let beam = beam.undamped();
+    let h = |w: f64, r: &Reading, i: &Reading| exact_pair(&Continuum::new(&beam, Complex::new(0.0, w)), r, i).re;
+    // the modes up to omega = to: theta_n = n pi below theta(to^2)
+    let theta_max = beam.theta_of_lambda(to * to);
+    let count = ((theta_max / PI).ceil() as usize + 2).min(MAX_MODES);
+    let mut breaks: Vec<f64> = crate::model::spectrum::eigenvalues(&beam, count).iter().map(|e| e.lambda.sqrt()).collect();
+    breaks.extend((1..=count).map(|n| beam.pinned_eigenvalue(n).sqrt()));
+    if beam.m > 0.0 {
+        breaks.push((beam.kappa / beam.m).sqrt());
+    }
+    breaks.retain(|&w| w > from && w < to);
+    breaks.push(from);
+    breaks.push(to);
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * b.abs());
+    readings
+        .iter()
+        .map(|r| {
+            inputs
+                .iter()
+                .map(|i| {
+                    let mut found = Vec::new();
+                    for pair in breaks.windows(2) {
+                        let (a, b) = (pair[0], pair[1]);
+                        let points: Vec<f64> = (0..SAMPLES).map(|k| a + (b - a) * 0.5 * (1.0 - (PI * (k as f64 + 0.5) / SAMPLES as f64).cos())).collect();
+                        let values: Vec<f64> = points.iter().map(|&w| h(w, r, i)).collect();
+                        for k in 1..SAMPLES {
+                            if values[k - 1] == 0.0 {
+                                found.push(points[k - 1]);
+                            } else if values[k - 1] * values[k] < 0.0 {
+                                let root = bisect(|w| h(w, r, i), points[k - 1], points[k], values[k - 1]);
+                                // a sign change through a pole would leave |H| large there
+                                let size = values[k - 1].abs().max(values[k].abs());
+                                if h(root, r, i).abs() <= 1e-6 * size {
+                                    found.push(root);
+                                }
+                            }
+                        }
+                    }
+                    found
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (a + b);
+        if mid <= a || mid >= b {
+            break;
+        }
+        let fm = f(mid);
+        if fm == 0.0 {
+            return mid;
+        }
+        if (fm < 0.0) == (fa < 0.0) {
+            a = mid;
+            fa = fm;
+        } else {
+            b = mid;
+        }
+    }
+    0.5 * (a + b)
+}
