@@ -189,11 +189,41 @@ fn simulation_object(s: &Simulation) -> Result<JsValue, JsError> {
     Ok(o.into())
 }
 
-/// The analysis as a plain object, the long series (the simulation's and
-/// the mode shapes) as Float64Array.
+/// The frequency response with its series as Float64Array.
+fn frequency_object(f: &crate::frequency::Frequency) -> Result<JsValue, JsError> {
+    let o = Object::new();
+    set(&o, "omega", &series(&f.omega))?;
+    let responses = |rows: &[Vec<crate::frequency::Response>]| -> Result<JsValue, JsError> {
+        let outer = Array::new();
+        for row in rows {
+            let inner = Array::new();
+            for r in row {
+                let pair = Object::new();
+                set(&pair, "re", &series(&r.re))?;
+                set(&pair, "im", &series(&r.im))?;
+                inner.push(&pair);
+            }
+            outer.push(&inner);
+        }
+        Ok(outer.into())
+    };
+    set(&o, "exact", &responses(&f.exact)?)?;
+    set(&o, "galerkin", &responses(&f.galerkin)?)?;
+    if let Some(c) = &f.closed_loop {
+        set(&o, "closed_loop", &responses(c)?)?;
+    }
+    let serializer = serde_wasm_bindgen::Serializer::json_compatible();
+    let zeros = f.zeros.serialize(&serializer).map_err(|e| JsError::new(&format!("cannot convert the analysis: {e}")))?;
+    set(&o, "zeros", &zeros)?;
+    Ok(o.into())
+}
+
+/// The analysis as a plain object, the long series (the simulation's, the
+/// mode shapes, the frequency response) as Float64Array.
 fn to_js(mut analysis: Analysis) -> Result<JsValue, JsError> {
     let simulation = analysis.simulation.take();
     let shapes = analysis.shapes.take();
+    let frequency = analysis.frequency.take();
     let serializer = serde_wasm_bindgen::Serializer::json_compatible();
     let value = analysis.serialize(&serializer).map_err(|e| JsError::new(&format!("cannot convert the analysis: {e}")))?;
     if let Some(s) = &simulation {
@@ -205,6 +235,9 @@ fn to_js(mut analysis: Analysis) -> Result<JsValue, JsError> {
         set(&o, "w", &series_list(&shapes.w))?;
         set(&o, "ddw", &series_list(&shapes.ddw))?;
         set(value.unchecked_ref(), "shapes", &o.into())?;
+    }
+    if let Some(f) = &frequency {
+        set(value.unchecked_ref(), "frequency", &frequency_object(f)?)?;
     }
     Ok(value)
 }

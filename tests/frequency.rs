@@ -51,7 +51,7 @@ fn the_continuum_agrees_with_a_direct_solution_of_the_boundary_value_problem() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 84, "three dampings, seven frequencies (two below |mu l| = 0.3, where the series form serves), four readings");
+    assert_eq!(checked, 96, "three dampings, eight frequencies (the lowest below |mu l| = 0.05, where the series form serves), four readings");
 }
 
 #[test]

@@ -9,7 +9,9 @@
 //! consecutive poles: the frequencies of the beam pinned at l0. Two zeros
 //! closer together than a sampling cell would be missed (never seen in the
 //! tests' sweeps; the collocated pair's interlacing makes it impossible
-//! there).
+//! there). The singular points come from the first 2000 modes at most (the
+//! spectrum's limit): zeros above the 2000th mode's frequency are not
+//! searched for.
 
 use super::{Reading, exact_pair};
 use crate::model::beam::Beam;
@@ -37,35 +39,35 @@ pub(super) fn zeros(beam: &Beam, readings: &[Reading], inputs: &[Reading], from:
     breaks.push(to);
     breaks.sort_by(f64::total_cmp);
     breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * b.abs());
-    readings
-        .iter()
-        .map(|r| {
-            inputs
-                .iter()
-                .map(|i| {
-                    let mut found = Vec::new();
-                    for pair in breaks.windows(2) {
-                        let (a, b) = (pair[0], pair[1]);
-                        let points: Vec<f64> = (0..SAMPLES).map(|k| a + (b - a) * 0.5 * (1.0 - (PI * (k as f64 + 0.5) / SAMPLES as f64).cos())).collect();
-                        let values: Vec<f64> = points.iter().map(|&w| h(w, r, i)).collect();
-                        for k in 1..SAMPLES {
-                            if values[k - 1] == 0.0 {
-                                found.push(points[k - 1]);
-                            } else if values[k - 1] * values[k] < 0.0 {
-                                let root = bisect(|w| h(w, r, i), points[k - 1], points[k], values[k - 1]);
-                                // a sign change through a pole would leave |H| large there
-                                let size = values[k - 1].abs().max(values[k].abs());
-                                if h(root, r, i).abs() <= 1e-6 * size {
-                                    found.push(root);
-                                }
-                            }
-                        }
+    let pairs: Vec<(usize, usize)> = (0..readings.len()).flat_map(|r| (0..inputs.len()).map(move |i| (r, i))).collect();
+    let mut found: Vec<Vec<Vec<f64>>> = readings.iter().map(|_| inputs.iter().map(|_| Vec::new()).collect()).collect();
+    for pair in breaks.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let points: Vec<f64> = (0..SAMPLES).map(|k| a + (b - a) * 0.5 * (1.0 - (PI * (k as f64 + 0.5) / SAMPLES as f64).cos())).collect();
+        // every pair at each sample, from one continuum per frequency
+        let values: Vec<Vec<f64>> = points
+            .iter()
+            .map(|&w| {
+                let c = Continuum::new(&beam, Complex::new(0.0, w));
+                pairs.iter().map(|&(r, i)| exact_pair(&c, &readings[r], &inputs[i]).re).collect()
+            })
+            .collect();
+        for (p, &(r, i)) in pairs.iter().enumerate() {
+            for k in 1..SAMPLES {
+                let (before, after) = (values[k - 1][p], values[k][p]);
+                if before == 0.0 {
+                    found[r][i].push(points[k - 1]);
+                } else if before * after < 0.0 {
+                    let root = bisect(|w| h(w, &readings[r], &inputs[i]), points[k - 1], points[k], before);
+                    // a sign change through a pole would leave |H| large there
+                    if h(root, &readings[r], &inputs[i]).abs() <= 1e-6 * before.abs().max(after.abs()) {
+                        found[r][i].push(root);
                     }
-                    found
-                })
-                .collect()
-        })
-        .collect()
+                }
+            }
+        }
+    }
+    found
 }
 
 fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {

@@ -29,7 +29,7 @@
 //!
 //! Nothing overflows: every sin and sinh is carried as its bounded part
 //! times e^|Im| (e^|Re|), and the exponents of each ratio add up to
-//! -|Im mu| (x> - x<) <= 0 (-|Re mu| (x> - x<)). Where |mu l| < 0.3 the
+//! -|Im mu| (x> - x<) <= 0 (-|Re mu| (x> - x<)). Where |mu l| < 0.05 the
 //! difference g_- - g_+ would cancel (both tend to the static deflection),
 //! and G comes instead from the static Green's function plus the bare
 //! beam's modal series of the rest, which converges like n^(k+m-8).
@@ -40,8 +40,10 @@ use std::f64::consts::PI;
 
 type C64 = Complex<f64>;
 
-/// Below this |mu l| the series form is used (module doc).
-const SERIES_BELOW: f64 = 0.3;
+/// Below this |mu l| the series form is used (module doc): the two forms
+/// agree to 1e-11 from 0.05 to 0.5, and the closed form's cancellation
+/// grows below it.
+const SERIES_BELOW: f64 = 0.05;
 
 /// The continuum at one s.
 pub struct Continuum {
@@ -126,6 +128,11 @@ impl Continuum {
         if (self.mu * self.l).norm() < SERIES_BELOW {
             return self.series(x, k, xi, m);
         }
+        self.closed(x, k, xi, m)
+    }
+
+    /// The closed form (module doc).
+    fn closed(&self, x: f64, k: usize, xi: f64, m: usize) -> C64 {
         // x< carries its own derivative order, x> the other's
         let ((lo, k_lo), (hi, k_hi)) = if x <= xi { ((x, k), (xi, m)) } else { ((xi, m), (x, k)) };
         let mu = self.mu;

@@ -67,9 +67,10 @@ pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
 /// Riccati equation's roots (which belong to the exact optimum).
 pub const TRUSTED_RESIDUAL: f64 = 1e-9;
 
-/// Operations of one evaluation of the continuum's Green's function at its
-/// worst (the static part and the modal series at the lowest frequencies).
-pub const FREQUENCY_EVALUATION: f64 = 4.0e4;
+/// Operations of one evaluation of the continuum's Green's function: a few
+/// complex sines and exponentials (the modal series below |mu l| = 0.05,
+/// up to 3e5, is rare enough not to be counted).
+pub const FREQUENCY_EVALUATION: f64 = 400.0;
 
 /// The work budget: estimated operations of one analysis.
 pub const MAX_OPERATIONS: f64 = 2.0e10;
@@ -98,6 +99,9 @@ pub struct Demand {
     pub damped: bool,
     /// the frequency response's points
     pub frequency_points: Option<usize>,
+    /// the intervals between the singular points the zeros are searched in
+    /// (about two per mode below the highest frequency)
+    pub frequency_intervals: usize,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -219,9 +223,11 @@ impl Demand {
             let exact = p * (readings + inputs + readings * inputs) * FREQUENCY_EVALUATION;
             let galerkin = p * n * s * inputs * 8.0;
             let closed = if self.control { p * 32.0 * (2.0 * n).powi(3) } else { 0.0 };
+            // the zeros: 32 samples of every pair in each interval
+            let zeros = self.frequency_intervals as f64 * 32.0 * (readings + inputs + readings * inputs) * FREQUENCY_EVALUATION;
             shares.push(Share {
                 field: "frequency.points",
-                operations: exact + galerkin + closed,
+                operations: exact + galerkin + closed + zeros,
                 values: p * s * inputs * 6.0,
                 what: format!("a frequency response of {points} points for {} sensors and {} inputs", self.sensors, 1 + self.actuators),
             });
@@ -413,6 +419,7 @@ const FIELD: Remedy = Remedy {
 };
 
 const FREQUENCY: Remedy = Remedy { words: "lower frequency.points", apply: |d| d.frequency_points = d.frequency_points.map(|_| 2) };
+const FREQUENCY_TO: Remedy = Remedy { words: "lower frequency.to", apply: |d| d.frequency_intervals = 1 };
 
 /// The changes that fit each share's field, in the order a refusal names
 /// them; the last entry serves the simulation's other shares.
@@ -426,7 +433,7 @@ const REMEDIES: &[(&str, &[Remedy])] = &[
     ("design.kalman", &[MODES, SENSORS, SAMPLES, NO_KALMAN]),
     ("input", &[STEPS, PLANT, NO_SIMULATION]),
     ("simulation.field", &[FIELD]),
-    ("frequency.points", &[FREQUENCY, SENSORS, MODES]),
+    ("frequency.points", &[FREQUENCY, FREQUENCY_TO, SENSORS, MODES]),
     ("control", &[PLANT, MODES, SAMPLES, STEPS, NO_SIMULATION, NO_CONTROL]),
     ("simulation.samples", &[SAMPLES, PLANT, SENSORS, NO_SIMULATION]),
 ];

@@ -322,6 +322,11 @@ impl Scenario {
             control: self.control.is_some(),
             damped: !self.beam.damping.is_none(),
             frequency_points: self.frequency.as_ref().map(|f| f.points),
+            frequency_intervals: self.frequency.as_ref().map_or(0, |f| {
+                // theta = n pi at the bare beam's n-th mode: modes below `to`
+                let modes = (self.beam.theta_of_lambda(f.to * f.to) / std::f64::consts::PI).ceil().min(MAX_MODES as f64);
+                2 * modes as usize + 2
+            }),
         }
     }
 }

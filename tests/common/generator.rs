@@ -180,10 +180,15 @@ pub fn legal(r: &mut Rng) -> Value {
         };
         s.insert("control".into(), control);
     }
-    // drawn after everything else: Rayleigh damping, light to overdamped
+    // drawn after everything else: Rayleigh damping, light to overdamped,
+    // then a frequency response
     if r.chance(0.2) {
         let damping = damping(r);
         s["beam"]["damping"] = damping;
+    }
+    if r.chance(0.15) {
+        let from = r.log(1e-3, 1e4);
+        s.insert("frequency".into(), json!({"from": from, "to": from * r.log(2.0, 1e5), "points": r.int(2, 300)}));
     }
     Value::Object(s)
 }
@@ -296,6 +301,9 @@ pub fn feedback(r: &mut Rng) -> Value {
     }
     if r.chance(0.3) {
         s["beam"]["damping"] = damping(r);
+    }
+    if r.chance(0.2) {
+        s["frequency"] = json!({"from": r.log(1e-2, 1e2), "to": r.log(1e3, 1e6), "points": r.int(2, 80)});
     }
     s["control"] = if r.chance(0.85) {
         json!({"kind": "lqr", "state_weight": r.log(1e-4, 1e8), "input_weight": r.log(1e-6, 1e4)})

@@ -8,7 +8,7 @@ use beam_observer::report::Analysis;
 use beam_observer::error::InputError;
 use serde_json::Value;
 
-const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control"];
+const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control", "frequency"];
 
 /// Checks one outcome of the scenario `text`; the error says which
 /// invariant broke.
@@ -104,6 +104,16 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
                     return Err(format!("the error eigenvalue {e:?} is missing from the loop without spillover"));
                 }
             }
+        }
+    }
+    if let Some(f) = &a.frequency {
+        for z in f.zeros.iter().flatten() {
+            if !z.windows(2).all(|w| w[0] < w[1]) || z.iter().any(|w| !(*w >= f.omega[0] && *w <= f.omega[f.omega.len() - 1])) {
+                return Err(format!("zeros {z:?} not ascending inside [{}, {}]", f.omega[0], f.omega[f.omega.len() - 1]));
+            }
+        }
+        if f.closed_loop.is_some() != a.control.is_some() {
+            return Err("a closed-loop response without feedback, or none with it".into());
         }
     }
     // every number finite: serde writes a NaN or an infinity as null, and
