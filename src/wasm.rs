@@ -215,6 +215,8 @@ fn frequency_object(f: &crate::frequency::Frequency) -> Result<JsValue, JsError>
     let serializer = serde_wasm_bindgen::Serializer::json_compatible();
     let zeros = f.zeros.serialize(&serializer).map_err(|e| JsError::new(&format!("cannot convert the analysis: {e}")))?;
     set(&o, "zeros", &zeros)?;
+    let poles = f.poles.serialize(&serializer).map_err(|e| JsError::new(&format!("cannot convert the analysis: {e}")))?;
+    set(&o, "poles", &poles)?;
     Ok(o.into())
 }
 

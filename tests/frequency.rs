@@ -88,6 +88,18 @@ fn the_collocated_pairs_zeros_are_the_frequencies_of_the_beam_pinned_at_l0() {
     for (k, z) in zeros.iter().enumerate() {
         assert!(poles[k] < *z && *z < poles[k + 1], "zero {z} between poles {} and {}", poles[k], poles[k + 1]);
     }
+    // the poles it reports are the beam's eigen-frequencies in the range,
+    // and the continuum's H blows up at each (1e-9 away: a million times
+    // the size it has halfway to the next one)
+    let inside: Vec<f64> = poles.iter().copied().filter(|&w| w > 1.0 && w < 2000.0).collect();
+    assert_eq!(f.poles.len(), inside.len(), "{:?}", f.poles);
+    let beam = Beam::paper();
+    let h = |w: f64| Continuum::new(&beam, C64::new(0.0, w)).with_body(1.4, 0, 1.4, 0).norm();
+    for (k, (&p, &want)) in f.poles.iter().zip(&inside).enumerate() {
+        assert!(relative(p, want) < 1e-14, "{p} vs {want}");
+        let next = f.poles.get(k + 1).copied().unwrap_or(2.0 * p);
+        assert!(h(p * (1.0 + 1e-9)) > 1e6 * h(0.5 * (p + next)), "pole {p}: {:e} vs {:e}", h(p * (1.0 + 1e-9)), h(0.5 * (p + next)));
+    }
 }
 
 #[test]

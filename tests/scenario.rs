@@ -137,6 +137,19 @@ fn cli_flags_add_the_design_aids() {
     assert!(analysis["tuning"]["best_rate"].as_f64().expect("best_rate") > analysis["observer"]["slowest_decay_rate"].as_f64().expect("rate"));
     assert_eq!(analysis["placement"]["x"].as_array().map(Vec::len), Some(200));
     assert!(analysis["kalman"]["residual"].as_f64().expect("residual") < 1e-9);
+    // --control and --frequency: the loop's response beside the open loop's
+    let (code, stdout, stderr) = cli(r#"{"simulation": false}"#, &["analyze", "--control", "--frequency", "-"]);
+    assert_eq!(code, 0, "{stderr}");
+    let analysis: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(analysis["frequency"]["omega"].as_array().map(Vec::len), Some(400));
+    assert_eq!(analysis["frequency"]["omega"][0].as_f64(), Some(1.0));
+    assert_eq!(analysis["frequency"]["closed_loop"][0][0]["re"].as_array().map(Vec::len), Some(400));
+    assert_eq!(analysis["control"]["method"].as_str(), Some("secular"));
+    // a scenario's own frequency is kept
+    let (code, stdout, _) = cli(r#"{"simulation": false, "frequency": {"points": 3}}"#, &["analyze", "--frequency", "-"]);
+    assert_eq!(code, 0);
+    let analysis: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(analysis["frequency"]["omega"].as_array().map(Vec::len), Some(3));
     let (code, stdout, _) = cli("{}", &["analyze", "--frobnicate", "-"]);
     assert_eq!(code, 2);
     assert!(stdout.is_empty());

@@ -16,7 +16,11 @@ export type PerMode = number | number[];
 
 /** The scenario of contract.md: every field optional, defaults = the paper's section 7. */
 export interface Scenario {
-  beam?: { l?: number; l0?: number; E?: number; I?: number; rho?: number; m?: number; kappa?: number };
+  beam?: {
+    l?: number; l0?: number; E?: number; I?: number; rho?: number; m?: number; kappa?: number;
+    /** Rayleigh damping: 2 zeta_j omega_j = alpha + beta lambda_j */
+    damping?: { alpha?: number; beta?: number };
+  };
   modes?: number;
   sensors?: Sensor[];
   actuators?: Actuator[];
@@ -37,13 +41,18 @@ export interface Scenario {
   control?:
     | { kind: "lqr"; state_weight?: number; input_weight?: number | number[] }
     | { kind: "gain"; K: number[][] };
+  /** The frequency response on a log grid of omega (rad/s). */
+  frequency?: boolean | { from?: number; to?: number; points?: number };
 }
+
+/** A complex response over `frequency.omega`. */
+export interface Response { re: Float64Array; im: Float64Array }
 
 export interface ModeReport {
   index: number; lambda: number; omega: number; hz: number; w_l0: number;
   c: number[]; b: number[];
   kind: "coupled" | "node" | "coincident" | "bare";
-  margin: number; observed: boolean; decay_rate: number;
+  margin: number; observed: boolean; decay_rate: number; zeta: number;
 }
 
 /**
@@ -95,7 +104,12 @@ export interface Analysis {
     K: number[][]; closed_loop_eigenvalues: [number, number][]; open_loop_eigenvalues: [number, number][];
     slowest_decay_rate: number; stable: boolean;
     spillover_modes: { mode: number; open_loop: [number, number]; closed_loop: [number, number]; shift: number }[];
-    residual: number | null; method: "secular" | "sign" | "given"; uncontrollable_modes: number[];
+    residual: number | null; method: "secular" | "sign" | "given" | "none"; uncontrollable_modes: number[];
+  };
+  /** [sensor][input]: the continuum, the N-mode model, the loop (with control) */
+  frequency?: {
+    omega: Float64Array; exact: Response[][]; galerkin: Response[][];
+    zeros: number[][][]; poles: number[]; closed_loop?: Response[][];
   };
   notes: string[];
 }

@@ -7,12 +7,12 @@ use beam_observer::scenario::json::Json;
 use beam_observer::scenario::Scenario;
 use std::io::{Read, Write};
 
-/// The scenario with `"control": {"kind": "lqr"}` (the default weights)
-/// added when it has no `control` of its own.
-fn with_control(json: Json, control: bool) -> Json {
+/// The scenario with `key: value` added at the top level when it has no
+/// `key` of its own.
+fn with_top(json: Json, key: &str, value: Json) -> Json {
     match json {
-        Json::Object(mut entries) if control && !entries.iter().any(|(k, _)| k == "control") => {
-            entries.push(("control".into(), Json::Object(vec![("kind".into(), Json::String("lqr".into()))])));
+        Json::Object(mut entries) if !entries.iter().any(|(k, _)| k == key) => {
+            entries.push((key.into(), value));
             Json::Object(entries)
         }
         other => other,
@@ -45,13 +45,14 @@ fn with_design(json: Json, aids: &[&str]) -> Json {
 }
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: beam-observer analyze [--tuning] [--placement] [--kalman] [--control] FILE|-
+const USAGE: &str = "usage: beam-observer analyze [--tuning] [--placement] [--kalman] [--control] [--frequency] FILE|-
   prints the analysis JSON (contract.md) of the scenario in FILE, or on standard input for -;
   exits 2 with a message naming the field when the scenario is refused
   --tuning     add the gain sweep (as \"design\": {\"tuning\": true} would)
   --placement  add the sensor placement map (\"design\": {\"placement\": true})
   --kalman     add the Kalman-Bucy filter for comparison (\"design\": {\"kalman\": true})
-  --control    close the loop with the default LQR (\"control\": {\"kind\": \"lqr\"})";
+  --control    close the loop with the default LQR (\"control\": {\"kind\": \"lqr\"})
+  --frequency  add the frequency response, 1 to 1e4 rad/s (\"frequency\": true)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -61,14 +62,15 @@ fn main() -> ExitCode {
     }
     let (flags, rest): (Vec<&String>, Vec<&String>) = args.iter().skip(1).partition(|a| a.starts_with("--"));
     let path = match (args.first().map(String::as_str), rest.as_slice()) {
-        (Some("analyze"), [path]) if flags.iter().all(|f| ["--tuning", "--placement", "--kalman", "--control"].contains(&f.as_str())) => path.as_str(),
+        (Some("analyze"), [path]) if flags.iter().all(|f| ["--tuning", "--placement", "--kalman", "--control", "--frequency"].contains(&f.as_str())) => path.as_str(),
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);
         }
     };
-    let control = flags.iter().any(|f| f.as_str() == "--control");
-    let design: Vec<&str> = flags.iter().map(|f| f.trim_start_matches('-')).filter(|f| *f != "control").collect();
+    let has = |flag: &str| flags.iter().any(|f| f.as_str() == flag);
+    let (control, frequency) = (has("--control"), has("--frequency"));
+    let design: Vec<&str> = flags.iter().map(|f| f.trim_start_matches('-')).filter(|f| !["control", "frequency"].contains(f)).collect();
     let text = if path == "-" {
         let mut text = String::new();
         std::io::stdin().read_to_string(&mut text).map(|_| text)
@@ -82,7 +84,16 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let analysis = match Json::parse(&text).map(|json| with_control(with_design(json, &design), control)).and_then(|json| Scenario::from_json(&json)).and_then(|s| analyze(&s)) {
+    let analysis = match Json::parse(&text).map(|json| {
+        let mut json = with_design(json, &design);
+        if control {
+            json = with_top(json, "control", Json::Object(vec![("kind".into(), Json::String("lqr".into()))]));
+        }
+        if frequency {
+            json = with_top(json, "frequency", Json::Bool(true));
+        }
+        json
+    }).and_then(|json| Scenario::from_json(&json)).and_then(|s| analyze(&s)) {
         Ok(analysis) => analysis,
         Err(e) => {
             eprintln!("{e}");

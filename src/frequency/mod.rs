@@ -45,6 +45,10 @@ pub struct Frequency {
     /// zeros[s][i]: rad/s, ascending, the real zeros of the undamped exact
     /// transfer function in [from, to]
     pub zeros: Vec<Vec<Vec<f64>>>,
+    /// (extension) the undamped beam's eigen-frequencies sqrt(lambda_j) in
+    /// (from, to), ascending, every mode's: the exact response's poles
+    /// (damped, at -zeta_j omega_j +- i omega_j sqrt(1 - zeta_j^2))
+    pub poles: Vec<f64>,
     /// closed_loop[s][i]: from u_ext to y through the whole loop, with feedback
     #[serde(skip_serializing_if = "Option::is_none")]
     pub closed_loop: Option<Vec<Vec<Response>>>,
@@ -134,8 +138,9 @@ pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: 
         return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
     }
     crate::progress::report(0.8);
-    let zeros = zeros::zeros(beam, &readings, &inputs, spec.from, spec.to);
-    Ok(Frequency { omega, exact, galerkin, zeros, closed_loop: closed })
+    let poles = zeros::poles(beam, spec.from, spec.to);
+    let zeros = zeros::zeros(beam, &poles, &readings, &inputs, spec.from, spec.to);
+    Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed })
 }
 
 /// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin model.

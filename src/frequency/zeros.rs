@@ -23,13 +23,27 @@ use std::f64::consts::PI;
 /// Samples per interval between singular points.
 const SAMPLES: usize = 32;
 
-pub(super) fn zeros(beam: &Beam, readings: &[Reading], inputs: &[Reading], from: f64, to: f64) -> Vec<Vec<Vec<f64>>> {
+/// The undamped beam's eigen-frequencies sqrt(lambda_j) in (from, to), the
+/// body's included, ascending (of its first 2000 modes).
+pub(super) fn poles(beam: &Beam, from: f64, to: f64) -> Vec<f64> {
+    let beam = beam.undamped();
+    let mut poles: Vec<f64> = crate::model::spectrum::eigenvalues(&beam, modes_below(&beam, to)).iter().map(|e| e.lambda.sqrt()).collect();
+    poles.retain(|&w| w > from && w < to);
+    poles
+}
+
+/// How many modes reach omega = to: theta_n = n pi below theta(to^2), two
+/// more for the body's, at most the spectrum's limit.
+fn modes_below(beam: &Beam, to: f64) -> usize {
+    ((beam.theta_of_lambda(to * to) / PI).ceil() as usize + 2).min(MAX_MODES)
+}
+
+/// The zeros (module doc) with the beam's poles in (from, to) given.
+pub(super) fn zeros(beam: &Beam, poles: &[f64], readings: &[Reading], inputs: &[Reading], from: f64, to: f64) -> Vec<Vec<Vec<f64>>> {
     let beam = beam.undamped();
     let h = |w: f64, r: &Reading, i: &Reading| exact_pair(&Continuum::new(&beam, Complex::new(0.0, w)), r, i).re;
-    // the modes up to omega = to: theta_n = n pi below theta(to^2)
-    let theta_max = beam.theta_of_lambda(to * to);
-    let count = ((theta_max / PI).ceil() as usize + 2).min(MAX_MODES);
-    let mut breaks: Vec<f64> = crate::model::spectrum::eigenvalues(&beam, count).iter().map(|e| e.lambda.sqrt()).collect();
+    let count = modes_below(&beam, to);
+    let mut breaks = poles.to_vec();
     breaks.extend((1..=count).map(|n| beam.pinned_eigenvalue(n).sqrt()));
     if beam.m > 0.0 {
         breaks.push((beam.kappa / beam.m).sqrt());
