@@ -9,6 +9,7 @@ import { clone, setPath } from "./paths.js";
  * spillover).
  */
 export function withNumber(scenario, path, value) {
+  if (path.startsWith("beam.damping.")) return withDamping(scenario, path.slice("beam.damping.".length), value);
   const s = setPath(scenario, path, value);
   if (path === "modes" && s.simulation && typeof s.simulation === "object") {
     const plant = s.simulation.plant_modes;
@@ -16,6 +17,39 @@ export function withNumber(scenario, path, value) {
   }
   return path === "modes" ? fitGain(s) : s;
 }
+
+/**
+ * Rayleigh damping's alpha or beta set (undefined: removed); with neither
+ * left, beam.damping goes (the undamped beam, as the paper's).
+ */
+export function withDamping(scenario, key, value) {
+  const s = clone(scenario);
+  const damping = { ...(s.beam.damping || {}) };
+  if (value === undefined) delete damping[key];
+  else damping[key] = value;
+  if (Object.keys(damping).length) s.beam.damping = damping;
+  else delete s.beam.damping;
+  return s;
+}
+
+/**
+ * The damping that gives mode 1 the ratio zeta, from its frequency omega1
+ * (zeta_1 = (alpha / omega1 + beta omega1) / 2): the given alpha and beta
+ * scaled together; from none, beta alone (stiffness-proportional, the
+ * Kelvin-Voigt material damping of a beam: the higher modes damped more).
+ */
+export function withFirstModeDamping(scenario, zeta, omega1) {
+  const d = scenario.beam.damping || {};
+  const [alpha, beta] = [d.alpha || 0, d.beta || 0];
+  const now = (alpha / omega1 + beta * omega1) / 2;
+  const s = clone(scenario);
+  if (zeta === 0) delete s.beam.damping;
+  else if (now > 0) s.beam.damping = { alpha: round(alpha * (zeta / now)), beta: round(beta * (zeta / now)) };
+  else s.beam.damping = { alpha: 0, beta: round((2 * zeta) / omega1) };
+  return s;
+}
+
+const round = (v) => Number(v.toPrecision(6));
 
 /**
  * A given gain K reshaped to the scenario (one row per input, 2N columns):

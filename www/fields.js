@@ -8,7 +8,7 @@
 // the one that replaced it.
 
 import { element } from "./dom.js";
-import { addActuator, addSensor, removeActuator, removeSensor, signalOfKind, withControl, withKalman, withSimulation } from "./edits.js";
+import { addActuator, addSensor, removeActuator, removeSensor, signalOfKind, withControl, withFirstModeDamping, withKalman, withSimulation } from "./edits.js";
 import { formatField, stepped } from "./field-values.js";
 import { getPath, setPath } from "./paths.js";
 import { PRESETS, presetOf } from "./presets.js";
@@ -60,7 +60,10 @@ export class Fields {
     });
     c.append(element("div", { class: "bo-row" }, element("label", { class: "bo-inline" }, "Preset ", presets)));
 
-    c.append(this.section("beam", "Beam and shaker", BEAM_FIELDS.map(([key, symbol, unit, name, opts]) => this.number(`beam.${key}`, symbol, unit, name, opts))));
+    c.append(this.section("beam", "Beam and shaker", [
+      ...BEAM_FIELDS.map(([key, symbol, unit, name, opts]) => this.number(`beam.${key}`, symbol, unit, name, opts)),
+      ...this.dampingFields(),
+    ]));
     c.append(this.section("model", "Model", [
       this.number("modes", "N", "modes", "number of modes of the observer's model", { integer: true, min: 1 }),
     ]));
@@ -117,6 +120,41 @@ export class Fields {
       if (section) section.open = true;
       target.focus({ preventScroll: false });
     }
+  }
+
+  /**
+   * Rayleigh damping: alpha and beta (empty: 0), and the ratio of mode 1
+   * they give, which may be typed to set them (Enter or leaving the field:
+   * [`withFirstModeDamping`], from mode 1's frequency in the figures shown).
+   */
+  dampingFields() {
+    const id = `${this.prefix}-zeta1`;
+    const label = "damping ratio ζ₁ of mode 1 (typing it scales α and β; from none, sets β alone)";
+    const zeta = element("input", {
+      type: "text", inputmode: "decimal", spellcheck: "false", autocomplete: "off", id,
+      "data-role": "zeta1", "data-focus": "zeta1", "aria-label": label, title: label, "aria-describedby": this.errorId("beam.damping"),
+    });
+    this.zeta = zeta;
+    this.showZeta();
+    zeta.addEventListener("change", () => {
+      const mode = this.handlers.firstMode ? this.handlers.firstMode() : null;
+      if (!mode) return;
+      const v = Number(zeta.value.trim());
+      if (zeta.value.trim() === "" || !Number.isFinite(v) || v < 0) {
+        this.handlers.onInvalid("beam.damping", `beam.damping: ζ₁ must be a number ≥ 0 (got "${zeta.value.trim()}")`);
+        return;
+      }
+      this.handlers.onScenario(withFirstModeDamping(this.scenario, v, mode.omega), "zeta1");
+    });
+    return [
+      this.number("beam.damping.alpha", "α", "1/s", "Rayleigh damping α (mass-proportional)", { min: 0, optional: "0" }),
+      this.number("beam.damping.beta", "β", "s", "Rayleigh damping β (stiffness-proportional)", { min: 0, optional: "0" }),
+      element("div", { class: "bo-field" },
+        element("label", { for: id, class: "bo-symbol", text: "ζ₁", title: label }), zeta,
+        element("span", { class: "bo-unit", text: "", "aria-hidden": "true" })),
+      element("p", { class: "bo-note", text: "2ζⱼωⱼ = α + βλⱼ for every mode (ζⱼ in the mode table)" }),
+      this.errorSlot("beam.damping"),
+    ];
   }
 
   /**
@@ -303,9 +341,25 @@ export class Fields {
     return element("div", { class: "bo-signal" }, kind, ...fields, this.errorSlot(path));
   }
 
+  /**
+   * The ζ₁ field from the scenario's damping and mode 1's frequency in the
+   * figures shown (empty and disabled until there is one).
+   */
+  showZeta() {
+    const zeta = this.zeta;
+    if (!zeta || zeta === document.activeElement) return;
+    const mode = this.handlers.firstMode ? this.handlers.firstMode() : null;
+    const d = this.scenario.beam.damping || {};
+    const ok = Boolean(mode && mode.omega > 0);
+    zeta.disabled = !ok;
+    zeta.placeholder = ok ? "" : "–";
+    zeta.value = ok ? formatField(Number((((d.alpha || 0) / mode.omega + (d.beta || 0) * mode.omega) / 2).toPrecision(6))) : "";
+  }
+
   /** Updates the other fields whose values a change implied. */
   sync(scenario, editedPath) {
     this.scenario = scenario;
+    this.showZeta();
     for (const input of this.container.querySelectorAll("input[data-path]")) {
       if (input.dataset.path === editedPath) continue;
       const text = formatField(getPath(scenario, input.dataset.path));

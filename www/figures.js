@@ -9,6 +9,7 @@ import { DESIGN_AIDS_MODES } from "./scenario.js";
 import { PlacementMap, TuningPlot } from "./design-figures.js";
 import { BeamAnimation, Diagnosis, ErrorPlot, KalmanPlot, ModeErrorPlot } from "./estimate-figures.js";
 import { ClosedLoopPlot, ControlEnergyPlot } from "./feedback-figures.js";
+import { BodeFigure } from "./frequency-figures.js";
 import { EigenvaluePlot, ModeTable, ShapePlot } from "./model-figures.js";
 
 /**
@@ -35,6 +36,7 @@ export const FIGURES = [
   { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a) => f.show(a) },
   { id: "closed-loop", optional: true, make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "control-energy", optional: true, make: (panel, actions) => new ControlEnergyPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "mode-error", make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "eigenvalues", make: (panel, actions) => new EigenvaluePlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "shapes", make: (panel, actions) => new ShapePlot(panel, actions.save), draw: (f, a, s) => f.show(a, s) },

@@ -131,12 +131,24 @@ export function drawLine(ctx, s, x, y, logY) {
   if (started) ctx.stroke();
 }
 
-/** One marker: a filled circle, or a short horizontal dash. */
+/**
+ * One marker: a filled circle, a short horizontal dash, or the pole-zero
+ * map's signs: a cross (a pole) and a ring (a zero).
+ */
 export function drawMarker(ctx, marker, px, py) {
   ctx.beginPath();
   if (marker === "dash") {
     ctx.moveTo(px - 5, py);
     ctx.lineTo(px + 5, py);
+    ctx.stroke();
+  } else if (marker === "cross") {
+    ctx.moveTo(px - 4, py - 4);
+    ctx.lineTo(px + 4, py + 4);
+    ctx.moveTo(px - 4, py + 4);
+    ctx.lineTo(px + 4, py - 4);
+    ctx.stroke();
+  } else if (marker === "ring") {
+    ctx.arc(px, py, 3.5, 0, 2 * Math.PI);
     ctx.stroke();
   } else {
     ctx.arc(px, py, 3, 0, 2 * Math.PI);

@@ -168,8 +168,8 @@ export class ModeTable {
       `. Slowest error decay ${formatValue(analysis.observer.slowest_decay_rate)} 1/s (mode ${slowest}` +
       (slowest === weakest ? `, the one the sensors see least: margin ${formatValue(o.weakest_margin)}` : "") +
       ").";
-    this.columns = ["j", "λⱼ (1/s²)", "f (Hz)", "kind", ...Array.from({ length: Math.min(sensors, 8) }, (_, s) => `c${s + 1}ⱼ`), ...(sensors > 8 ? [`c9ⱼ … c${sensors}ⱼ`] : []), "margin", "decay (1/s)", "observed"];
-    this.caption.textContent = `Modes 1 to ${analysis.modes.length}: eigenvalue, frequency, kind, sensor coefficients, observability margin, error decay rate, observed.`;
+    this.columns = ["j", "λⱼ (1/s²)", "f (Hz)", "kind", ...Array.from({ length: Math.min(sensors, 8) }, (_, s) => `c${s + 1}ⱼ`), ...(sensors > 8 ? [`c9ⱼ … c${sensors}ⱼ`] : []), "margin", "decay (1/s)", "ζⱼ", "observed"];
+    this.caption.textContent = `Modes 1 to ${analysis.modes.length}: eigenvalue, frequency, kind, sensor coefficients, observability margin, error decay rate, damping ratio, observed.`;
     this.rendered = null;
     this.wrap.scrollTop = 0;
     this.window(true);
@@ -188,7 +188,7 @@ export class ModeTable {
     this.rendered = [start, end];
     const cells = (m) => {
       const c = m.c.length > 8 ? [...m.c.slice(0, 8).map(formatValue), "…"] : m.c.map(formatValue);
-      return [String(m.index), formatValue(m.lambda), formatValue(m.hz), m.kind, ...c, formatValue(m.margin), formatValue(m.decay_rate), m.observed ? "yes" : "NO"];
+      return [String(m.index), formatValue(m.lambda), formatValue(m.hz), m.kind, ...c, formatValue(m.margin), formatValue(m.decay_rate), formatValue(m.zeta), m.observed ? "yes" : "NO"];
     };
     const row = (m) => {
       const tr = element("tr", { class: m.observed ? "" : "bo-unobserved", "data-mode": String(m.index) });

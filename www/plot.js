@@ -87,7 +87,7 @@ export class Plot {
 
   /**
    * @param {{series: Array<{label: string, x: ArrayLike<number>, y: ArrayLike<number>, color?: string,
-   *   mode?: "line"|"points", marker?: "circle"|"dash", dash?: number[], width?: number, symbol?: string}>,
+   *   mode?: "line"|"points", marker?: "circle"|"dash"|"cross"|"ring", dash?: number[], width?: number, symbol?: string}>,
    *   hlines?: Array<{y: number, label: string, color?: string}>,
    *   vlines?: Array<{x: number, label?: string, color?: string}>,
    *   spans?: Array<{from: number, to: number, color?: string}>,

@@ -41,7 +41,14 @@ export function unrenderable(partial) {
     if (partial[key] !== undefined && partial[key] !== null && !isObject(partial[key])) return key;
   }
   const numberOrList = (v) => v === undefined || v === null || typeof v === "number" || (Array.isArray(v) && v.every((x) => typeof x === "number"));
-  if (partial.beam) for (const [k, v] of Object.entries(partial.beam)) if (v !== null && typeof v !== "number") return `beam.${k}`;
+  if (partial.beam) {
+    for (const [k, v] of Object.entries(partial.beam)) {
+      if (k === "damping" && v !== null) {
+        if (!isObject(v)) return "beam.damping";
+        for (const [d, x] of Object.entries(v)) if (x !== null && typeof x !== "number") return `beam.damping.${d}`;
+      } else if (v !== null && typeof v !== "number") return `beam.${k}`;
+    }
+  }
   if (partial.modes !== undefined && partial.modes !== null && typeof partial.modes !== "number") return "modes";
   for (const [key, kinds] of [["sensors", SENSOR_KINDS], ["actuators", ["piezo_patch"]]]) {
     const list = partial[key];
@@ -167,5 +174,31 @@ export function requestFor(scenario) {
     const samples = Number(s.simulation.samples) || 2001;
     s.simulation.field = { points: 81, every: Math.max(1, Math.ceil(samples / 400)) };
   }
+  // the Bode figure's, unless the scenario has its own (or false)
+  if (s.frequency === undefined || s.frequency === null) {
+    const pairs = (Array.isArray(s.sensors) ? s.sensors.length : 1) * (1 + (Array.isArray(s.actuators) ? s.actuators.length : 0));
+    if (pairs <= BODE_PAIRS) s.frequency = bodeRange(s.beam, s.modes);
+  }
   return s;
+}
+
+/** The widget asks for the frequency response up to this many sensor/input pairs. */
+export const BODE_PAIRS = 64;
+
+/**
+ * The Bode figure's grid: 400 log-spaced points over whole decades from
+ * below the first resonance to well above the first one the N-mode model
+ * leaves out, placed by the bare beam's omega_n = (n pi / l)^2 sqrt(EI/rho)
+ * (an axis range, not a result: the core finds the resonances); the
+ * contract's default 1 to 1e4 rad/s where the beam's fields are not
+ * numbers yet (the core names them).
+ */
+export function bodeRange(beam, modes) {
+  const b = beam || {};
+  const n = Number.isInteger(modes) && modes > 0 ? modes : 6;
+  const omega = (k) => (k * Math.PI / b.l) ** 2 * Math.sqrt((b.E * b.I) / b.rho);
+  const [low, high] = [omega(1) / 3, 3 * omega(n + 1)];
+  const physical = [b.l, b.E, b.I, b.rho].every((v) => typeof v === "number" && v > 0);
+  if (!(physical && low > 0 && high > low && Number.isFinite(high))) return { from: 1, to: 1e4, points: 400 };
+  return { from: 10 ** Math.floor(Math.log10(low)), to: 10 ** Math.ceil(Math.log10(high)), points: 400 };
 }

@@ -133,6 +133,8 @@ export class Widget {
       onInvalid: (path, message) => this.invalid(path, message),
       // the LQR's K of the figures shown, to start an own gain from
       lastGain: () => (this.current && this.analysis && this.analysis.control ? this.analysis.control.K : null),
+      // mode 1 of the figures shown, for the damping ratio zeta_1
+      firstMode: () => (this.analysis && this.analysis.modes.length ? this.analysis.modes[0] : null),
     });
     const actions = {
       save: (name, blob) => download(this.root, `${this.name}-${name}`, blob),
@@ -150,7 +152,7 @@ export class Widget {
       figures.append(panel);
       this.figures.set(f.id, f.make(panel, actions));
     }
-    this.plots = [...this.figures.values()].map((f) => f.plot).filter(Boolean);
+    this.plots = [...this.figures.values()].flatMap((f) => f.plots || (f.plot ? [f.plot] : []));
   }
 
   /** The figure of the registry with this id (figures.js). */
@@ -331,6 +333,7 @@ export class Widget {
     this.notes.textContent = result.analysis.notes.join(" ");
     this.analysis = result.analysis;
     this.analysed = scenario;
+    this.controls.showZeta();
     // one figure per task, so that no task keeps the page busy; a newer
     // result stops an older drawing
     for (const step of this.drawing()) {

@@ -20,6 +20,7 @@ use crate::estimate::observer::Observer;
 use crate::model::beam::Beam;
 use crate::model::galerkin::{Actuator, Galerkin, Sensor};
 use crate::model::green::Continuum;
+use crate::numeric::hessenberg::Shifted;
 use crate::scenario::FrequencySpec;
 use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
@@ -110,6 +111,7 @@ pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: 
     let empty = || (0..count).map(|_| (0..m).map(|_| Response { re: Vec::with_capacity(omega.len()), im: Vec::with_capacity(omega.len()) }).collect::<Vec<_>>()).collect::<Vec<_>>();
     let (mut exact, mut galerkin) = (empty(), empty());
     let mut closed = feedback.as_ref().map(|_| empty());
+    let response = feedback.as_ref().map(LoopResponse::new);
     for (k, &w) in omega.iter().enumerate() {
         crate::progress::report(0.8 * k as f64 / omega.len() as f64);
         let s = C64::new(0.0, w);
@@ -124,8 +126,8 @@ pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: 
                 }
             }
         }
-        if let (Some(parts), Some(closed)) = (&feedback, closed.as_mut()) {
-            let t = closed_loop(parts, s);
+        if let (Some(response), Some(closed)) = (&response, closed.as_mut()) {
+            let t = response.at(s);
             for si in 0..count {
                 for ii in 0..m {
                     closed[si][ii].re.push(t[(si, ii)].re);
@@ -148,32 +150,45 @@ fn modal(model: &Galerkin, sensor: usize, input: usize, s: C64, count: usize) ->
     (0..count).map(|j| (s * s + model.damping[j] * s + model.lambda[j]).inv() * (model.c[(j, sensor)] * model.b[(j, input)])).sum()
 }
 
-/// The loop's response from u_ext to y at s (sensors x inputs): the plant's
-/// T(s) (plant_modes modes), the observer z_hat = (sI - A + FC)^-1 (B u +
-/// F y) of the first N, u = u_ext - K z_hat: y = T (I + K X)^-1 u_ext with
-/// X = (sI - A + FC)^-1 (B + F T).
-fn closed_loop(parts: &LoopParts, s: C64) -> DMatrix<C64> {
-    let plant = parts.plant;
-    let (sensors, inputs, n) = (plant.sensors(), plant.inputs(), parts.observer.f.nrows());
-    let t = DMatrix::from_fn(sensors, inputs, |a, b| modal(plant, a, b, s, plant.modes()));
-    let model = plant.truncated(n);
-    let error = crate::estimate::observer::error_matrix(&model, &parts.observer.f);
-    let mut m = error.map(|x| C64::new(-x, 0.0));
-    for i in 0..2 * n {
-        m[(i, i)] += s;
+/// The loop's response from u_ext to y (sensors x inputs): the plant's
+/// T(s) (plant_modes modes), the observer z_hat = (sI - M)^-1 (B u + F y)
+/// of the first N, M = A - FC, u = u_ext - K z_hat: y = T (I + K X)^-1 u_ext
+/// with X = (sI - M)^-1 (B + F T). M is brought to Hessenberg form once, so
+/// that each frequency costs O(N^2) ([`Shifted`]).
+struct LoopResponse<'a> {
+    parts: &'a LoopParts<'a>,
+    shifted: Shifted,
+    /// Q^T B and Q^T F (B in the p rows, F in the q rows)
+    qb: DMatrix<f64>,
+    qf: DMatrix<f64>,
+}
+
+impl<'a> LoopResponse<'a> {
+    fn new(parts: &'a LoopParts<'a>) -> Self {
+        let plant = parts.plant;
+        let n = parts.observer.f.nrows();
+        let model = plant.truncated(n);
+        let shifted = Shifted::new(crate::estimate::observer::error_matrix(&model, &parts.observer.f));
+        let b = DMatrix::from_fn(2 * n, plant.inputs(), |r, i| if r % 2 == 1 { model.b[(r / 2, i)] } else { 0.0 });
+        let f = DMatrix::from_fn(2 * n, plant.sensors(), |r, a| if r % 2 == 0 { parts.observer.f[(r / 2, a)] } else { 0.0 });
+        let (qb, qf) = (shifted.reduce(&b), shifted.reduce(&f));
+        LoopResponse { parts, shifted, qb, qf }
     }
-    // B + F T: B in the p rows, F in the q rows
-    let rhs = DMatrix::from_fn(2 * n, inputs, |r, b| {
-        if r % 2 == 1 { C64::new(model.b[(r / 2, b)], 0.0) } else { (0..sensors).map(|a| t[(a, b)] * parts.observer.f[(r / 2, a)]).sum() }
-    });
-    let Some(x) = m.lu().solve(&rhs) else { return DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)) };
-    let k = parts.gain.map(|v| C64::new(v, 0.0));
-    let mut inner = &k * x;
-    for i in 0..inputs {
-        inner[(i, i)] += C64::new(1.0, 0.0);
-    }
-    match inner.lu().try_inverse() {
-        Some(inverse) => t * inverse,
-        None => DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)),
+
+    fn at(&self, s: C64) -> DMatrix<C64> {
+        let plant = self.parts.plant;
+        let (sensors, inputs) = (plant.sensors(), plant.inputs());
+        let t = DMatrix::from_fn(sensors, inputs, |a, b| modal(plant, a, b, s, plant.modes()));
+        let rhs = self.qb.map(|v| C64::new(v, 0.0)) + self.qf.map(|v| C64::new(v, 0.0)) * &t;
+        let Some(y) = self.shifted.solve(s, rhs) else { return DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)) };
+        let x = self.shifted.expand(&y);
+        let mut inner = self.parts.gain.map(|v| C64::new(v, 0.0)) * x;
+        for i in 0..inputs {
+            inner[(i, i)] += C64::new(1.0, 0.0);
+        }
+        match inner.lu().try_inverse() {
+            Some(inverse) => t * inverse,
+            None => DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)),
+        }
     }
 }

@@ -1,12 +1,14 @@
 //! The numerical tools, one per file, none of which knows the beam: the
 //! dense kernels of the propagation, the matrix exponential, dense
 //! eigenvalues, Aberth's simultaneous iteration, the secular equation of a
-//! skew matrix minus a low-rank update (the observer's error spectrum), and
-//! the Riccati equations of undamped modal systems.
+//! skew matrix minus a low-rank update (the observer's error spectrum), the
+//! Riccati equations of undamped modal systems, and shifted Hessenberg
+//! solves (the loop's frequency response).
 
 pub mod aberth;
 pub mod eigen;
 pub mod expm;
+pub mod hessenberg;
 pub mod kernel;
 pub mod riccati;
 pub mod secular;

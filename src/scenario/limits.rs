@@ -217,12 +217,14 @@ impl Demand {
             // per point: the continuum's Green's function for every sensor
             // and input reading (a patch has two ends) and every pair, each
             // at most FREQUENCY_EVALUATION; the N-mode model's sum; with
-            // feedback a complex solve of the observer's 2N x 2N matrix
+            // feedback the plant's sum and a shifted Hessenberg solve of the
+            // observer's 2N x 2N matrix (reduced once)
             let p = points as f64;
             let (readings, inputs) = (2.0 * s, 2.0 * inputs);
             let exact = p * (readings + inputs + readings * inputs) * FREQUENCY_EVALUATION;
             let galerkin = p * n * s * inputs * 8.0;
-            let closed = if self.control { p * 32.0 * (2.0 * n).powi(3) } else { 0.0 };
+            let plant = self.simulation.as_ref().map_or(n, |sim| sim.plant_modes as f64);
+            let closed = if self.control { 10.0 * (2.0 * n).powi(3) + p * (8.0 * (2.0 * n).powi(2) * (inputs + 1.0) + plant * s * inputs * 8.0) } else { 0.0 };
             // the zeros: 32 samples of every pair in each interval
             let zeros = self.frequency_intervals as f64 * 32.0 * (readings + inputs + readings * inputs) * FREQUENCY_EVALUATION;
             shares.push(Share {

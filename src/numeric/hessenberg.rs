@@ -1,0 +1,114 @@
+//! Shifted solves (sI - M) X = R at many s for one real matrix M, the
+//! frequency response's kernel (Laub, "Efficient multivariable frequency
+//! response computations", IEEE TAC 1981): M = Q H Q^T once (Householder,
+//! O(n^3)), then each s costs one elimination of the Hessenberg sI - H with
+//! partial pivoting between neighbouring rows, O(n^2) per right-hand side,
+//! backward stable as Gaussian elimination with partial pivoting is.
+
+use nalgebra::{Complex, DMatrix};
+
+type C64 = Complex<f64>;
+
+/// M in Hessenberg form, for solves at many shifts.
+pub struct Shifted {
+    q: DMatrix<f64>,
+    h: DMatrix<f64>,
+}
+
+impl Shifted {
+    pub fn new(m: DMatrix<f64>) -> Self {
+        let (q, h) = m.hessenberg().unpack();
+        Shifted { q, h }
+    }
+
+    /// Q^T R: a right-hand side in the Hessenberg coordinates, computed once.
+    pub fn reduce(&self, r: &DMatrix<f64>) -> DMatrix<f64> {
+        self.q.transpose() * r
+    }
+
+    /// Q Y: a solution back in M's coordinates.
+    pub fn expand(&self, y: &DMatrix<C64>) -> DMatrix<C64> {
+        self.q.map(|v| C64::new(v, 0.0)) * y
+    }
+
+    /// Y = (sI - H)^-1 R for R in the Hessenberg coordinates ([`reduce`]);
+    /// None when sI - H is singular to working precision.
+    pub fn solve(&self, s: C64, r: DMatrix<C64>) -> Option<DMatrix<C64>> {
+        let n = self.h.nrows();
+        let mut a: DMatrix<C64> = self.h.map(|v| C64::new(-v, 0.0));
+        for i in 0..n {
+            a[(i, i)] += s;
+        }
+        let mut r = r;
+        let scale = a.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        // eliminate the subdiagonal, column by column
+        for k in 0..n.saturating_sub(1) {
+            if a[(k + 1, k)].norm() > a[(k, k)].norm() {
+                a.swap_rows(k, k + 1);
+                r.swap_rows(k, k + 1);
+            }
+            let pivot = a[(k, k)];
+            if pivot.norm() <= f64::EPSILON * scale {
+                return None;
+            }
+            let factor = a[(k + 1, k)] / pivot;
+            if factor != C64::new(0.0, 0.0) {
+                for j in k..n {
+                    let v = a[(k, j)];
+                    a[(k + 1, j)] -= factor * v;
+                }
+                for j in 0..r.ncols() {
+                    let v = r[(k, j)];
+                    r[(k + 1, j)] -= factor * v;
+                }
+            }
+        }
+        if n > 0 && a[(n - 1, n - 1)].norm() <= f64::EPSILON * scale {
+            return None;
+        }
+        // back substitution
+        for j in 0..r.ncols() {
+            for i in (0..n).rev() {
+                let mut v = r[(i, j)];
+                for k in i + 1..n {
+                    v -= a[(i, k)] * r[(k, j)];
+                }
+                r[(i, j)] = v / a[(i, i)];
+            }
+        }
+        Some(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shifted_solve_is_the_dense_one() {
+        // a fixed pseudo-random M, shifts on and off the imaginary axis
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 9;
+        let m = DMatrix::from_fn(n, n, |_, _| next());
+        let r = DMatrix::from_fn(n, 2, |_, _| next());
+        let shifted = Shifted::new(m.clone());
+        for s in [C64::new(0.0, 0.3), C64::new(-1.0, 4.0), C64::new(0.2, 0.0), C64::new(0.0, 1e5)] {
+            let y = shifted.solve(s, shifted.reduce(&r).map(|v| C64::new(v, 0.0))).expect("regular");
+            let x = shifted.expand(&y);
+            let mut dense = m.map(|v| C64::new(-v, 0.0));
+            for i in 0..n {
+                dense[(i, i)] += s;
+            }
+            let want = dense.lu().solve(&r.map(|v| C64::new(v, 0.0))).expect("regular");
+            let error = (&x - &want).norm() / want.norm();
+            assert!(error < 1e-13, "s = {s}: {error:e}");
+        }
+        // singular: s an eigenvalue of a diagonal M
+        let d = Shifted::new(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 2.0, 3.0])));
+        assert!(d.solve(C64::new(2.0, 0.0), DMatrix::from_element(3, 1, C64::new(1.0, 0.0))).is_none());
+    }
+}
