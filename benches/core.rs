@@ -45,6 +45,10 @@ fn main() {
         ("analysis: feedback (LQR), paper preset, K = 2001", scenario(r#"{"observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 100, "input_weight": 0.01}}"#)),
         ("analysis: feedback with spillover N = 4, plant 12, K = 2001", scenario(r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 12}}"#)),
         ("analysis: N = 500, no simulation, no dense matrices", scenario(r#"{"modes": 500, "simulation": false, "output": {"galerkin": false}}"#)),
+        ("frequency: paper preset, no simulation, 400 points + zeros", scenario(r#"{"simulation": false, "frequency": true}"#)),
+        ("frequency: damped, strain gauge + patch (4 pairs), 400 points", scenario(r#"{"simulation": false, "beam": {"damping": {"alpha": 0.1, "beta": 2e-5}}, "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.6}], "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}], "frequency": true}"#)),
+        ("frequency: loop with spillover N = 4, plant 12, 400 points", scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}, "frequency": true}"#)),
+        ("frequency: the same loop, no frequency (for comparison)", scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}}"#)),
     ];
     let beam = Beam::paper();
     let paper = scenario(r#"{"simulation": false}"#);
@@ -92,6 +96,36 @@ fn main() {
             median_time(name, || {
                 black_box(analyze(black_box(s)).expect("analysis"));
             });
+        }
+    }
+    // the exact transfer function itself, per point: one pair (force to the
+    // displacement at l0, with the body), 400 log-spaced points to 1e4 and to
+    // 1e6 rad/s, and a strain gauge (second derivatives) with damping
+    for (name, to, order, damped) in [
+        ("frequency: exact H per point, 1 to 1e4 rad/s (force -> w(l0))", 1e4_f64, 0, false),
+        ("frequency: exact H per point, 1 to 1e6 rad/s (force -> w(l0))", 1e6, 0, false),
+        ("frequency: exact H per point, damped, force -> w''(0.6)", 1e4, 2, true),
+    ] {
+        if run(name) {
+            let beam = Beam { damping: beam_observer::model::beam::Damping { alpha: if damped { 0.1 } else { 0.0 }, beta: if damped { 2e-5 } else { 0.0 } }, ..Beam::paper() };
+            let omega: Vec<f64> = (0..400).map(|k| to.powf(k as f64 / 399.0)).collect();
+            let at = if order == 0 { beam.l0 } else { 0.6 };
+            let start = Instant::now();
+            let mut sum = 0.0;
+            let mut rounds = 0;
+            let mut samples = Vec::new();
+            while start.elapsed() < Duration::from_secs(1) || samples.len() < 5 {
+                let t = Instant::now();
+                for &w in &omega {
+                    let c = beam_observer::model::green::Continuum::new(&beam, nalgebra::Complex::new(0.0, w));
+                    sum += c.with_body(black_box(at), order, beam.l0, 0).re;
+                }
+                samples.push(t.elapsed().as_secs_f64() / omega.len() as f64);
+                rounds += 1;
+            }
+            black_box(sum);
+            samples.sort_by(f64::total_cmp);
+            println!("{name:<58} median {:>10.3} us  ({rounds} sweeps of 400 points)", samples[samples.len() / 2] * 1e6);
         }
     }
     let name = "spectrum + modes: N = 1000";

@@ -26,6 +26,7 @@ pub mod design;
 pub mod error;
 pub mod estimate;
 pub mod frequency;
+mod memo;
 pub mod model;
 pub mod numeric;
 pub mod progress;
@@ -44,7 +45,7 @@ use model::modes::Mode;
 use report::{Analysis, Parts};
 use scenario::Scenario;
 use simulate::{Loop, PlantResponse, Run};
-use std::cell::RefCell;
+use memo::Memo;
 
 /// The solved spectral problem of one beam: eigenvalues and normalised modes,
 /// and the last plant response simulated on it (reused while only sensors
@@ -53,7 +54,30 @@ use std::cell::RefCell;
 pub struct Model {
     pub beam: Beam,
     pub modes: Vec<Mode>,
-    plant_cache: RefCell<Option<(PlantKey, PlantResponse)>>,
+    plant_cache: Memo<PlantKey, PlantResponse>,
+    continuum_cache: Memo<ContinuumKey, frequency::ContinuumResponse>,
+    tuning_cache: Memo<TuningKey, design::Tuning>,
+    placement_cache: Memo<(usize, scenario::PlacementSpec), design::Placement>,
+}
+
+/// What the gain sweep depends on besides the beam.
+#[derive(Clone, Debug, PartialEq)]
+struct TuningKey {
+    modes: usize,
+    sensors: Vec<scenario::Sensor>,
+    gamma: Vec<f64>,
+    damping: model::beam::Damping,
+    spec: scenario::TuningSpec,
+}
+
+/// What the continuum's frequency response depends on besides the beam's
+/// undamped part (the model's).
+#[derive(Clone, Debug, PartialEq)]
+struct ContinuumKey {
+    sensors: Vec<scenario::Sensor>,
+    actuators: Vec<scenario::Actuator>,
+    spec: scenario::FrequencySpec,
+    damping: model::beam::Damping,
 }
 
 /// What the plant's response depends on besides the beam.
@@ -73,7 +97,7 @@ impl Model {
     /// Solves the `spectral` problem for the `count` lowest modes.
     pub fn new(beam: &Beam, count: usize) -> Model {
         let eigenvalues = model::spectrum::eigenvalues(beam, count);
-        Model { beam: beam.clone(), modes: model::modes::modes(beam, &eigenvalues), plant_cache: RefCell::new(None) }
+        Model { beam: beam.clone(), modes: model::modes::modes(beam, &eigenvalues), plant_cache: Memo::default(), continuum_cache: Memo::default(), tuning_cache: Memo::default(), placement_cache: Memo::default() }
     }
 
     /// The number of modes a scenario needs: the observer's, or the plant's
@@ -134,19 +158,27 @@ impl Model {
         let tuning = match &scenario.design.tuning {
             Some(spec) => {
                 progress::stage(0.9, 1.0);
-                Some(design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec)?)
+                let key = TuningKey { modes: n, sensors: scenario.sensors.clone(), gamma: scenario.gamma.clone(), damping: beam.damping, spec: spec.clone() };
+                Some(self.tuning_cache.get(key, || design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec))?)
             }
             None => None,
         };
-        let placement = scenario.design.placement.as_ref().map(|spec| design::placement(observed, beam.l0, amplitude, spec));
+        let placement = scenario.design.placement.as_ref().map(|spec| self.placement_cache.value((n, spec.clone()), || design::placement(observed, beam.l0, amplitude, spec)));
         let frequency = match &scenario.frequency {
             Some(spec) => {
                 let parts = feedback.as_ref().map(|f| frequency::LoopParts { plant: &plant, observer: &observer, gain: &f.gain });
-                Some(frequency::response(beam, &scenario.sensors, &scenario.actuators, &galerkin, spec, parts)?)
+                Some(frequency::response(self.continuum_response(scenario, spec)?, &galerkin, parts)?)
             }
             None => None,
         };
         Ok(report::analysis(Parts { scenario, modes: observed, galerkin: &galerkin, observability, observer: &observer, feedback, simulation, kalman, tuning, placement, frequency }))
+    }
+
+    /// The continuum's frequency response for `scenario`, from the cache
+    /// when only what it does not depend on changed (gains, N, feedback).
+    fn continuum_response(&self, scenario: &Scenario, spec: &scenario::FrequencySpec) -> Result<frequency::ContinuumResponse, InputError> {
+        let key = ContinuumKey { sensors: scenario.sensors.clone(), actuators: scenario.actuators.clone(), spec: spec.clone(), damping: scenario.beam.damping };
+        self.continuum_cache.get(key, || frequency::continuum(&scenario.beam, &scenario.sensors, &scenario.actuators, spec))
     }
 
     /// The plant's response for `scenario`, from the cache when only sensors
@@ -162,15 +194,7 @@ impl Model {
             plant_modes: plant.modes(),
             damping: scenario.beam.damping,
         };
-        let mut cache = self.plant_cache.borrow_mut();
-        if let Some((cached, response)) = cache.as_ref()
-            && *cached == key
-        {
-            return response.clone();
-        }
-        let response = simulate::plant_response(plant, &scenario.input, &scenario.initial, spec);
-        *cache = Some((key, response.clone()));
-        response
+        self.plant_cache.value(key, || simulate::plant_response(plant, &scenario.input, &scenario.initial, spec))
     }
 }
 

@@ -72,3 +72,28 @@ fn design_requests_are_validated() {
         assert!(message.starts_with(field), "{message}");
     }
 }
+
+#[test]
+fn a_kept_model_reuses_the_design_aids_only_where_they_are_the_same() {
+    // the sweep and the map are kept across inputs, feedback and the
+    // simulation, and recomputed when N, sensors, gains, damping or their
+    // grids change: each answer is the fresh one's
+    let model = beam_observer::Model::new(&beam_observer::model::beam::Beam::paper(), 12);
+    let base = r#""design": {"tuning": {"points": 20}, "placement": {"points": 30}}, "simulation": false"#;
+    for json in [
+        format!("{{{base}}}"),
+        format!(r#"{{{base}, "control": {{"kind": "lqr"}}}}"#),
+        format!(r#"{{{base}, "observer": {{"gamma": 30}}}}"#),
+        format!(r#"{{{base}, "modes": 4}}"#),
+        format!(r#"{{{base}, "sensors": [{{"kind": "strain", "at": 0.5}}]}}"#),
+        format!(r#"{{{base}, "beam": {{"damping": {{"beta": 1e-4}}}}}}"#),
+        format!(r#"{{"design": {{"tuning": {{"points": 21}}, "placement": {{"points": 31}}}}, "simulation": false}}"#),
+        format!("{{{base}}}"),
+    ] {
+        let s = beam_observer::scenario::Scenario::from_text(&json).expect("scenario");
+        let kept = model.analyze(&s).expect("analysis");
+        let fresh = beam_observer::analyze(&s).expect("analysis");
+        assert_eq!(kept.tuning, fresh.tuning, "{json}");
+        assert_eq!(kept.placement, fresh.placement, "{json}");
+    }
+}

@@ -184,3 +184,28 @@ fn far_up_the_spectrum_nothing_overflows_and_bad_grids_are_refused_by_name() {
         assert_eq!(e.field, field, "{json}: {e}");
     }
 }
+
+#[test]
+fn a_kept_model_reuses_the_continuums_response_only_where_it_is_the_same() {
+    // the continuum's part is kept across gains, N and feedback, and
+    // recomputed when sensors, inputs, damping or the grid change: each
+    // answer is the fresh one's
+    let model = beam_observer::Model::new(&Beam::paper(), 12);
+    let base = r#""frequency": {"from": 2, "to": 3000, "points": 60}, "simulation": false"#;
+    for json in [
+        format!("{{{base}}}"),
+        format!(r#"{{{base}, "observer": {{"gamma": 30}}}}"#),
+        format!(r#"{{{base}, "modes": 4}}"#),
+        format!(r#"{{{base}, "control": {{"kind": "lqr"}}}}"#),
+        format!(r#"{{{base}, "sensors": [{{"kind": "strain", "at": 0.5}}]}}"#),
+        format!(r#"{{{base}, "actuators": [{{"kind": "piezo_patch", "from": 0.1, "to": 0.4}}]}}"#),
+        format!(r#"{{{base}, "beam": {{"damping": {{"alpha": 0.3}}}}}}"#),
+        format!(r#"{{"frequency": {{"from": 2, "to": 3000, "points": 61}}, "simulation": false}}"#),
+        format!("{{{base}}}"),
+    ] {
+        let s = beam_observer::scenario::Scenario::from_text(&json).expect("scenario");
+        let kept = model.analyze(&s).expect("analysis").frequency.expect("frequency");
+        let fresh = run(&json).frequency.expect("frequency");
+        assert_eq!(kept, fresh, "{json}");
+    }
+}

@@ -34,9 +34,9 @@ class ErrorFigure {
 export const FIGURES = [
   { id: "table", make: (panel) => new ModeTable(panel), draw: (f, a) => f.show(a) },
   { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a) => f.show(a) },
+  { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "closed-loop", optional: true, make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "control-energy", optional: true, make: (panel, actions) => new ControlEnergyPlot(panel, actions.save), draw: (f, a) => f.show(a) },
-  { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "mode-error", make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "eigenvalues", make: (panel, actions) => new EigenvaluePlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "shapes", make: (panel, actions) => new ShapePlot(panel, actions.save), draw: (f, a, s) => f.show(a, s) },

@@ -121,11 +121,12 @@ export class BodeFigure {
     const [lo, hi] = positiveExtent([exact.magnitude, model.magnitude, error, ...(loop ? [loop.magnitude] : [])]);
     const top = hi * 3;
     const bottom = lo / 3;
-    // the resonances: the model's own (its N modes' frequencies) and the rest
+    // the resonances: the model's own (its N modes are the beam's lowest,
+    // so up to its highest frequency) and the rest
     const own = analysis.modes.map((m) => m.omega);
-    const isOwn = (w) => own.some((o) => Math.abs(o - w) <= 1e-9 * w);
-    const modelled = f.poles.filter(isOwn);
-    const missing = f.poles.filter((w) => !isOwn(w));
+    const highest = own[own.length - 1] * (1 + 1e-9);
+    const modelled = f.poles.filter((w) => w <= highest);
+    const missing = f.poles.filter((w) => w > highest);
     const zeros = f.zeros[s][i];
     const unit = transferUnit(sensors[s] && sensors[s].kind, i);
     this.magnitude.options.y.unit = unit;
@@ -153,7 +154,7 @@ export class BodeFigure {
       xRange: [w[0], w[w.length - 1]],
       yRange: [-190, 190],
     });
-    const first = missing.find((m) => m > own[own.length - 1]);
+    const first = missing[0];
     const parts = [`From the ${this.input.selectedOptions[0].textContent} to the ${this.sensor.selectedOptions[0].textContent.replace(/^\d+\. /, "")}, ω from ${formatValue(w[0])} to ${formatValue(w[w.length - 1])} rad/s:`];
     parts.push(`the beam has ${f.poles.length} resonance${f.poles.length === 1 ? "" : "s"} here, the ${n}-mode model ${modelled.length} of them.`);
     // mode N + 1 is the first one left out when the range holds all N of the model's

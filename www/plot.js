@@ -101,6 +101,8 @@ export class Plot {
     this.data = data;
     this.reason = null;
     this.figure.dataset.state = "drawn";
+    // how many times it was given data: a redraw is observable (tests, benchmarks)
+    this.figure.dataset.version = String(Number(this.figure.dataset.version || 0) + 1);
     this.draw();
   }
 

@@ -197,7 +197,7 @@ export function bodeRange(beam, modes) {
   const b = beam || {};
   const n = Number.isInteger(modes) && modes > 0 ? modes : 6;
   const omega = (k) => (k * Math.PI / b.l) ** 2 * Math.sqrt((b.E * b.I) / b.rho);
-  const [low, high] = [omega(1) / 3, 3 * omega(n + 1)];
+  const [low, high] = [omega(1) / 3, 10 * omega(n + 1)];
   const physical = [b.l, b.E, b.I, b.rho].every((v) => typeof v === "number" && v > 0);
   if (!(physical && low > 0 && high > low && Number.isFinite(high))) return { from: 1, to: 1e4, points: 400 };
   return { from: 10 ** Math.floor(Math.log10(low)), to: 10 ** Math.ceil(Math.log10(high)), points: 400 };

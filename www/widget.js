@@ -34,6 +34,9 @@ const COALESCE_MS = 1500;
 
 let widgets = 0;
 
+/** The figures are drawn in tasks of about this long (half a frame at 60 Hz). */
+const DRAW_SLICE_MS = 8;
+
 function download(root, name, blob) {
   const a = element("a", { href: URL.createObjectURL(blob), download: name });
   (root.getRootNode() instanceof ShadowRoot ? root : document.body).append(a);
@@ -334,12 +337,16 @@ export class Widget {
     this.analysis = result.analysis;
     this.analysed = scenario;
     this.controls.showZeta();
-    // one figure per task, so that no task keeps the page busy; a newer
-    // result stops an older drawing
+    // the figures in slices of about half a frame, so that no task keeps
+    // the page busy and the first ones show at once; a newer result stops
+    // an older drawing
+    let slice = performance.now();
     for (const step of this.drawing()) {
       step();
+      if (performance.now() - slice < DRAW_SLICE_MS) continue;
       await new Promise((r) => setTimeout(r, 0));
       if (this.destroyed || serial !== this.serial) return;
+      slice = performance.now();
     }
     this.markCurrent(true);
     const a = result.analysis;
@@ -387,7 +394,8 @@ export class Widget {
   exportPngs() {
     const shown = this.plots.filter((p) => p.shown);
     if (shown.length === 0) return this.say("nothing to export: no figure shows data");
-    for (const plot of shown) plot.exportPng();
+    // one at a time: a browser may drop downloads started in the same moment
+    shown.forEach((plot, i) => setTimeout(() => plot.exportPng(), 200 * i));
   }
 
   /** A one-line answer in the status line (and to screen readers). */

@@ -52,7 +52,7 @@ self.onmessage = (event) => {
     const start = performance.now();
     const analysis = analyzer.analyze(scenario, (progress) => self.postMessage({ id, progress }));
     const ms = performance.now() - start;
-    self.postMessage({ id, ok: true, analysis, ms }, [...buffers([analysis.simulation, analysis.shapes])]);
+    self.postMessage({ id, ok: true, analysis, ms }, [...buffers([analysis.simulation, analysis.shapes, analysis.frequency])]);
   } catch (e) {
     // a refused scenario (an Error naming the field) or, should the core
     // ever panic, the RuntimeError: a fresh analyser for the next request

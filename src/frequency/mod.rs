@@ -101,29 +101,62 @@ pub struct LoopParts<'a> {
     pub gain: &'a DMatrix<f64>,
 }
 
-/// The frequency response of a scenario's beam, sensors and inputs
-/// (module doc); `model` is the observer's N-mode Galerkin model.
-pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: &Galerkin, spec: &FrequencySpec, feedback: Option<LoopParts>) -> Result<Frequency, InputError> {
+/// The part of the response that is the continuum's alone (the beam with
+/// its damping, the sensors, the inputs and the grid): what a change of
+/// gains, of the observer's N or of the feedback leaves as it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinuumResponse {
+    pub omega: Vec<f64>,
+    pub exact: Vec<Vec<Response>>,
+    pub zeros: Vec<Vec<Vec<f64>>>,
+    pub poles: Vec<f64>,
+}
+
+fn empty(sensors: usize, inputs: usize, points: usize) -> Vec<Vec<Response>> {
+    (0..sensors).map(|_| (0..inputs).map(|_| Response { re: Vec::with_capacity(points), im: Vec::with_capacity(points) }).collect()).collect()
+}
+
+/// The continuum's response, its zeros and its poles (module doc).
+pub fn continuum(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], spec: &FrequencySpec) -> Result<ContinuumResponse, InputError> {
     let omega = spec.omega();
     let readings: Vec<Reading> = sensors.iter().map(sensor_reading).collect();
     let inputs = input_readings(beam.l0, actuators);
-    let (count, m) = (readings.len(), inputs.len());
-    let empty = || (0..count).map(|_| (0..m).map(|_| Response { re: Vec::with_capacity(omega.len()), im: Vec::with_capacity(omega.len()) }).collect::<Vec<_>>()).collect::<Vec<_>>();
-    let (mut exact, mut galerkin) = (empty(), empty());
-    let mut closed = feedback.as_ref().map(|_| empty());
-    let response = feedback.as_ref().map(LoopResponse::new);
+    let mut exact = empty(readings.len(), inputs.len(), omega.len());
     for (k, &w) in omega.iter().enumerate() {
-        crate::progress::report(0.8 * k as f64 / omega.len() as f64);
-        let s = C64::new(0.0, w);
-        let continuum = Continuum::new(beam, s);
+        crate::progress::report(0.5 * k as f64 / omega.len() as f64);
+        let continuum = Continuum::new(beam, C64::new(0.0, w));
         for (si, reading) in readings.iter().enumerate() {
             for (ii, input) in inputs.iter().enumerate() {
                 let h = exact_pair(&continuum, reading, input);
+                exact[si][ii].re.push(h.re);
+                exact[si][ii].im.push(h.im);
+            }
+        }
+    }
+    if !exact.iter().flatten().all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
+        return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
+    }
+    crate::progress::report(0.5);
+    let poles = zeros::poles(beam, spec.from, spec.to);
+    let zeros = zeros::zeros(beam, &poles, &readings, &inputs, spec.from, spec.to);
+    Ok(ContinuumResponse { omega, exact, zeros, poles })
+}
+
+/// The whole frequency response: the continuum's (computed by
+/// [`continuum`]), the N-mode model's and, with feedback, the loop's.
+pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option<LoopParts>) -> Result<Frequency, InputError> {
+    let ContinuumResponse { omega, exact, zeros, poles } = continuum;
+    let (count, m) = (model.sensors(), model.inputs());
+    let mut galerkin = empty(count, m, omega.len());
+    let mut closed = feedback.as_ref().map(|_| empty(count, m, omega.len()));
+    let response = feedback.as_ref().map(LoopResponse::new);
+    for &w in &omega {
+        let s = C64::new(0.0, w);
+        for (si, row) in galerkin.iter_mut().enumerate() {
+            for (ii, out) in row.iter_mut().enumerate() {
                 let g = modal(model, si, ii, s, model.modes());
-                for (out, z) in [(&mut exact[si][ii], h), (&mut galerkin[si][ii], g)] {
-                    out.re.push(z.re);
-                    out.im.push(z.im);
-                }
+                out.re.push(g.re);
+                out.im.push(g.im);
             }
         }
         if let (Some(response), Some(closed)) = (&response, closed.as_mut()) {
@@ -136,12 +169,9 @@ pub fn response(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], model: 
             }
         }
     }
-    if !exact.iter().flatten().chain(galerkin.iter().flatten()).all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
-        return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
+    if !galerkin.iter().flatten().all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
+        return Err(InputError::new("frequency", "the model's transfer function is not finite on this grid (a frequency on one of its undamped poles); move frequency.from or frequency.to, or add damping"));
     }
-    crate::progress::report(0.8);
-    let poles = zeros::poles(beam, spec.from, spec.to);
-    let zeros = zeros::zeros(beam, &poles, &readings, &inputs, spec.from, spec.to);
     Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed })
 }
 

@@ -5,6 +5,7 @@
 import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
 import { FIGURES } from "../../www/figures.js";
 import { controlTests } from "./control.mjs";
+import { frequencyTests } from "./frequency.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
@@ -205,6 +206,7 @@ await test("use best gamma applies the sweep's maximiser", async () => {
 await test("clicking the placement map adds a sensor there", async () => {
   const page = await newPage();
   await page.selectOption('[data-role="placement-kind"]', "strain");
+  await page.locator('[data-role="placement"] canvas').scrollIntoViewIfNeeded();
   const box = await page.locator('[data-role="placement"] canvas').boundingBox();
   await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
   await page.waitForFunction(() => document.querySelectorAll("[data-sensor]").length === 2);
@@ -242,6 +244,7 @@ await test("two widgets embed on one page", async () => {
 
 await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
 await controlTests({ test, newPage, ready, artifacts, fill });
+await frequencyTests({ test, newPage, ready, artifacts, fill });
 
 await browser.close();
 server.kill();

@@ -359,9 +359,13 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     assert.match(text, /Observation error/);
     const names = [];
     page.on("download", (d) => names.push(d.suggestedFilename()));
+    const shown = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.plots.filter((p) => p.shown).length);
     await page.click('[data-role="export-png"]');
-    await page.waitForTimeout(1500);
-    assert.equal(names.length, 7, `${names}`);
+    for (let waited = 0; names.length < shown && waited < 10000; waited += 100) await page.waitForTimeout(100);
+    await page.waitForTimeout(300);
+    assert.equal(names.length, shown, `${names}`);
+    assert.equal(shown, 9, "Fig. 1, the modes' errors, the shapes, the beam, the Bode figure's two plots, the eigenvalues, the sweep and the map");
+    assert.ok(names.includes("beam-observer-bode-magnitude.png") && names.includes("beam-observer-bode-phase.png"), `${names}`);
     assert.ok(!names.some((n) => /kalman/.test(n)), "no blank Kalman figure");
     await page.close();
     const embed = await newPage(`${base}tests/e2e/embed.html`);
