@@ -235,6 +235,11 @@ pub fn analysis(parts: Parts) -> Analysis {
             k.residual
         ));
     }
+    if let Some(known) = frequency.as_ref().and_then(|f| f.searched_to) {
+        notes.push(format!(
+            "frequency: poles and zeros are listed up to {known:.6} rad/s, where the first 2000 modes end; above it the responses are computed, but no resonance or antiresonance is searched for"
+        ));
+    }
     if let Some(s) = simulation.as_mut()
         && !scenario.output.modal_series
     {

@@ -209,3 +209,62 @@ fn a_kept_model_reuses_the_continuums_response_only_where_it_is_the_same() {
         assert_eq!(kept, fresh, "{json}");
     }
 }
+
+#[test]
+fn a_pair_whose_reading_cancels_to_rounding_reports_no_zeros() {
+    // a strain patch 2.8e-13 m wide at the hinge: its H is the difference
+    // of two slopes that agree to rounding, noise whose signs would give
+    // hundreds of "zeros" (and other ones on another platform); a patch
+    // 0.03 m wide at the same place has its few real ones
+    let zeros = |from: f64, to: f64| -> Vec<f64> {
+        let json = format!(r#"{{"sensors": [{{"kind": "strain_patch", "from": {from}, "to": {to}}}], "frequency": {{"from": 2, "to": 1e4, "points": 5}}, "simulation": false}}"#);
+        run(&json).frequency.expect("frequency").zeros[0][0].clone()
+    };
+    let l: f64 = 1.875;
+    assert_eq!(zeros(l - 3.8e-13, l - 1.0e-13), Vec::<f64>::new());
+    let wide = zeros(l - 0.03, l);
+    assert!(!wide.is_empty() && wide.len() < 40, "{wide:?}");
+}
+
+#[test]
+fn above_the_2000th_mode_no_pole_or_zero_is_claimed_and_a_note_says_where_they_end() {
+    // a 160 m beam has its 2000th mode near 7000 rad/s: up to there the
+    // poles are the spectrum's and interlace the collocated zeros, above it
+    // nothing is listed (a partial search would depend on rounding)
+    // (l0 a little off 5l/6, where every sixth mode has a node: their zeros lie a hair from their poles)
+    let a = run(r#"{"beam": {"l": 159.68920275374632, "l0": 133.0}, "actuators": [{"kind": "piezo_patch", "from": 52.5, "to": 97.6}], "frequency": {"from": 1000, "to": 12000, "points": 20}, "simulation": false}"#);
+    let f = a.frequency.as_ref().expect("frequency");
+    let note = a.notes.iter().find(|n| n.starts_with("frequency: poles and zeros are listed up to ")).expect("a note");
+    let known: f64 = note["frequency: poles and zeros are listed up to ".len()..].split(' ').next().unwrap().parse().unwrap();
+    assert!(known > 6000.0 && known < 8000.0, "{note}");
+    assert!(f.poles.iter().chain(f.zeros.iter().flatten().flatten()).all(|&w| w < known));
+    // the collocated zeros interlace the poles all the way up: one between
+    // each two (and possibly one below the first, one above the last)
+    let zeros = &f.zeros[0][0];
+    for pair in f.poles.windows(2) {
+        assert_eq!(zeros.iter().filter(|&&z| pair[0] < z && z < pair[1]).count(), 1, "between {} and {}", pair[0], pair[1]);
+    }
+    assert!(zeros.len() <= f.poles.len() + 1);
+    // the response itself goes on to 12000 rad/s
+    assert_eq!(f.omega.last().copied(), Some(12000.0));
+    assert!(f.exact[0][1].re.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_zero_next_to_a_frequency_of_the_bare_beam_is_found_once() {
+    // the patch to the displacement at l0 of a 9.6 m beam vanishes at
+    // 1253.7517 rad/s, a hair from the bare beam's 51st frequency, where H
+    // is G minus the body's correction, both large: the rounding's signs
+    // gave the one zero four times
+    let json = r#"{"beam": {"l": 9.571362590771521, "l0": 6.2384605832659945}, "actuators": [{"kind": "piezo_patch", "from": 5.893641953554109, "to": 6.868174834141252}], "frequency": {"from": 1253.7, "to": 1253.8, "points": 9}, "simulation": false}"#;
+    let a = run(json);
+    let f = a.frequency.as_ref().expect("frequency");
+    assert_eq!(f.zeros[0][1].len(), 1, "{:?}", f.zeros[0][1]);
+    let z = f.zeros[0][1][0];
+    assert!((z - 1253.7517366311).abs() < 1e-6, "{z}");
+    // H changes sign there on the grid's own samples
+    let k = f.omega.iter().position(|&w| w > z).expect("a sample above");
+    assert!(f.exact[0][1].re[k - 1] * f.exact[0][1].re[k] < 0.0);
+    let pinned = Beam { l: 9.571362590771521, l0: 6.2384605832659945, ..Beam::paper() }.pinned_eigenvalue(51).sqrt();
+    assert!((pinned - z).abs() < 0.5, "the bare beam's 51st frequency {pinned} is next to it");
+}

@@ -280,3 +280,33 @@ def test_a_sweep_in_python_agrees_with_the_cli():
         scenario = {"beam": {"l0": l0}, "observer": {"gamma": 3e5}, "simulation": False}
         rate = analyze(scenario)["observer"]["slowest_decay_rate"]
         assert rate == pytest.approx(native(json.dumps(scenario))[1]["observer"]["slowest_decay_rate"], rel=1e-9)
+
+
+def test_the_models_frequency_response_is_python_controls():
+    # the N-mode model's response, damped, two sensors and two inputs,
+    # against python-control's frequency_response of the exported model;
+    # the exact one against the CLI's
+    import control
+
+    scenario = {
+        "modes": 8,
+        "beam": {"damping": {"alpha": 0.2, "beta": 1e-5}},
+        "sensors": [{"kind": "displacement"}, {"kind": "strain_patch", "from": 0.2, "to": 0.5}],
+        "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}],
+        "frequency": {"from": 1, "to": 1e4, "points": 50},
+        "simulation": False,
+    }
+    a = analyze(scenario)
+    f = a["frequency"]
+    omega = np.asarray(f["omega"])
+    assert omega[0] == 1 and omega[-1] == 1e4 and len(omega) == 50
+    response = control.frequency_response(beam_observer.to_control(a), omega).complex
+    for s in range(2):
+        for i in range(2):
+            mine = np.asarray(f["galerkin"][s][i]["re"]) + 1j * np.asarray(f["galerkin"][s][i]["im"])
+            theirs = response[s, i]
+            assert np.max(np.abs(mine - theirs) / np.abs(theirs)) < 1e-9, (s, i)
+            cli = native(json.dumps(scenario))[1]["frequency"]["exact"][s][i]
+            exact = np.asarray(f["exact"][s][i]["re"]) + 1j * np.asarray(f["exact"][s][i]["im"])
+            assert np.max(np.abs(exact - (np.asarray(cli["re"]) + 1j * np.asarray(cli["im"]))) / np.abs(exact)) < 1e-12, (s, i)
+    assert [m["zeta"] for m in a["modes"]] == pytest.approx([(0.2 / m["omega"] + 1e-5 * m["omega"]) / 2 for m in a["modes"]], rel=1e-12)

@@ -53,6 +53,10 @@ pub struct Frequency {
     /// closed_loop[s][i]: from u_ext to y through the whole loop, with feedback
     #[serde(skip_serializing_if = "Option::is_none")]
     pub closed_loop: Option<Vec<Vec<Response>>>,
+    /// where the poles and zeros stop being searched for below `to` (the
+    /// first 2000 modes end there; a note says so)
+    #[serde(skip)]
+    pub searched_to: Option<f64>,
 }
 
 /// What a sensor reads of the beam, or where an input acts on it: the
@@ -84,13 +88,23 @@ pub(crate) fn input_readings(l0: f64, actuators: &[Actuator]) -> Vec<Reading> {
 /// correction factored (G(x, a) of each sensor point, G(a, xi) of each
 /// input point).
 pub(crate) fn exact_pair(c: &Continuum, sensor: &Reading, input: &Reading) -> C64 {
+    exact_pair_scaled(c, sensor, input).0
+}
+
+/// [`exact_pair`] and the sum of its terms' sizes (what its rounding is
+/// relative to: a patch's ends cancel where it is narrow, the body's
+/// correction cancels G next to the bare beam's frequencies).
+pub(crate) fn exact_pair_scaled(c: &Continuum, sensor: &Reading, input: &Reading) -> (C64, f64) {
     let mut total = C64::new(0.0, 0.0);
+    let mut size = 0.0;
     for &(x, sx) in &sensor.points {
         for &(xi, si) in &input.points {
-            total += c.with_body(x, sensor.order, xi, input.order) * (sx * si);
+            let (term, term_size) = c.with_body_sized(x, sensor.order, xi, input.order);
+            total += term * (sx * si);
+            size += term_size * (sx * si).abs();
         }
     }
-    total
+    (total, size)
 }
 
 /// The feedback loop the closed-loop response runs through: the plant of
@@ -110,6 +124,7 @@ pub struct ContinuumResponse {
     pub exact: Vec<Vec<Response>>,
     pub zeros: Vec<Vec<Vec<f64>>>,
     pub poles: Vec<f64>,
+    pub searched_to: Option<f64>,
 }
 
 fn empty(sensors: usize, inputs: usize, points: usize) -> Vec<Vec<Response>> {
@@ -137,15 +152,15 @@ pub fn continuum(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], spec: 
         return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
     }
     crate::progress::report(0.5);
-    let poles = zeros::poles(beam, spec.from, spec.to);
-    let zeros = zeros::zeros(beam, &poles, &readings, &inputs, spec.from, spec.to);
-    Ok(ContinuumResponse { omega, exact, zeros, poles })
+    let (poles, known) = zeros::poles(beam, spec.from, spec.to);
+    let zeros = zeros::zeros(beam, &poles, &readings, &inputs, spec.from, known);
+    Ok(ContinuumResponse { omega, exact, zeros, poles, searched_to: (known < spec.to).then_some(known) })
 }
 
 /// The whole frequency response: the continuum's (computed by
 /// [`continuum`]), the N-mode model's and, with feedback, the loop's.
 pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option<LoopParts>) -> Result<Frequency, InputError> {
-    let ContinuumResponse { omega, exact, zeros, poles } = continuum;
+    let ContinuumResponse { omega, exact, zeros, poles, searched_to } = continuum;
     let (count, m) = (model.sensors(), model.inputs());
     let mut galerkin = empty(count, m, omega.len());
     let mut closed = feedback.as_ref().map(|_| empty(count, m, omega.len()));
@@ -172,7 +187,7 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
     if !galerkin.iter().flatten().all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
         return Err(InputError::new("frequency", "the model's transfer function is not finite on this grid (a frequency on one of its undamped poles); move frequency.from or frequency.to, or add damping"));
     }
-    Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed })
+    Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed, searched_to })
 }
 
 /// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin model.

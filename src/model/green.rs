@@ -181,10 +181,21 @@ impl Continuum {
 
     /// d^k/dx^k d^m/dxi^m H(x, xi): the beam with its body.
     pub fn with_body(&self, x: f64, k: usize, xi: f64, m: usize) -> C64 {
+        self.with_body_sized(x, k, xi, m).0
+    }
+
+    /// [`with_body`](Self::with_body) and the size its rounding is relative
+    /// to: |G| plus the body's correction's size. Next to a frequency of the
+    /// bare beam both are large and H their difference, so there H has
+    /// fewer correct digits than the closed form's others.
+    pub fn with_body_sized(&self, x: f64, k: usize, xi: f64, m: usize) -> (C64, f64) {
         let g = self.bare(x, k, xi, m);
         match self.compliance {
-            None => g,
-            Some(compliance) => g - self.bare(x, k, self.a, 0) * self.bare(self.a, 0, xi, m) / (compliance + self.g_aa),
+            None => (g, g.norm()),
+            Some(compliance) => {
+                let correction = self.bare(x, k, self.a, 0) * self.bare(self.a, 0, xi, m) / (compliance + self.g_aa);
+                (g - correction, g.norm() + correction.norm())
+            }
         }
     }
 
