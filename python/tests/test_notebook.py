@@ -39,3 +39,5 @@ def test_example_notebook_prints_the_papers_numbers():
     assert "N = 4: stable True" in printed
     assert "N = 2: stable False spillover modes [4, 8, 10]" in printed
     assert "'beam.l0: must lie strictly between 0 and l (got 2.5; l = 1.875)'" in printed
+    assert "zeta_1 = 0.0100" in printed
+    assert "resonances from 1 to 1e4 rad/s: the beam 28, the 6-mode model 6; the first it lacks: 608.6 rad/s" in printed
