@@ -41,7 +41,7 @@ require_tests "browser tests" "$log/e2e.txt" "^[1-9][0-9]* passed, 0 failed, 0 p
 step "the notebook package (pytest: traits, the wheel, the example notebook under nbclient)"
 .venv/bin/python -m pip install --quiet --no-deps --no-build-isolation --force-reinstall dist/beam_observer-*.whl
 .venv/bin/python -m pytest -q -rs python/tests 2>&1 | tee "$log/pytest.txt"
-require_tests "pytest" "$log/pytest.txt" "^[1-9][0-9]* passed in"
+require_tests "pytest" "$log/pytest.txt" "^[1-9][0-9]* passed(,| in)"
 if grep -q "skipped" "$log/pytest.txt"; then
   echo "[test] pytest skipped a test" >&2
   exit 1

@@ -13,6 +13,19 @@ from nbclient import NotebookClient
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper.ipynb"
 
 
+def test_example_notebook_is_valid_nbformat():
+    """Every cell has its id (nbformat 4.5): a cell without one is a warning
+    today and an error in nbformat's next versions."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        nb = nbformat.read(EXAMPLE, as_version=4)
+        nbformat.validate(nb)
+    ids = [cell.get("id") for cell in nb.cells]
+    assert all(ids) and len(set(ids)) == len(ids), "every cell has its own id"
+
+
 def test_example_notebook_prints_the_papers_numbers():
     nb = nbformat.read(EXAMPLE, as_version=4)
     NotebookClient(nb, timeout=300, kernel_name="python3", allow_errors=False).execute()
