@@ -10,6 +10,8 @@ import { mount } from "./widget.js";
  *   the widget recomputes.
  * - `hash` keeps the scenario in the URL under the attribute's value, the
  *   element's id, or "scenario" (one key per widget).
+ * - `theme`: "light", "dark", or "auto" (the default: the host's theme,
+ *   followed as it changes).
  * - `.value` is `{scenario, summary}` (contract.md, "Notebook hosts"); an
  *   `input` event fires on the element after every computation, so that
  *   an Observable view or any page script can follow it. The controls' own
@@ -62,7 +64,7 @@ export class BeamObserverElement extends HTMLElement {
     if (this.widget) return;
     const { scenario, error } = this.parsed();
     const hash = this.hasAttribute("hash") ? this.getAttribute("hash") || this.id || "scenario" : false;
-    this.widget = mount(this, this.kept || this.pending || scenario, { hash });
+    this.widget = mount(this, this.kept || this.pending || scenario, { hash, theme: this.getAttribute("theme") || "auto" });
     this.pending = null;
     this.value = { scenario: this.widget.getScenario(), summary: null };
     if (error) this.widget.banner(error);

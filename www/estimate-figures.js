@@ -169,7 +169,7 @@ export class BeamAnimation {
         { label: "w (plant)", symbol: "w", x: f.x, y: f.w[k], color: COLORS[0], width: 2 },
         { label: "ŵ (observer)", symbol: "ŵ", x: f.x, y: f.w_hat[k], color: COLORS[1], dash: [6, 3], width: 2 },
       ],
-      vlines: [{ x: this.scenario.beam.l0, color: "#000" }],
+      vlines: [{ x: this.scenario.beam.l0, color: "cursor" }],
       xRange: [0, this.scenario.beam.l],
       yRange: this.range,
     });

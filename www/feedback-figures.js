@@ -10,7 +10,7 @@ import { formatValue } from "./scale.js";
 import { element } from "./dom.js";
 import { NO_SIMULATION } from "./estimate-figures.js";
 
-const SPILLOVER = "#d62728";
+const SPILLOVER = "spill";
 
 /** "mode 5", "modes 5, 6 and 9", or for many "57 modes (4, 8, …, 398)";
  * `kind` goes before "mode(s)" ("plant modes 5 and 6"). */
@@ -114,7 +114,7 @@ export class ClosedLoopPlot {
         { label: "closed loop", symbol: "s", x: upper.map(([re]) => re), y: upper.map(([, im]) => im), mode: "points", color: COLORS[0] },
         ...(spilled.length ? [{ label: "spillover (moved right)", symbol: "s", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", color: SPILLOVER }] : []),
       ],
-      vlines: [{ x: 0, color: "#999" }],
+      vlines: [{ x: 0, color: "ref" }],
       xRange: [left, right],
       xPad: 0.06,
       constant: { x: linearPart(upper.map(([re]) => re)) },

@@ -11,7 +11,7 @@ import { element } from "./dom.js";
 import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
 
-const UNMODELLED = "#d62728";
+const UNMODELLED = "unmodelled";
 
 /** A sensor's reading and an input's unit: H is in sensor unit per input unit. */
 const SENSOR_UNITS = { displacement: "m", strain: "1/m", strain_patch: "rad" };

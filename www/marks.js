@@ -3,9 +3,9 @@
 // the legend. Pure drawing: no state, no events, no scales of its own.
 
 import { formatTicks } from "./scale.js";
+import { COLORS, paint } from "./theme.js";
 
-/** The series colours, in order. */
-export const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"];
+export { COLORS };
 
 /** Viridis-like colour for t in [0, 1]. */
 export function heatColour(t) {
@@ -35,7 +35,7 @@ export function drawHeat(ctx, h, x, y, frame) {
 }
 
 /** The heat map's colour bar right of the frame, with its log ticks. */
-export function drawColorbar(ctx, h, frame) {
+export function drawColorbar(ctx, h, frame, theme) {
   const { from, to, label } = h.scale;
   const x0 = frame.right + 10;
   const w = 10;
@@ -46,10 +46,10 @@ export function drawColorbar(ctx, h, frame) {
     const y0 = frame.bottom - ((k + 1) * (frame.bottom - frame.top)) / steps;
     ctx.fillRect(x0, y0, w, (frame.bottom - frame.top) / steps + 0.5);
   }
-  ctx.strokeStyle = "#444";
+  ctx.strokeStyle = theme.frame;
   ctx.strokeRect(x0, frame.top, w, frame.bottom - frame.top);
   ctx.font = "10px system-ui, sans-serif";
-  ctx.fillStyle = "#333";
+  ctx.fillStyle = theme.fg;
   ctx.textAlign = "left";
   ctx.textBaseline = "middle";
   const decades = [];
@@ -64,13 +64,13 @@ export function drawColorbar(ctx, h, frame) {
 }
 
 /** The legend rows in their band above the frame, from y = top. */
-export function drawLegend(ctx, legend, top, rowHeight) {
+export function drawLegend(ctx, legend, top, rowHeight, theme) {
   ctx.font = "11px system-ui, sans-serif";
   legend.rows.forEach((row, r) => {
     const y = top + r * rowHeight + 6;
     for (const e of row) {
-      ctx.strokeStyle = e.color;
-      ctx.fillStyle = e.color;
+      ctx.strokeStyle = paint(theme, e.color);
+      ctx.fillStyle = paint(theme, e.color);
       ctx.lineWidth = 1.5;
       ctx.setLineDash(e.dash || []);
       if (e.marker) drawMarker(ctx, e.marker, e.at + 14, y);
@@ -81,7 +81,7 @@ export function drawLegend(ctx, legend, top, rowHeight) {
         ctx.stroke();
       }
       ctx.setLineDash([]);
-      ctx.fillStyle = "#111";
+      ctx.fillStyle = theme.fg;
       ctx.textAlign = "left";
       ctx.textBaseline = "middle";
       ctx.fillText(e.label, e.at + 30, y);

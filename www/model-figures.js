@@ -18,7 +18,7 @@ export class EigenvaluePlot {
   show(analysis) {
     const n = analysis.eigenvalues.length;
     const index = Array.from({ length: n }, (_, j) => j + 1);
-    const hlines = analysis.body_eigenvalue ? [{ y: analysis.body_eigenvalue, label: "κ/m (body)", color: "#2ca02c" }] : [];
+    const hlines = analysis.body_eigenvalue ? [{ y: analysis.body_eigenvalue, label: "κ/m (body)", color: "body" }] : [];
     this.plot.set({
       series: [
         { label: "λⱼ (beam with body)", x: index, y: analysis.eigenvalues, mode: "points", color: COLORS[0] },
@@ -126,13 +126,13 @@ export class ShapePlot {
       y: shapes.w[j - 1],
       color: COLORS[k % COLORS.length],
     }));
-    const vlines = [{ x: scenario.beam.l0, color: "#000" }];
+    const vlines = [{ x: scenario.beam.l0, color: "cursor" }];
     const spans = [];
     for (const s of scenario.sensors) {
-      if (s.kind === "strain_patch") spans.push({ from: s.from, to: s.to, color: "rgba(31,119,180,0.15)" });
-      else vlines.push({ x: s.at === undefined ? scenario.beam.l0 : s.at, color: s.kind === "strain" ? "#9467bd" : "#1f77b4" });
+      if (s.kind === "strain_patch") spans.push({ from: s.from, to: s.to, color: "fill:sensor" });
+      else vlines.push({ x: s.at === undefined ? scenario.beam.l0 : s.at, color: s.kind === "strain" ? "strain" : "displacement" });
     }
-    for (const a of scenario.actuators) spans.push({ from: a.from, to: a.to, color: "rgba(255,127,14,0.18)" });
+    for (const a of scenario.actuators) spans.push({ from: a.from, to: a.to, color: "fill:actuator" });
     this.plot.set({ series, vlines, spans, xRange: [0, scenario.beam.l] });
     this.plot.describe(`Mode shapes ${chosen.map((j) => `W${j}`).join(", ")} on the beam from 0 to ${scenario.beam.l} m; the shaker at l0 = ${scenario.beam.l0} m.`);
   }

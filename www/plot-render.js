@@ -5,29 +5,34 @@
 
 import { COLORS, drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
 import { formatTick } from "./scale.js";
+import { THEMES, paint } from "./theme.js";
 
 /** The frame's margins around the plot area, and a legend row's height. */
 export const MARGIN = { left: 64, right: 14, top: 24, bottom: 42 };
 export const LEGEND_ROW = 15;
 
-/** Draws `plot`'s figure on `ctx` (a canvas context or an SvgContext). */
-export function render(plot, ctx, width, height, highlight = null) {
+/**
+ * Draws `plot`'s figure on `ctx` (a canvas context or an SvgContext) in
+ * `theme` (theme.js; the light one by default, as exports are).
+ */
+export function render(plot, ctx, width, height, highlight = null, theme = THEMES.light) {
   const o = plot.options;
+  const c = (color) => paint(theme, color);
   ctx.clearRect(0, 0, width, height);
-  ctx.fillStyle = "#fff";
+  ctx.fillStyle = theme.bg;
   ctx.fillRect(0, 0, width, height);
   ctx.font = "600 12px system-ui, sans-serif";
-  ctx.fillStyle = "#111";
+  ctx.fillStyle = theme.fg;
   ctx.textAlign = "left";
   ctx.textBaseline = "top";
   ctx.fillText(o.title, MARGIN.left, 6);
   if (!plot.data) {
     const frame = { left: MARGIN.left, right: width - MARGIN.right, top: MARGIN.top, bottom: height - MARGIN.bottom };
-    ctx.strokeStyle = "#bbb";
+    ctx.strokeStyle = theme.ref;
     ctx.lineWidth = 1;
     ctx.strokeRect(frame.left, frame.top, frame.right - frame.left, frame.bottom - frame.top);
     ctx.font = "12px system-ui, sans-serif";
-    ctx.fillStyle = "#555";
+    ctx.fillStyle = theme.muted;
     ctx.textAlign = "center";
     ctx.textBaseline = "middle";
     ctx.fillText(plot.reason || "nothing to show yet", (frame.left + frame.right) / 2, (frame.top + frame.bottom) / 2);
@@ -40,12 +45,12 @@ export function render(plot, ctx, width, height, highlight = null) {
 
   if (d.heat) drawHeat(ctx, d.heat, x, y, frame);
   for (const span of d.spans || []) {
-    ctx.fillStyle = span.color || "rgba(255, 165, 0, 0.18)";
+    ctx.fillStyle = c(span.color || "fill:span");
     ctx.fillRect(Math.min(x(span.from), x(span.to)), top, Math.abs(x(span.to) - x(span.from)), bottom - top);
   }
   ctx.font = "11px system-ui, sans-serif";
-  ctx.strokeStyle = "#e5e5e5";
-  ctx.fillStyle = "#333";
+  ctx.strokeStyle = theme.grid;
+  ctx.fillStyle = theme.fg;
   ctx.lineWidth = 1;
   ctx.setLineDash([]);
   const xTicks = x.ticks(Math.max(3, Math.floor((right - left) / 80))).filter((t) => x(t) >= left - 0.5 && x(t) <= right + 0.5);
@@ -70,9 +75,9 @@ export function render(plot, ctx, width, height, highlight = null) {
     ctx.stroke();
     ctx.fillText(label, left - 5, py);
   });
-  ctx.strokeStyle = "#444";
+  ctx.strokeStyle = theme.frame;
   ctx.strokeRect(left, top, right - left, bottom - top);
-  ctx.fillStyle = "#111";
+  ctx.fillStyle = theme.fg;
   ctx.textAlign = "center";
   ctx.textBaseline = "bottom";
   ctx.fillText(plot.scale("x") === "symlog" ? `${o.xLabel}, signed log: linear within ±${formatTick(d.constant.x)}` : o.xLabel, (left + right) / 2, height - 4);
@@ -88,7 +93,7 @@ export function render(plot, ctx, width, height, highlight = null) {
   ctx.rect(left, top, right - left, bottom - top);
   ctx.clip();
   for (const h of d.hlines || []) {
-    ctx.strokeStyle = h.color || "#999";
+    ctx.strokeStyle = c(h.color || "ref");
     ctx.setLineDash([5, 4]);
     ctx.beginPath();
     ctx.moveTo(left, y(h.y));
@@ -96,7 +101,7 @@ export function render(plot, ctx, width, height, highlight = null) {
     ctx.stroke();
   }
   for (const v of d.vlines || []) {
-    ctx.strokeStyle = v.color || "#999";
+    ctx.strokeStyle = c(v.color || "ref");
     ctx.setLineDash([3, 3]);
     ctx.beginPath();
     ctx.moveTo(x(v.x), top);
@@ -105,7 +110,7 @@ export function render(plot, ctx, width, height, highlight = null) {
   }
   ctx.setLineDash([]);
   d.series.forEach((s, i) => {
-    const color = s.color || COLORS[i % COLORS.length];
+    const color = c(s.color || COLORS[i % COLORS.length]);
     ctx.strokeStyle = color;
     ctx.fillStyle = color;
     ctx.lineWidth = s.width || 1.5;
@@ -115,7 +120,7 @@ export function render(plot, ctx, width, height, highlight = null) {
   });
   ctx.setLineDash([]);
   if (d.cursor) {
-    ctx.strokeStyle = "#000";
+    ctx.strokeStyle = theme.cursor;
     ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.moveTo(x(d.cursor.x), top);
@@ -123,12 +128,12 @@ export function render(plot, ctx, width, height, highlight = null) {
     ctx.stroke();
   }
   if (highlight) {
-    ctx.fillStyle = "#000";
+    ctx.fillStyle = theme.cursor;
     ctx.beginPath();
     ctx.arc(x(highlight.x), y(highlight.y), 3.5, 0, 2 * Math.PI);
     ctx.fill();
   }
   ctx.restore();
-  if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame);
-  drawLegend(ctx, legend, MARGIN.top, LEGEND_ROW);
+  if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame, theme);
+  drawLegend(ctx, legend, MARGIN.top, LEGEND_ROW, theme);
 }

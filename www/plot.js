@@ -15,18 +15,23 @@ import { COLORS } from "./marks.js";
 import { LEGEND_ROW, MARGIN, render } from "./plot-render.js";
 import { extent, formatValue, makeScale, makeSymlogScale } from "./scale.js";
 import { SvgContext } from "./svg.js";
+import { THEMES, themeOf } from "./theme.js";
+
+/** PNG exports are this many pixels per CSS pixel unless the widget says otherwise. */
+export const PNG_SCALE = 3;
 
 const COLORBAR = 46;
 
 /** The words of a scale type on its toggle. */
 const SCALE_NAMES = { linear: "linear", log: "log", symlog: "signed log" };
 
-function button(text, label, onClick) {
+/** A tool button: `name` (its accessible name) starts with its visible text; `description` is its tooltip. */
+function button(text, name, description, onClick) {
   const b = document.createElement("button");
   b.type = "button";
   b.textContent = text;
-  b.setAttribute("aria-label", label);
-  b.title = label;
+  b.setAttribute("aria-label", name);
+  b.title = description;
   b.addEventListener("click", onClick);
   return b;
 }
@@ -56,12 +61,15 @@ export class Plot {
       this.types[axis] = spec.scale || "linear";
       if (spec.toggle) {
         const other = () => (this.types[axis] === "linear" ? spec.scale : "linear");
-        this.toggles[axis] = button(`${SCALE_NAMES[other()]} ${axis}`, `switch the ${axis} axis between ${SCALE_NAMES[spec.scale]} and linear`, () => this.setScale(axis, other()));
+        const text = `${SCALE_NAMES[other()]} ${axis}`;
+        this.toggles[axis] = button(text, `${text} axis: ${options.title}`, `switch the ${axis} axis between ${SCALE_NAMES[spec.scale]} and linear`, () => this.setScale(axis, other()));
         tools.append(this.toggles[axis]);
       }
     }
-    if (this.options.zoom) tools.append(button("reset", "reset zoom and pan", () => this.reset()));
-    tools.append(button("PNG", `save ${options.title} as PNG`, () => this.exportPng()), button("SVG", `save ${options.title} as SVG`, () => this.exportSvg()));
+    if (this.options.zoom) tools.append(button("reset", `reset zoom: ${options.title}`, "reset zoom and pan", () => this.reset()));
+    tools.append(
+      button("PNG", `PNG of ${options.title}`, `save ${options.title} as PNG (for print: light, at the widget's PNG scale)`, () => this.exportPng()),
+      button("SVG", `SVG of ${options.title}`, `save ${options.title} as SVG (for print: light)`, () => this.exportSvg()));
     this.canvas = document.createElement("canvas");
     this.canvas.setAttribute("role", "img");
     this.canvas.tabIndex = 0;
@@ -132,7 +140,11 @@ export class Plot {
     this.types[axis] = type;
     this.view = null;
     const spec = this.options[axis] || {};
-    if (this.toggles[axis]) this.toggles[axis].textContent = `${SCALE_NAMES[type === "linear" ? spec.scale : "linear"]} ${axis}`;
+    if (this.toggles[axis]) {
+      const text = `${SCALE_NAMES[type === "linear" ? spec.scale : "linear"]} ${axis}`;
+      this.toggles[axis].textContent = text;
+      this.toggles[axis].setAttribute("aria-label", `${text} axis: ${this.options.title}`);
+    }
     if (this.options.onScale) this.options.onScale();
     this.draw();
   }
@@ -178,7 +190,7 @@ export class Plot {
     const d = this.data;
     const entries = d.series
       .map((s, i) => ({ label: s.label, color: s.color || COLORS[i % COLORS.length], dash: s.dash, marker: s.mode === "points" ? s.marker || "circle" : null }))
-      .concat((d.hlines || []).filter((h) => h.label).map((h) => ({ label: h.label, color: h.color || "#999", dash: [5, 4], marker: null })))
+      .concat((d.hlines || []).filter((h) => h.label).map((h) => ({ label: h.label, color: h.color || "ref", dash: [5, 4], marker: null })))
       .filter((e) => e.label);
     const rows = [];
     let row = [];
@@ -208,26 +220,43 @@ export class Plot {
     }
     const ctx = this.canvas.getContext("2d");
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    this.render(ctx, width, height, highlight);
+    this.render(ctx, width, height, highlight, themeOf(this.canvas));
     this.size = { width, height };
   }
 
-  /** Draws the figure on `ctx` (a canvas context or an SvgContext). */
-  render(ctx, width, height, highlight = null) {
-    render(this, ctx, width, height, highlight);
+  /** Draws the figure on `ctx` (a canvas context or an SvgContext), in `theme` (light: as exported). */
+  render(ctx, width, height, highlight = null, theme = THEMES.light) {
+    render(this, ctx, width, height, highlight, theme);
   }
 
-  /** The figure as an SVG document (the same drawing as the canvas). */
+  /** The figure's width in CSS pixels as shown (600 before it was drawn). */
+  get width() {
+    return (this.size && this.size.width) || 600;
+  }
+
+  /** The figure as an SVG document (the same drawing as the canvas, in the light theme). */
   toSvg() {
-    const width = (this.size && this.size.width) || 600;
-    const svg = new SvgContext(width, this.options.height);
-    this.render(svg, width, this.options.height);
+    const svg = new SvgContext(this.width, this.options.height);
+    this.render(svg, this.width, this.options.height);
     return svg.toString();
   }
 
+  /**
+   * The figure drawn for print: the light theme, `scale` pixels per CSS
+   * pixel (the widget's choice, PNG_SCALE by default), on a canvas of its own.
+   */
+  toCanvas(scale = exportScale(this.figure)) {
+    const canvas = document.createElement("canvas");
+    canvas.width = Math.round(this.width * scale);
+    canvas.height = Math.round(this.options.height * scale);
+    const ctx = canvas.getContext("2d");
+    ctx.setTransform(scale, 0, 0, scale, 0, 0);
+    this.render(ctx, this.width, this.options.height);
+    return canvas;
+  }
+
   exportPng() {
-    this.draw();
-    this.canvas.toBlob((blob) => blob && this.options.onExport && this.options.onExport(`${this.name}.png`, blob), "image/png");
+    this.toCanvas().toBlob((blob) => blob && this.options.onExport && this.options.onExport(`${this.name}.png`, blob), "image/png");
   }
 
   exportSvg() {
@@ -285,5 +314,12 @@ export class Plot {
   }
 }
 
+
+/** The PNG scale the widget around `node` asks for (data-png-scale), else PNG_SCALE. */
+export function exportScale(node) {
+  const root = node.closest(".bo-widget");
+  const scale = root ? Number(root.dataset.pngScale) : NaN;
+  return scale >= 1 && scale <= 4 ? scale : PNG_SCALE;
+}
 
 export { COLORS };

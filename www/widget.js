@@ -14,7 +14,7 @@
 //   (remove an unknown field, reset) and does not overwrite the link.
 
 import { Computer } from "./compute.js";
-import { seriesColumns, toCsv } from "./csv.js";
+import { eigenvalueColumns, modeColumns, seriesColumns, toCsv } from "./csv.js";
 import { element } from "./dom.js";
 import { addSensor, withNumber, withSimulation } from "./edits.js";
 import { fieldOfError, unknownFieldOf } from "./field-values.js";
@@ -23,9 +23,12 @@ import { FIGURES } from "./figures.js";
 import { decodeHash, encodeHash } from "./hash.js";
 import { clone, withoutPath } from "./paths.js";
 import { styleNode } from "./platform.js";
+import { PNG_SCALE } from "./plot.js";
 import { formatValue } from "./scale.js";
+import { figureSheet } from "./sheet.js";
 import { completeScenario as complete, requestFor, unrenderable } from "./scenario.js";
 import { summaryOf } from "./summary.js";
+import { watchTheme } from "./theme.js";
 
 /** Undo keeps this many earlier scenarios. */
 const HISTORY = 50;
@@ -52,7 +55,8 @@ export class Widget {
    * @param {{hash?: boolean | string, name?: string}} options hash: keep the
    *   scenario in the page's URL hash, under the key "scenario" (true) or the
    *   key given; name: the prefix of exported files (default the element's
-   *   id, or "beam-observer" numbered from the second widget on)
+   *   id, or "beam-observer" numbered from the second widget on); theme:
+   *   "light", "dark" or "auto" (the host's, the default)
    */
   constructor(root, scenario, options = {}) {
     this.root = root;
@@ -68,6 +72,7 @@ export class Widget {
     this.history = [];
     this.serial = 0;
     this.build();
+    this.cleanups.push(watchTheme(root, options.theme, () => this.redraw()));
     let initial = scenario;
     let linkError = null;
     if (this.hashKey) {
@@ -116,7 +121,10 @@ export class Widget {
       this.tool("Export JSON", "export the scenario as JSON", () => this.exportScenario(), "export-json"),
       this.tool("Import JSON…", "import a scenario from a JSON file", () => file.click(), "import-json"),
       this.tool("Series CSV", "export the simulated series as CSV", () => this.exportCsv(), "export-csv"),
-      this.tool("Plots PNG", "export every figure shown as PNG", () => this.exportPngs(), "export-png"),
+      this.tool("Modes CSV", "export the mode table as CSV", () => this.exportTable("modes", modeColumns), "export-modes"),
+      this.tool("Eigenvalues CSV", "export every eigenvalue (model, observer error, loop) as CSV", () => this.exportTable("eigenvalues", eigenvalueColumns), "export-eigenvalues"),
+      this.tool("Figures PNG", "export every figure shown on one sheet, as PNG", () => this.exportSheet(), "export-png"),
+      this.scaleChoice(),
       file);
     this.root.replaceChildren(
       styleNode(),
@@ -163,10 +171,21 @@ export class Widget {
     return this.figures.get(id);
   }
 
-  tool(text, name, onClick, role) {
-    const b = element("button", { type: "button", text, "data-role": role, "aria-label": name });
+  /** A toolbar button: its visible text is its name, `description` its tooltip. */
+  tool(text, description, onClick, role) {
+    const b = element("button", { type: "button", text, "data-role": role, title: description });
     b.addEventListener("click", onClick);
     return b;
+  }
+
+  /** The PNG exports' resolution: 1x, 2x or 3x the figure's CSS pixels. */
+  scaleChoice() {
+    const select = element("select", { "data-role": "png-scale", title: "pixels per screen pixel of every PNG export" },
+      ...[1, 2, 3].map((k) => element("option", { value: String(k), text: `${k}×` })));
+    select.value = String(PNG_SCALE);
+    this.root.dataset.pngScale = select.value;
+    select.addEventListener("change", () => (this.root.dataset.pngScale = select.value));
+    return element("label", { class: "bo-inline bo-scale" }, "PNG ", select);
   }
 
   /** The banner: a message, with buttons for the ways out. */
@@ -370,6 +389,11 @@ export class Widget {
     return FIGURES.map((f) => () => f.draw(this.figures.get(f.id), a, s));
   }
 
+  /** Draws every plot again as it is (a theme change: nothing recomputed). */
+  redraw() {
+    for (const plot of this.plots) plot.draw();
+  }
+
   /** Draws every figure at once. */
   draw() {
     for (const step of this.drawing()) step();
@@ -391,11 +415,22 @@ export class Widget {
     download(this.root, `${this.name}-series.csv`, new Blob([header + toCsv(seriesColumns(this.analysis))], { type: "text/csv" }));
   }
 
-  exportPngs() {
+  /** A table of the figures shown as CSV (the modes, the eigenvalues). */
+  exportTable(name, columnsOf) {
+    if (!this.analysis || !this.current) return this.say("nothing to export: the figures do not show the current scenario (it is refused or computing)");
+    const header = `# beam-observer ${name}; scenario: ${JSON.stringify(this.analysed)}\r\n`;
+    download(this.root, `${this.name}-${name}.csv`, new Blob([header + toCsv(columnsOf(this.analysis))], { type: "text/csv" }));
+  }
+
+  /** Every figure shown, on one PNG sheet, drawn for print (light theme, the chosen scale). */
+  exportSheet() {
     const shown = this.plots.filter((p) => p.shown);
     if (shown.length === 0) return this.say("nothing to export: no figure shows data");
-    // one at a time: a browser may drop downloads started in the same moment
-    shown.forEach((plot, i) => setTimeout(() => plot.exportPng(), 200 * i));
+    const a = this.analysis;
+    const title = `beam-observer: N = ${a.modes.length} modes, l₀ = ${this.analysed.beam.l0} m, ${a.observability.observable ? "observable" : "not observable"}` +
+      (a.control ? `, feedback ${a.control.stable ? "stable" : "unstable"}` : "") + (this.current ? "" : " (an earlier scenario: the fields are refused)");
+    const sheet = figureSheet(shown, title, Number(this.root.dataset.pngScale) || PNG_SCALE);
+    sheet.toBlob((blob) => blob && download(this.root, `${this.name}-figures.png`, blob), "image/png");
   }
 
   /** A one-line answer in the status line (and to screen readers). */

@@ -6,6 +6,7 @@ import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
 import { FIGURES } from "../../www/figures.js";
 import { controlTests } from "./control.mjs";
 import { frequencyTests } from "./frequency.mjs";
+import { storyTests } from "./story.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
@@ -245,6 +246,7 @@ await test("two widgets embed on one page", async () => {
 await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
 await controlTests({ test, newPage, ready, artifacts, fill });
 await frequencyTests({ test, newPage, ready, artifacts, fill });
+await storyTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
 
 await browser.close();
 server.kill();

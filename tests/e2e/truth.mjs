@@ -343,30 +343,56 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     await page.close();
   });
 
-  await test("one figure exports as PNG and SVG, named after the widget; Plots PNG skips blank figures", async () => {
+  await test("one figure exports as PNG (at 3x, the chosen scale) and SVG, named after the widget; Figures PNG is one sheet of the figures shown; modes and eigenvalues as CSV", async () => {
     const page = await newPage();
+    const fs = await import("node:fs/promises");
     const saved = async (click) => {
       const download = page.waitForEvent("download");
       await click();
       return download;
     };
+    // a PNG's width and height from its IHDR chunk
+    const size = async (d) => {
+      const bytes = await fs.readFile(await d.path());
+      return [bytes.readUInt32BE(16), bytes.readUInt32BE(20)];
+    };
+    const css = await page.evaluate(() => {
+      const p = document.querySelector(".bo-widget").beamObserver.figure("error").plot;
+      return [p.width, p.options.height];
+    });
     const png = await saved(() => page.click('[data-role="error"] .bo-plot-tools button:has-text("PNG")'));
     assert.equal(png.suggestedFilename(), "beam-observer-error.png");
+    assert.deepEqual(await size(png), css.map((v) => Math.round(3 * v)), "3 pixels per CSS pixel by default");
+    await page.selectOption('[data-role="png-scale"]', "2");
+    const png2 = await saved(() => page.click('[data-role="error"] .bo-plot-tools button:has-text("PNG")'));
+    assert.deepEqual(await size(png2), css.map((v) => Math.round(2 * v)), "the scale chosen");
     const svg = await saved(() => page.click('[data-role="error"] .bo-plot-tools button:has-text("SVG")'));
     assert.equal(svg.suggestedFilename(), "beam-observer-error.svg");
-    const text = await (await import("node:fs/promises")).readFile(await svg.path(), "utf8");
+    const text = await fs.readFile(await svg.path(), "utf8");
     assert.match(text, /^<svg [^>]*xmlns="http:\/\/www\.w3\.org\/2000\/svg"/);
     assert.match(text, /Observation error/);
     const names = [];
     page.on("download", (d) => names.push(d.suggestedFilename()));
-    const shown = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.plots.filter((p) => p.shown).length);
-    await page.click('[data-role="export-png"]');
-    for (let waited = 0; names.length < shown && waited < 10000; waited += 100) await page.waitForTimeout(100);
-    await page.waitForTimeout(300);
-    assert.equal(names.length, shown, `${names}`);
-    assert.equal(shown, 9, "Fig. 1, the modes' errors, the shapes, the beam, the Bode figure's two plots, the eigenvalues, the sweep and the map");
-    assert.ok(names.includes("beam-observer-bode-magnitude.png") && names.includes("beam-observer-bode-phase.png"), `${names}`);
-    assert.ok(!names.some((n) => /kalman/.test(n)), "no blank Kalman figure");
+    const expected = await page.evaluate(async () => {
+      const w = document.querySelector(".bo-widget").beamObserver;
+      const { sheetLayout } = await import("/www/sheet.js");
+      const shown = w.plots.filter((p) => p.shown);
+      const l = sheetLayout(shown.map((p) => p.options.height));
+      return { shown: shown.length, size: [l.width, l.height] };
+    });
+    assert.equal(expected.shown, 9, "Fig. 1, the modes' errors, the shapes, the beam, the Bode figure's two plots, the eigenvalues, the sweep and the map");
+    const sheet = await saved(() => page.click('[data-role="export-png"]'));
+    await page.waitForTimeout(500);
+    assert.deepEqual(names, ["beam-observer-figures.png"], "one sheet, one download");
+    assert.deepEqual(await size(sheet), expected.size.map((v) => Math.round(2 * v)), "every figure shown, at the chosen scale");
+    const modes = await saved(() => page.click('[data-role="export-modes"]'));
+    const table = (await fs.readFile(await modes.path(), "utf8")).split("\r\n");
+    assert.match(table[0], /^# beam-observer modes; scenario: \{/);
+    assert.equal(table[1].split(",")[1], "lambda_1_per_s2");
+    assert.ok(Math.abs(Number(table[2].split(",")[1]) - 767.133) < 1e-3, table[2]);
+    const eig = await saved(() => page.click('[data-role="export-eigenvalues"]'));
+    const rows = (await fs.readFile(await eig.path(), "utf8")).trimEnd().split("\r\n");
+    assert.equal(rows.length, 2 + 6 + 12, "header, names, 6 eigenvalues and 12 error eigenvalues");
     await page.close();
     const embed = await newPage(`${base}tests/e2e/embed.html`);
     await embed.waitForFunction(() => [...document.querySelectorAll(".bo-widget")].every((w) => w.dataset.state === "ready"));
