@@ -5,15 +5,18 @@ import { clone, setPath } from "./paths.js";
 
 /**
  * A number edited at `path`, with what follows from it: the simulated plant
- * keeps at least the observer's modes, and follows N when it had N (no
- * spillover).
+ * keeps at least the observer's modes; it follows N when it had N and the
+ * feedback is off (no spillover asked for), and stays as it is once the
+ * user set it apart from N or the feedback is on (so that fewer observer
+ * modes leave the plant's modes as spillover, the question feedback asks).
  */
 export function withNumber(scenario, path, value) {
   if (path.startsWith("beam.damping.")) return withDamping(scenario, path.slice("beam.damping.".length), value);
   const s = setPath(scenario, path, value);
   if (path === "modes" && s.simulation && typeof s.simulation === "object") {
     const plant = s.simulation.plant_modes;
-    if (plant === undefined || plant === scenario.modes || plant < value) s.simulation.plant_modes = value;
+    const follows = plant === scenario.modes && !scenario.control;
+    if (plant === undefined || follows || plant < value) s.simulation.plant_modes = value;
   }
   return path === "modes" ? fitGain(s) : s;
 }

@@ -6,6 +6,7 @@
 import { element } from "./dom.js";
 import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
+import { modeLabel, whyText } from "./words.js";
 
 export const NO_SIMULATION = "not simulated: switch the simulation on (Simulation) to see this";
 
@@ -32,10 +33,18 @@ export class ErrorPlot {
   }
 }
 
+/** The slowest mode is "much slower than the rest" below this share of the next slowest rate. */
+export const MUCH_SLOWER = 0.2;
+
+/** The best gain is worth offering when it is this much faster than the current one. */
+const BETTER = 1.05;
+
 /**
- * Why the error decays as it does, beside Fig. 1: the slowest mode, its
- * rate and the sensor's distance from its node, with the best gain of the
- * sweep one click away.
+ * Why the error decays as it does, beside Fig. 1: for an unobservable
+ * system which modes no sensor sees (and no gain offered: none helps);
+ * where one mode is much slower than the rest, why (its rate, the
+ * weak-gain estimate, the sensor's distance from its node); else that the
+ * modes decay alike; the sweep's best gain one click away when it is better.
  */
 export class Diagnosis {
   constructor(container, onUseBest) {
@@ -46,19 +55,36 @@ export class Diagnosis {
     this.button.addEventListener("click", () => this.best && onUseBest(this.best));
   }
 
-  show(analysis, limit) {
+  show(analysis, limit, scenario) {
     const t = analysis.tuning;
     const o = analysis.observer;
-    if (!t) {
-      this.best = null;
-      this.text.textContent = `Slowest error decay ${formatValue(o.slowest_decay_rate)} 1/s (mode ${o.slowest_mode}). The gain sweep that explains it runs for N ≤ ${limit} (here N = ${analysis.modes.length}).`;
-      this.button.hidden = true;
+    const seen = analysis.observability;
+    this.best = null;
+    this.button.hidden = true;
+    this.box.dataset.kind = "rates";
+    if (!seen.observable) {
+      const labels = seen.unobservable_modes.map((j) => modeLabel(analysis.modes[j - 1], scenario.beam));
+      this.box.dataset.kind = "unobservable";
+      this.text.textContent = `Not observable: no sensor sees ${labels.length > 1 ? "modes" : "mode"} ${labels.join(", ")}, so ${labels.length > 1 ? "their" : "its"} error never decays, whatever the gains. ` +
+        "Add a sensor where they move (the placement map below shows where; dark = a node).";
       return;
     }
-    this.best = t.best_gamma;
-    this.text.textContent = `Why it decays so slowly: ${t.why.text}.`;
-    this.button.hidden = false;
-    this.button.textContent = `Use best γ (${t.best_gamma.map((g) => g.toPrecision(3)).join(", ")}: rate ${t.best_rate.toPrecision(3)} 1/s)`;
+    const rates = analysis.modes.map((m) => m.decay_rate).sort((a, b) => a - b);
+    const lone = rates.length > 1 && rates[0] < MUCH_SLOWER * rates[1];
+    if (lone && t && t.why) {
+      this.box.dataset.kind = "why";
+      this.text.textContent = `Why it decays so slowly: ${whyText(t.why, scenario)}`;
+    } else {
+      this.text.textContent = `Slowest error decay ${formatValue(o.slowest_decay_rate)} 1/s (mode ${o.slowest_mode})` +
+        (rates.length > 1 ? (lone ? `, far below the next slowest (${formatValue(rates[1])} 1/s).` : `; the modes decay alike (the next slowest at ${formatValue(rates[1])} 1/s): no one mode holds the observer back.`) : ".") +
+        (t ? "" : ` The gain sweep runs for N ≤ ${limit} (here N = ${analysis.modes.length}).`);
+    }
+    if (!t) return;
+    if (t.best_rate > BETTER * t.base_rate) {
+      this.best = t.best_gamma;
+      this.button.hidden = false;
+      this.button.textContent = `Use best γ (${t.best_gamma.map((g) => g.toPrecision(3)).join(", ")}: rate ${t.best_rate.toPrecision(3)} 1/s)`;
+    } else this.text.textContent += " These gains are the sweep's best.";
   }
 }
 

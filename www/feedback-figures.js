@@ -1,16 +1,23 @@
 // The figures of observer-based feedback (`control`): the plant's energy
-// with and without the feedback, the whole loop's eigenvalues in the
-// complex plane (the open-loop plant's ±iω_j, the closed loop's, the
-// spillover modes highlighted), and the verdict: stable or not, the
-// slowest rate, the spillover modes by name. Hidden while the feedback is
-// off; each says why when it has nothing current to show.
+// with and without the feedback (in J, as Fig. 1's), the whole loop's
+// eigenvalues in the complex plane (the open-loop plant's ±iω_j, the closed
+// loop's, the spillover modes highlighted and numbered), and the verdict:
+// stable or not, the slowest rate, the spillover modes by name. Always
+// shown: with the feedback off, the open loop (the plant's own energy and
+// eigenvalues, the observer's error eigenvalues) and how to switch it on;
+// where the loop's growth or decay is too slow to see within T, the energy
+// figure says so and offers the horizon that shows it.
 
 import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
 import { element } from "./dom.js";
 import { NO_SIMULATION } from "./estimate-figures.js";
+import { HorizonNote } from "./horizon-note.js";
 
 const SPILLOVER = "spill";
+
+/** Where the feedback is switched on, said with the figures that need it. */
+export const FEEDBACK_OFF = "feedback is off: switch on the LQR in Control (or follow “Try this”, step 4)";
 
 /** "mode 5", "modes 5, 6 and 9", or for many "57 modes (4, 8, …, 398)";
  * `kind` goes before "mode(s)" ("plant modes 5 and 6"). */
@@ -33,49 +40,103 @@ export function verdictOf(analysis) {
   else parts.push("Not asymptotically stable: an eigenvalue stays on the imaginary axis.");
   if (c.spillover_modes.length) {
     const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
-    parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
+    parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (✕, numbered in the figure; the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
   } else if (plant > n) parts.push(`Spillover: the plant's modes ${n + 1}–${plant}, which the observer does not model, all stay in the left half plane or on the axis.`);
   if (c.uncontrollable_modes.length) parts.push(`No input moves ${modeList(c.uncontrollable_modes)}: the feedback leaves ${c.uncontrollable_modes.length > 1 ? "them" : "it"} undamped.`);
   parts.push(c.method === "given" ? "K is the gain given." : `K is the LQR gain (Riccati residual ${c.residual.toExponential(1)}, ${c.method === "secular" ? "secular equation" : "matrix sign function"}).`);
   return parts.join(" ");
 }
 
-/** E(t) of the plant with feedback and without, on a log axis. */
+/** ½ Σ (λⱼqⱼ² + pⱼ²) at each sample over the modes with a known λ (J; feedback off). */
+export function openLoopEnergy(analysis) {
+  const s = analysis.simulation;
+  const modes = Math.min(s.q.length, analysis.modes.length);
+  const out = new Float64Array(s.t.length);
+  for (let j = 0; j < modes; j++) {
+    const [lambda, q, p] = [analysis.modes[j].lambda, s.q[j], s.p[j]];
+    for (let k = 0; k < out.length; k++) out[k] += 0.5 * (lambda * q[k] * q[k] + p[k] * p[k]);
+  }
+  return { energy: out, modes, plant: s.q.length };
+}
+
+const half = (values) => Float64Array.from(values, (v) => 0.5 * v);
+
+/**
+ * The plant's mechanical energy ½ Σ (λⱼqⱼ² + pⱼ²) in J (the modes have unit
+ * H-norm, so this is the beam's and the body's kinetic and elastic energy),
+ * with and without feedback, on a log axis.
+ */
 export class ControlEnergyPlot {
-  constructor(container, onExport) {
+  constructor(container, onExport, onHorizon) {
     this.plot = new Plot(container, {
-      title: "Plant energy with and without feedback", name: "control-energy", xLabel: "t (s)", yLabel: "E = Σ λⱼqⱼ² + pⱼ² (1/s²)",
-      x: { symbol: "t", unit: "s" }, y: { symbol: "E", unit: "1/s²", scale: "log", toggle: true }, onExport,
+      title: "Plant energy with and without feedback", name: "control-energy", xLabel: "t (s)", yLabel: "energy ½Σ(λⱼqⱼ² + pⱼ²) (J)",
+      x: { symbol: "t", unit: "s" }, y: { symbol: "energy", unit: "J", scale: "log", toggle: true }, onExport,
     });
-    this.container = container;
+    this.note = new HorizonNote(container, "loop-slow", onHorizon);
   }
 
-  show(analysis) {
+  show(analysis, scenario) {
     const c = analysis.control;
-    this.container.hidden = !c;
-    if (!c) return this.plot.empty("feedback is off (Control)");
     const s = analysis.simulation;
+    this.note.hide();
     if (!s) return this.plot.empty(NO_SIMULATION);
+    if (!c) {
+      if (!s.q.length) return this.plot.empty(FEEDBACK_OFF);
+      const open = openLoopEnergy(analysis);
+      const of = open.plant > open.modes ? ` (modes 1–${open.modes} of ${open.plant})` : "";
+      this.plot.set({ series: [{ label: `without feedback${of}; ${FEEDBACK_OFF}`, symbol: "energy", x: s.t, y: open.energy, color: COLORS[8] }] });
+      this.plot.describe(`Feedback is off: the plant's energy${of} goes from ${formatValue(open.energy[0])} J to ${formatValue(open.energy[open.energy.length - 1])} J.`);
+      return;
+    }
+    const [energy, without] = [half(s.energy), half(s.open_loop_energy)];
     this.plot.set({
       series: [
-        { label: "without feedback", symbol: "E", x: s.t, y: s.open_loop_energy, color: COLORS[8] },
-        { label: "with feedback u = u_ext − K ẑ", symbol: "E", x: s.t, y: s.energy, color: c.stable ? COLORS[0] : SPILLOVER },
+        { label: "without feedback", symbol: "energy", x: s.t, y: without, color: COLORS[8], dash: [6, 3] },
+        { label: "with feedback u = u_ext − K ẑ", symbol: "energy", x: s.t, y: energy, color: c.stable ? COLORS[0] : SPILLOVER, width: 2 },
       ],
     });
+    this.note.show("the plant's energy", c.slowest_decay_rate, scenario);
     const k = s.t.length - 1;
-    this.plot.describe(`Plant energy over ${s.t[k]} s: from ${formatValue(s.energy[0])} to ${formatValue(s.energy[k])} with feedback, ${formatValue(s.open_loop_energy[k])} without.`);
+    this.plot.describe(`Plant energy over ${s.t[k]} s: from ${formatValue(energy[0])} J to ${formatValue(energy[k])} J with feedback, ${formatValue(without[k])} J without.`);
   }
+}
+
+/** The open loop's eigenvalues of the model's modes: −ζω ± iω√(1−ζ²) (±iω undamped). */
+function modeEigenvalues(modes) {
+  return modes.map((m) => {
+    const z = m.zeta || 0;
+    return z < 1 ? [-z * m.omega, m.omega * Math.sqrt(1 - z * z)] : [-m.omega * (z - Math.sqrt(z * z - 1)), 0];
+  });
+}
+
+/**
+ * Each closed-loop eigenvalue's name: the open-loop eigenvalue it is
+ * closest to ("plant mode 3", "observer, mode 2"): the open loop lists ±iω_j
+ * per plant mode, then the observer's error eigenvalues two per mode.
+ */
+export function loopNames(closed, open, plantModes) {
+  return closed.map(([re, im]) => {
+    let best = 0;
+    let distance = Infinity;
+    open.forEach(([a, b], k) => {
+      const d = Math.hypot(a - re, b - im);
+      if (d < distance) [best, distance] = [k, d];
+    });
+    const mode = Math.floor(best / 2) + 1;
+    return best < 2 * plantModes ? `near plant mode ${mode}` : `near observer mode ${mode - plantModes}`;
+  });
 }
 
 /**
  * The loop's eigenvalues with Im >= 0 (the others mirror them): the
  * open loop's (K = 0: the plant's iω_j on the axis and the observer's error
  * eigenvalues, dashes), the closed loop's (dots), the spillover modes'
- * (red). Re s is on a signed log axis by default: a spillover mode moves
- * right by a hundredth of what the damped modes move left, and only a log
- * axis shows both; it spans every eigenvalue. On the linear axis the view
- * spans the oscillatory eigenvalues, and real ones further left are
- * counted in the text (zoom out to see them).
+ * (numbered, in the spillover colour). Re s is on a signed log axis by
+ * default: a spillover mode moves right by a hundredth of what the damped
+ * modes move left, and only a log axis shows both; it spans every
+ * eigenvalue. On the linear axis the view spans the oscillatory
+ * eigenvalues, and real ones further left are counted in the text (zoom
+ * out to see them). With the feedback off: the open loop alone.
  */
 export class ClosedLoopPlot {
   constructor(container, onExport) {
@@ -86,33 +147,48 @@ export class ClosedLoopPlot {
     });
     this.text = element("p", { class: "bo-why", "data-role": "control-verdict", "aria-live": "polite" });
     container.append(this.text);
-    this.container = container;
     this.analysis = null;
   }
 
   show(analysis) {
     const c = analysis.control;
-    this.container.hidden = !c;
-    this.analysis = c ? analysis : null;
+    this.analysis = analysis;
+    const symlog = this.plot.types.x === "symlog";
     if (!c) {
-      this.text.textContent = "";
-      return this.plot.empty("feedback is off (Control)");
+      const plant = modeEigenvalues(analysis.modes);
+      const error = analysis.observer.error_eigenvalues.filter(([, im]) => im >= 0);
+      const all = plant.concat(error);
+      this.plot.set({
+        series: [
+          { label: "plant ±iωⱼ (model's modes)", x: plant.map(([re]) => re), y: plant.map(([, im]) => im), names: analysis.modes.map((m) => `plant mode ${m.index}`), mode: "points", marker: "dash", color: COLORS[8] },
+          { label: "observer error", x: error.map(([re]) => re), y: error.map(([, im]) => im), names: error.map((_, k) => `observer mode ${k + 1}`), mode: "points", marker: "ring", color: COLORS[0] },
+        ],
+        vlines: [{ x: 0, color: "ref" }],
+        xRange: this.range(all, symlog),
+        xPad: 0.06,
+        constant: { x: linearPart(all.map(([re]) => re)) },
+      });
+      this.text.textContent = `Open loop: ${FEEDBACK_OFF}. Without feedback the plant keeps its eigenvalues (on the axis, undamped) and the observer's error decays at its own rates, the slowest at ${formatValue(analysis.observer.slowest_decay_rate)} 1/s.`;
+      this.plot.describe(this.text.textContent);
+      return;
     }
+    const plantModes = c.open_loop_eigenvalues.length / 2 - analysis.modes.length;
     const open = c.open_loop_eigenvalues.filter(([, im]) => im >= 0);
     const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0);
     const spilled = c.spillover_modes.map((m) => m.closed_loop);
-    const symlog = this.plot.types.x === "symlog";
     const oscillatory = upper.filter(([, im]) => im > 0);
-    const res = (symlog || !oscillatory.length ? upper : oscillatory).map(([re]) => re);
-    const left = Math.min(...res, 0);
-    const right = Math.max(...res, 0);
+    const shown = symlog || !oscillatory.length ? upper : oscillatory;
+    const [left, right] = this.range(shown, true);
     const pad = 0.08 * (right - left || 1);
     const beyond = symlog ? 0 : upper.filter(([re]) => re < left - pad).length;
     this.plot.set({
       series: [
-        { label: "open loop (K = 0)", symbol: "s", x: open.map(([re]) => re), y: open.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
-        { label: "closed loop", symbol: "s", x: upper.map(([re]) => re), y: upper.map(([, im]) => im), mode: "points", color: COLORS[0] },
-        ...(spilled.length ? [{ label: "spillover (moved right)", symbol: "s", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", color: SPILLOVER }] : []),
+        { label: "open loop (K = 0)", x: open.map(([re]) => re), y: open.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
+        { label: "closed loop", x: upper.map(([re]) => re), y: upper.map(([, im]) => im), names: loopNames(upper, c.open_loop_eigenvalues, plantModes), mode: "points", color: COLORS[0] },
+        ...(spilled.length ? [{
+          label: "spillover (moved right)", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", marker: "cross", color: SPILLOVER, width: 2,
+          names: c.spillover_modes.map((m) => `plant mode ${m.mode}`), tags: c.spillover_modes.map((m) => String(m.mode)),
+        }] : []),
       ],
       vlines: [{ x: 0, color: "ref" }],
       xRange: [left, right],
@@ -121,6 +197,12 @@ export class ClosedLoopPlot {
     });
     this.text.textContent = verdictOf(analysis) + (beyond ? ` ${beyond} real eigenvalue${beyond > 1 ? "s lie" : " lies"} further left, outside the view (zoom out).` : "");
     this.plot.describe(this.text.textContent);
+  }
+
+  /** The Re range of the values (0 included). */
+  range(values) {
+    const res = values.map(([re]) => re);
+    return [Math.min(...res, 0), Math.max(...res, 0)];
   }
 }
 

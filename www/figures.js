@@ -10,33 +10,38 @@ import { PlacementMap, TuningPlot } from "./design-figures.js";
 import { BeamAnimation, Diagnosis, ErrorPlot, KalmanPlot, ModeErrorPlot } from "./estimate-figures.js";
 import { ClosedLoopPlot, ControlEnergyPlot } from "./feedback-figures.js";
 import { BodeFigure } from "./frequency-figures.js";
+import { HorizonNote } from "./horizon-note.js";
 import { EigenvaluePlot, ModeTable, ShapePlot } from "./model-figures.js";
 
 /**
  * @typedef {{save: (name: string, blob: Blob) => void, useGamma: (gamma: number[]) => void,
- *   addSensor: (kind: string, at: number) => void}} Actions what a figure may ask the widget to do
+ *   addSensor: (kind: string, at: number) => void, setHorizon: (horizon: number, samples: number) => void}} Actions
+ *   what a figure may ask the widget to do
  */
 
-/** Fig. 1 with the box that says why it decays as it does. */
+/** Fig. 1 with the box that says why it decays as it does, and whether T shows it. */
 class ErrorFigure {
   constructor(panel, actions) {
     this.error = new ErrorPlot(panel, actions.save);
     this.plot = this.error.plot;
     this.diagnosis = new Diagnosis(panel, actions.useGamma);
+    this.note = new HorizonNote(panel, "error-slow", actions.setHorizon);
   }
 
-  show(analysis) {
-    this.diagnosis.show(analysis, DESIGN_AIDS_MODES);
+  show(analysis, scenario) {
+    this.diagnosis.show(analysis, DESIGN_AIDS_MODES, scenario);
     this.error.show(analysis);
+    if (analysis.simulation && analysis.observability.observable) this.note.show("the error energy", analysis.observer.slowest_decay_rate, scenario);
+    else this.note.hide();
   }
 }
 
 export const FIGURES = [
-  { id: "table", make: (panel) => new ModeTable(panel), draw: (f, a) => f.show(a) },
-  { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a) => f.show(a) },
+  { id: "table", make: (panel) => new ModeTable(panel), draw: (f, a, s) => f.show(a, s) },
+  { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a, s) => f.show(a, s) },
   { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
-  { id: "closed-loop", optional: true, make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
-  { id: "control-energy", optional: true, make: (panel, actions) => new ControlEnergyPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "closed-loop", make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "control-energy", make: (panel, actions) => new ControlEnergyPlot(panel, actions.save, actions.setHorizon), draw: (f, a, s) => f.show(a, s) },
   { id: "mode-error", make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "eigenvalues", make: (panel, actions) => new EigenvaluePlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "shapes", make: (panel, actions) => new ShapePlot(panel, actions.save), draw: (f, a, s) => f.show(a, s) },

@@ -5,6 +5,7 @@
 import { element } from "./dom.js";
 import { COLORS, Plot } from "./plot.js";
 import { formatValue } from "./scale.js";
+import { bareMode, modeLabel, sine } from "./words.js";
 
 /** lambda_j (points), lambda_n^0 (dashes) and kappa/m on a log axis. */
 export class EigenvaluePlot {
@@ -120,7 +121,7 @@ export class ShapePlot {
     const chosen = [...this.selected].sort((a, b) => a - b);
     if (chosen.length === 0) return this.plot.empty("no mode selected: tick one below");
     const series = chosen.map((j, k) => ({
-      label: `W${j}${analysis.modes[j - 1].observed ? "" : " (unobserved)"}`,
+      label: `W${j}${bareMode(analysis.modes[j - 1], scenario.beam) ? ` = ${sine(bareMode(analysis.modes[j - 1], scenario.beam))}` : ""}${analysis.modes[j - 1].observed ? "" : " (unobserved)"}`,
       symbol: `W${j}`,
       x: shapes.x,
       y: shapes.w[j - 1],
@@ -155,15 +156,16 @@ export class ModeTable {
     new ResizeObserver(() => this.cueVisible()).observe(this.wrap);
   }
 
-  show(analysis) {
+  show(analysis, scenario) {
     this.analysis = analysis;
+    this.beam = scenario.beam;
     const o = analysis.observability;
     const sensors = analysis.modes.length ? analysis.modes[0].c.length : 0;
     const slowest = analysis.observer.slowest_mode;
     const weakest = o.weakest_mode;
     this.summary.textContent =
       `${o.observable ? "Observable" : "Not observable"}: rank ${o.rank} of ${o.dimension}` +
-      (o.unobservable_modes.length ? `; no sensor sees mode${o.unobservable_modes.length > 1 ? "s" : ""} ${o.unobservable_modes.join(", ")}` : "") +
+      (o.unobservable_modes.length ? `; no sensor sees mode${o.unobservable_modes.length > 1 ? "s" : ""} ${o.unobservable_modes.map((j) => modeLabel(analysis.modes[j - 1], scenario.beam)).join(", ")}` : "") +
       (o.distinct_eigenvalues ? "" : "; repeated eigenvalues") +
       `. Slowest error decay ${formatValue(analysis.observer.slowest_decay_rate)} 1/s (mode ${slowest}` +
       (slowest === weakest ? `, the one the sensors see least: margin ${formatValue(o.weakest_margin)}` : "") +
@@ -188,7 +190,8 @@ export class ModeTable {
     this.rendered = [start, end];
     const cells = (m) => {
       const c = m.c.length > 8 ? [...m.c.slice(0, 8).map(formatValue), "…"] : m.c.map(formatValue);
-      return [String(m.index), formatValue(m.lambda), formatValue(m.hz), m.kind, ...c, formatValue(m.margin), formatValue(m.decay_rate), formatValue(m.zeta), m.observed ? "yes" : "NO"];
+      const n = bareMode(m, this.beam);
+      return [String(m.index), formatValue(m.lambda), formatValue(m.hz), n === null ? m.kind : `node: ${sine(n)}`, ...c, formatValue(m.margin), formatValue(m.decay_rate), formatValue(m.zeta), m.observed ? "yes" : "NO"];
     };
     const row = (m) => {
       const tr = element("tr", { class: m.observed ? "" : "bo-unobserved", "data-mode": String(m.index) });

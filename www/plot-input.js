@@ -94,7 +94,7 @@ export function hover(plot, event) {
     }
   }
   if (!best) return;
-  plot.readout.textContent = plot.readoutOf(best.s, best.s.x[best.i], best.s.y[best.i]);
+  plot.readout.textContent = plot.readoutOf(best.s, best.s.x[best.i], best.s.y[best.i], best.i);
   plot.draw({ x: best.s.x[best.i], y: best.s.y[best.i] });
 }
 

@@ -80,7 +80,7 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
   ctx.fillStyle = theme.fg;
   ctx.textAlign = "center";
   ctx.textBaseline = "bottom";
-  ctx.fillText(plot.scale("x") === "symlog" ? `${o.xLabel}, signed log: linear within ±${formatTick(d.constant.x)}` : o.xLabel, (left + right) / 2, height - 4);
+  ctx.fillText(plot.scale("x") === "symlog" ? `${o.xLabel}: signed log axis (log |x| on each side of 0, linear within ±${formatTick(d.constant.x)})` : o.xLabel, (left + right) / 2, height - 4);
   ctx.save();
   ctx.translate(13, (top + bottom) / 2);
   ctx.rotate(-Math.PI / 2);
@@ -117,6 +117,12 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
     ctx.setLineDash(s.dash || []);
     if (s.mode === "points") drawPoints(ctx, s, x, y, s.marker || "circle");
     else drawLine(ctx, s, x, y, plot.scale("y") === "log");
+    if (s.tags) {
+      ctx.font = "600 10px system-ui, sans-serif";
+      ctx.textAlign = "left";
+      ctx.textBaseline = "bottom";
+      s.tags.forEach((tag, k) => tag && ctx.fillText(tag, x(s.x[k]) + 5, y(s.y[k]) - 3));
+    }
   });
   ctx.setLineDash([]);
   if (d.cursor) {

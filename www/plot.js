@@ -95,7 +95,8 @@ export class Plot {
 
   /**
    * @param {{series: Array<{label: string, x: ArrayLike<number>, y: ArrayLike<number>, color?: string,
-   *   mode?: "line"|"points", marker?: "circle"|"dash"|"cross"|"ring", dash?: number[], width?: number, symbol?: string}>,
+   *   mode?: "line"|"points", marker?: "circle"|"dash"|"cross"|"ring", dash?: number[], width?: number, symbol?: string,
+   *   names?: string[], tags?: string[]}>,
    *   hlines?: Array<{y: number, label: string, color?: string}>,
    *   vlines?: Array<{x: number, label?: string, color?: string}>,
    *   spans?: Array<{from: number, to: number, color?: string}>,
@@ -103,7 +104,8 @@ export class Plot {
    *   cursor?: {x: number}, xRange?: [number, number], yRange?: [number, number], xPad?: number,
    *   constant?: {x?: number, y?: number}}} data
    * (xPad: xRange padded by this fraction of the frame, in the axis's own scale;
-   * constant: a signed log axis's linear part, ±c)
+   * constant: a signed log axis's linear part, ±c; a series' names: each
+   * point's name in the hover readout; tags: short labels drawn by its points)
    */
   set(data) {
     this.data = data;
@@ -306,14 +308,18 @@ export class Plot {
     return [scale.lo, scale.hi];
   }
 
-  /** "label: t = 1.79 s, ‖e‖² = 100.5 J". */
-  readoutOf(series, xv, yv) {
+  /**
+   * "label: t = 1.79 s, ‖e‖² = 100.5 J"; a series' own name of point i
+   * (`names`) goes first where it has one ("plant mode 10: Re s = …").
+   */
+  readoutOf(series, xv, yv, i) {
     const o = this.options;
     const quantity = (axis, symbol, value) => `${symbol || (axis && axis.symbol) || "value"} = ${formatValue(value)}${axis && axis.unit ? ` ${axis.unit}` : ""}`;
-    return `${series.label ? `${series.label}: ` : ""}${quantity(o.x, null, xv)}, ${quantity(o.y, series.symbol, yv)}`;
+    const name = series.names && series.names[i] ? `${series.names[i]}` : "";
+    const label = [series.label, name].filter(Boolean).join(", ");
+    return `${label ? `${label}: ` : ""}${quantity(o.x, null, xv)}, ${quantity(o.y, series.symbol, yv)}`;
   }
 }
-
 
 /** The PNG scale the widget around `node` asks for (data-png-scale), else PNG_SCALE. */
 export function exportScale(node) {

@@ -6,7 +6,7 @@ import { completeScenario, paperScenario } from "./scenario.js";
 export const PRESETS = {
   paper: { label: "Paper (section 7)", make: paperScenario },
   half: {
-    label: "l0 = l/2: even modes unobservable",
+    label: "l0 = l/2: the modes with a node there unobservable",
     make() {
       const s = paperScenario();
       s.beam.l0 = s.beam.l / 2;

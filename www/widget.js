@@ -155,6 +155,11 @@ export class Widget {
         this.change(s, { render: true, focus: "observer.gamma[0]" });
       },
       addSensor: (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }),
+      setHorizon: (horizon, samples) => {
+        const s = clone(this.scenario);
+        s.simulation = { ...s.simulation, horizon, samples };
+        this.change(s, { render: true, focus: "simulation.horizon" });
+      },
     };
     // the figures of the registry, each in its panel
     this.figures = new Map();

@@ -17,7 +17,8 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
 
   await test("feedback on: the verdict, the loop's eigenvalues and the beam calming down", async () => {
     const page = await newPage();
-    assert.equal(await page.isVisible('[data-role="closed-loop"]'), false, "hidden while the feedback is off");
+    assert.equal(await page.isVisible('[data-role="closed-loop"]'), true, "shown while the feedback is off: the open loop");
+    assert.match(await verdict(page), /^Open loop: feedback is off/);
     await preset(page, "feedback");
     assert.match(await verdict(page), /^Stable: every one of the loop's 24 eigenvalues has Re < 0/);
     for (const role of ["closed-loop", "control-energy"]) assert.equal(await figure(page, role).getAttribute("data-state"), "drawn", role);
@@ -62,7 +63,7 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
         for (let x = Math.round(64 * dpr); x < width; x++) {
           const [r, g, b] = data.subarray(4 * (y * width + x), 4 * (y * width + x) + 3);
           if (Math.abs(r - g) < 6 && Math.abs(g - b) < 6 && r >= 110 && r <= 170) grey[x]++;
-          if (r > 180 && g < 90 && b < 90) red = Math.min(red, x);
+          if (r > 180 && g < 130 && b < 60) red = Math.min(red, x);
         }
       }
       return (red - grey.indexOf(Math.max(...grey))) / dpr;
@@ -141,14 +142,25 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
     await page.close();
   });
 
-  await test("feedback off hides the loop's figures again", async () => {
+  await test("feedback off shows the open loop again, and says how to switch it on", async () => {
     const page = await newPage();
     await preset(page, "feedback");
     await page.selectOption('[data-role="control-kind"]', "off");
     await ready(page);
-    assert.equal(await page.isVisible('[data-role="closed-loop"]'), false);
-    assert.equal(await page.isVisible('[data-role="control-energy"]'), false);
-    assert.equal(await figure(page, "closed-loop").getAttribute("data-reason"), "feedback is off (Control)");
+    assert.equal(await page.isVisible('[data-role="closed-loop"]'), true);
+    assert.equal(await page.isVisible('[data-role="control-energy"]'), true);
+    assert.equal(await figure(page, "closed-loop").getAttribute("data-state"), "drawn");
+    assert.match(await verdict(page), /^Open loop: feedback is off: switch on the LQR in Control/);
+    const open = await analysis(page, () => {
+      const w = document.querySelector(".bo-widget").beamObserver;
+      const d = w.figure("control-energy").plot.data;
+      const a = w.analysis;
+      // the plant's energy at t = 0 from the initial state q = p = 0.1 (contract: every mode)
+      const start = a.modes.reduce((e, m) => e + 0.5 * (m.lambda * 0.01 + 0.01), 0);
+      return { series: d.series.length, first: d.series[0].y[0], start };
+    });
+    assert.equal(open.series, 1, "the plant's own energy alone");
+    assert.ok(Math.abs(open.first - open.start) < 1e-9 * open.start, `${open.first} J = ½ Σ (λⱼ q² + p²) at t = 0, ${open.start} J`);
     await page.close();
   });
 }

@@ -108,7 +108,7 @@ await test("changing the number of modes and gamma updates table and plots", asy
   await page.close();
 });
 
-await test("the l0 = l/2 preset marks the even modes unobservable", async () => {
+await test("the l0 = l/2 preset marks the modes with a node there unobservable, each named as the bare beam's sine it is", async () => {
   const page = await newPage();
   await page.selectOption('[data-role="preset"]', "half");
   await page.waitForFunction(() => document.querySelectorAll("tr.bo-unobserved").length > 0);
@@ -119,13 +119,16 @@ await test("the l0 = l/2 preset marks the even modes unobservable", async () => 
   })));
   const EI_rho = 7.1e10 * 1.6875e-10 / 0.5985;
   const unobserved = rows.filter((r) => r.unobservedClass);
-  assert.equal(unobserved.length, 3, "modes 2, 4, 6 of the bare beam among the first 6");
+  assert.equal(unobserved.length, 3, "the bare beam's modes 2, 4, 6 among the first 6");
   for (const r of unobserved) {
-    assert.equal(r.kind, "node");
     assert.equal(r.observed, "NO");
     const n = Math.round(Math.sqrt(Math.sqrt(r.lambda / EI_rho)) * 1.875 / Math.PI);
     assert.equal(n % 2, 0, `lambda ${r.lambda} is lambda_${n}^0`);
+    assert.equal(r.kind, `node: sin ${n}πx/l`, "the table names the sine");
   }
+  assert.match(await page.$eval('[data-role="preset"] option[value="half"]', (o) => o.textContent), /node there/, "the preset's words agree with the table");
+  assert.match(await page.textContent('[data-role="why"]'), /^Not observable: no sensor sees modes 1 \(sin 2πx\/l\), 4 \(sin 4πx\/l\), 6 \(sin 6πx\/l\)/);
+  assert.ok(await page.$eval('[data-role="use-best-gamma"]', (b) => b.hidden), "no best gain offered: none helps");
   const summary = await page.textContent('[data-role="summary"]');
   assert.match(summary, /Not observable/);
   await page.screenshot({ path: `${artifacts}half-length.png`, fullPage: true });

@@ -105,6 +105,11 @@ test("the plant keeps at least the observer's modes", () => {
   const spill = PRESETS.spillover.make();
   assert.equal(withNumber(spill, "modes", 8).simulation.plant_modes, 30, "a spillover plant stays");
   assert.equal(withNumber(spill, "modes", 40).simulation.plant_modes, 40);
+  // with feedback on, fewer observer modes leave the plant as it was: spillover
+  const loop = PRESETS.feedback.make();
+  assert.equal(loop.simulation.plant_modes, loop.modes);
+  assert.equal(withNumber(loop, "modes", 2).simulation.plant_modes, 6, "the plant kept: modes 3-6 are spillover");
+  assert.equal(withNumber(loop, "modes", 8).simulation.plant_modes, 8, "but never fewer than N");
 });
 
 test("requests ask for shapes and a bounded animation field", () => {
