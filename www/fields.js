@@ -28,6 +28,22 @@ const SENSOR_NAMES = { displacement: "displacement w(x)", strain: "strain gauge 
 
 let ids = 0;
 
+/** The width of the first laid-out box around `node` (through shadow roots): the widget's own may not be styled yet. */
+function laidOutWidth(node) {
+  for (let at = node; at; at = at.parentElement || (at.getRootNode && at.getRootNode().host)) {
+    if (at.clientWidth > 0) return at.clientWidth;
+  }
+  return window.innerWidth;
+}
+
+/** The sections in the form's order: the beam, the model and its sensors, the loop and the simulation first. */
+const SECTION_ORDER = ["beam", "model", "sensors", "control", "simulation", "force", "actuators", "initial", "kalman"];
+/** Closed when the form first shows on a wide widget. */
+const CLOSED_AT_FIRST = new Set(["force", "actuators", "initial", "kalman"]);
+/** Below this widget width (px) only these sections start open. */
+const NARROW = 820;
+const OPEN_WHEN_NARROW = new Set(["beam", "model"]);
+
 export class Fields {
   /**
    * @param {HTMLElement} container
@@ -59,15 +75,17 @@ export class Fields {
       if (PRESETS[presets.value]) this.handlers.onScenario(PRESETS[presets.value].make(), "preset");
     });
     c.append(element("div", { class: "bo-row" }, element("label", { class: "bo-inline" }, "Preset ", presets)));
+    const sections = new Map();
+    const add = (section) => sections.set(section.dataset.section, section);
 
-    c.append(this.section("beam", "Beam and shaker", [
+    add(this.section("beam", "Beam and shaker", [
       ...BEAM_FIELDS.map(([key, symbol, unit, name, opts]) => this.number(`beam.${key}`, symbol, unit, name, opts)),
       ...this.dampingFields(),
     ]));
-    c.append(this.section("model", "Model", [
+    add(this.section("model", "Model", [
       this.number("modes", "N", "modes", "number of modes of the observer's model", { integer: true, min: 1 }),
     ]));
-    c.append(this.section("sensors", "Sensors (output y) and gains γ", [
+    add(this.section("sensors", "Sensors (output y) and gains γ", [
       ...scenario.sensors.map((s, i) => this.sensorRow(s, i)),
       element("div", { class: "bo-row" },
         this.button("+ displacement", "add a displacement sensor", () => this.added(addSensor(this.scenario, "displacement")), "add-displacement"),
@@ -76,14 +94,14 @@ export class Fields {
       this.errorSlot("sensors"),
       this.errorSlot("observer.gamma"),
     ]));
-    c.append(this.section("force", "Shaker force F(t)", [this.signal("input.force", scenario.input.force, "N", "shaker force")]));
-    c.append(this.section("actuators", "Piezo patches (torques M_i)", [
+    add(this.section("force", "Shaker force F(t)", [this.signal("input.force", scenario.input.force, "N", "shaker force")]));
+    add(this.section("actuators", "Piezo patches (torques M_i)", [
       ...scenario.actuators.map((a, i) => this.actuatorRow(a, i)),
       element("div", { class: "bo-row" }, this.button("+ piezo patch", "add a piezo patch", () => this.handlers.onScenario(addActuator(this.scenario), `actuators[${this.scenario.actuators.length}].from`), "add-actuator")),
       this.errorSlot("actuators"),
       this.errorSlot("input"),
     ]));
-    c.append(this.section("initial", "Initial state (every mode)", [
+    add(this.section("initial", "Initial state (every mode)", [
       this.number("initial.q", "q(0)", "", "initial plant modal displacement"),
       this.number("initial.p", "p(0)", "1/s", "initial plant modal velocity"),
       this.number("initial.q_hat", "q̂(0)", "", "initial observer modal displacement"),
@@ -91,7 +109,7 @@ export class Fields {
       this.errorSlot("initial"),
     ]));
     const kalman = scenario.design && scenario.design.kalman;
-    c.append(this.section("kalman", "Kalman filter (comparison)", [
+    add(this.section("kalman", "Kalman filter (comparison)", [
       this.toggle("kalman-toggle", "compare with the steady-state Kalman–Bucy filter", Boolean(kalman), (on) => this.handlers.onScenario(withKalman(this.scenario, on), "kalman-toggle")),
       ...(kalman ? [
         this.number("design.kalman.process", "Q", "", "Kalman process noise intensity (a white force on every mode)", { min: 0 }),
@@ -101,9 +119,9 @@ export class Fields {
       this.errorSlot("design.kalman"),
       this.errorSlot("design"),
     ]));
-    c.append(this.section("control", "Control (feedback u = u_ext − K ẑ)", this.controlFields(scenario)));
+    add(this.section("control", "Control (feedback u = u_ext − K ẑ)", this.controlFields(scenario)));
     const sim = scenario.simulation;
-    c.append(this.section("simulation", "Simulation", [
+    add(this.section("simulation", "Simulation", [
       this.toggle("simulation-toggle", "simulate plant and observer", Boolean(sim), (on) => this.handlers.onScenario(withSimulation(this.scenario, on), "simulation-toggle")),
       ...(sim ? [
         this.number("simulation.horizon", "T", "s", "simulation horizon", { min: 0 }),
@@ -112,8 +130,16 @@ export class Fields {
       ] : [element("p", { class: "bo-note", text: "not simulated: the analysis covers up to 2000 modes" })]),
       this.errorSlot("simulation"),
     ]));
+    for (const id of SECTION_ORDER) c.append(sections.get(id));
     c.append(this.errorSlot("scenario"));
-    for (const d of c.querySelectorAll("details[data-section]")) if (open.has(d.dataset.section)) d.open = open.get(d.dataset.section);
+    // compact at first: on a narrow widget only the beam and the model start
+    // open (the figures come next), on a wide one all but the rarely used ones
+    const narrow = this.first !== false && laidOutWidth(c) < NARROW;
+    for (const d of c.querySelectorAll("details[data-section]")) {
+      if (open.has(d.dataset.section)) d.open = open.get(d.dataset.section);
+      else if (this.first !== false) d.open = narrow ? OPEN_WHEN_NARROW.has(d.dataset.section) : !CLOSED_AT_FIRST.has(d.dataset.section);
+    }
+    this.first = false;
     const target = (focus && c.querySelector(`[data-focus="${CSS.escape(focus)}"]`)) || (active && c.querySelector(`[data-focus="${CSS.escape(active)}"]`));
     if (target) {
       const section = target.closest("details");
@@ -239,7 +265,10 @@ export class Fields {
   }
 
   button(text, name, onClick, role) {
-    const b = element("button", { type: "button", text, "data-role": role, "data-focus": role, "aria-label": name });
+    // the visible text is the name (the description a tooltip), but for a
+    // lone symbol such as ×, which names nothing
+    const symbol = text.length === 1 && !/\w/.test(text);
+    const b = element("button", { type: "button", text, "data-role": role, "data-focus": role, title: name, ...(symbol ? { "aria-label": name } : {}) });
     b.addEventListener("click", onClick);
     return b;
   }

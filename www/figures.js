@@ -15,7 +15,8 @@ import { EigenvaluePlot, ModeTable, ShapePlot } from "./model-figures.js";
 
 /**
  * @typedef {{save: (name: string, blob: Blob) => void, useGamma: (gamma: number[]) => void,
- *   addSensor: (kind: string, at: number) => void, setHorizon: (horizon: number, samples: number) => void}} Actions
+ *   addSensor: (kind: string, at: number) => void, setHorizon: (horizon: number, samples: number) => void,
+ *   highlightMode: (j: number) => void}} Actions
  *   what a figure may ask the widget to do
  */
 
@@ -37,7 +38,7 @@ class ErrorFigure {
 }
 
 export const FIGURES = [
-  { id: "table", make: (panel) => new ModeTable(panel), draw: (f, a, s) => f.show(a, s) },
+  { id: "table", make: (panel, actions) => new ModeTable(panel, actions.highlightMode), draw: (f, a, s) => f.show(a, s) },
   { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a, s) => f.show(a, s) },
   { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "closed-loop", make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },

@@ -3,7 +3,7 @@
 // exact response (every mode) and the observer's N-mode model's overlaid
 // with their difference |H − H_N| (where it rises, the model stops being the
 // beam), the beam's resonances marked × (the model's own in its colour, the
-// ones it leaves out in red) and the undamped beam's antiresonances ○; with
+// ones it leaves out in the spillover colour) and the undamped beam's antiresonances ○; with
 // feedback, the whole loop's response from u_ext. Magnitude and phase are
 // the figure's reading of the core's re/im; it computes nothing else.
 
@@ -159,12 +159,12 @@ export class BodeFigure {
     parts.push(`the beam has ${f.poles.length} resonance${f.poles.length === 1 ? "" : "s"} here, the ${n}-mode model ${modelled.length} of them.`);
     // mode N + 1 is the first one left out when the range holds all N of the model's
     const which = modelled.length === n ? `mode ${n + 1}` : "a mode";
-    if (first !== undefined) parts.push(`The first it leaves out is ${which} at ${formatValue(first)} rad/s (red ×): from there on the model is not the beam, and |H − H_N| rises to the size of |H|.`);
+    if (first !== undefined) parts.push(`The first it leaves out is ${which} at ${formatValue(first)} rad/s (× “not modelled”): from there on the model is not the beam, and |H − H_N| rises to the size of |H|.`);
     else if (!missing.length) parts.push("It leaves none out in this range.");
     const k = exact.magnitude[0] > 0 ? error[0] / exact.magnitude[0] : NaN;
     if (Number.isFinite(k)) parts.push(`At ${formatValue(w[0])} rad/s the model is off by ${formatValue(100 * k)} % (the modes it leaves out).`);
     if (zeros.length) parts.push(`${zeros.length} antiresonance${zeros.length === 1 ? "" : "s"} of the undamped beam (○).`);
-    if (loop) parts.push(`With feedback: the loop from u_ext, through the plant's ${plantModes} modes, the observer and K (green).`);
+    if (loop) parts.push(`With feedback: the loop from u_ext, through the plant's ${plantModes} modes, the observer and K (“closed loop”).`);
     this.text.textContent = parts.join(" ");
     this.magnitude.describe(this.text.textContent);
     this.phase.describe(`Phase of the same responses, in degrees, over ω from ${formatValue(w[0])} to ${formatValue(w[w.length - 1])} rad/s.`);

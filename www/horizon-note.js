@@ -5,7 +5,7 @@
 
 import { element } from "./dom.js";
 import { formatValue } from "./scale.js";
-import { formatDuration, horizonToSee, tooSlowToSee } from "./words.js";
+import { formatDuration, formatShort, horizonToSee, tooSlowToSee } from "./words.js";
 
 export class HorizonNote {
   /** @param {(horizon: number, samples: number) => void} onHorizon */
@@ -30,12 +30,12 @@ export class HorizonNote {
     if (!slow) return;
     const way = rate > 0 ? "falls" : "grows";
     const see = horizonToSee(rate, scenario);
-    this.text.textContent = `At ${formatValue(Math.abs(rate))} 1/s ${what} ${way} by only ${formatValue(100 * slow.change)} % over T = ${formatValue(horizon)} s: too little to see here. ` +
+    this.text.textContent = `At ${formatValue(Math.abs(rate))} 1/s ${what} ${way} by only ${formatShort(100 * slow.change)} % over T = ${formatValue(horizon)} s: too little to see here. ` +
       `It ${way} tenfold over T = ${formatDuration(see.horizon)}` + (see.feasible ? "." : ", longer than the simulation can sample exactly.");
     this.button.hidden = !see.feasible;
     if (see.feasible) {
       this.offer = see;
-      this.button.textContent = `Simulate T = ${formatValue(see.horizon)} s`;
+      this.button.textContent = `Simulate T = ${formatShort(see.horizon)} s`;
     }
   }
 

@@ -16,17 +16,26 @@ export class EigenvaluePlot {
     });
   }
 
+  /** Mode j marked (a line at j), as the table and the shapes mark it. */
+  highlight(j) {
+    this.marked = j;
+    if (this.analysis) this.show(this.analysis);
+  }
+
   show(analysis) {
+    this.analysis = analysis;
     const n = analysis.eigenvalues.length;
     const index = Array.from({ length: n }, (_, j) => j + 1);
     const hlines = analysis.body_eigenvalue ? [{ y: analysis.body_eigenvalue, label: "κ/m (body)", color: "body" }] : [];
     this.plot.set({
       series: [
-        { label: "λⱼ (beam with body)", x: index, y: analysis.eigenvalues, mode: "points", color: COLORS[0] },
-        { label: "λₙ⁰ (bare beam)", x: index, y: analysis.pinned_eigenvalues, mode: "points", marker: "dash", color: COLORS[1] },
+        { label: "λⱼ (beam with body)", x: index, y: analysis.eigenvalues, names: index.map((j) => `mode ${j}`), mode: "points", color: COLORS[0] },
+        { label: "λₙ⁰ (bare beam)", x: index, y: analysis.pinned_eigenvalues, names: index.map((j) => `n = ${j}`), mode: "points", marker: "dash", color: COLORS[1] },
       ],
       hlines,
       xRange: [0.5, n + 0.5],
+      xIntegers: true,
+      ...(this.marked && this.marked <= n ? { cursor: { x: this.marked } } : {}),
     });
     const e = analysis.eigenvalues;
     this.plot.describe(`Eigenvalues of ${n} modes from λ1 = ${formatValue(e[0])} to λ${n} = ${formatValue(e[n - 1])} 1/s², beside the bare beam's λn⁰` +
@@ -111,6 +120,17 @@ export class ShapePlot {
     this.draw();
   }
 
+  /** Mode j shown and drawn thicker, as the table and the eigenvalues mark it. */
+  highlight(j) {
+    this.marked = j;
+    if (!this.analysis || j > this.analysis.modes.length) return;
+    this.selected.add(j);
+    const box = this.box.querySelector(`input[data-mode="${j}"]`);
+    if (box) box.checked = true;
+    this.syncList();
+    this.draw();
+  }
+
   syncList() {
     if (this.list && document.activeElement !== this.list) this.list.value = formatModes([...this.selected]);
   }
@@ -126,6 +146,7 @@ export class ShapePlot {
       x: shapes.x,
       y: shapes.w[j - 1],
       color: COLORS[k % COLORS.length],
+      ...(j === this.marked ? { width: 3.5 } : {}),
     }));
     const vlines = [{ x: scenario.beam.l0, color: "cursor" }];
     const spans = [];
@@ -145,7 +166,7 @@ const ROW_HEIGHT = 21;
 
 /** The mode table: lambda, Hz, c_sj, margin, decay rate, observed. */
 export class ModeTable {
-  constructor(container) {
+  constructor(container, onPick) {
     this.summary = element("p", { class: "bo-summary", "data-role": "summary" });
     this.table = element("table", { class: "bo-table", "data-role": "mode-table" });
     this.caption = element("caption", { class: "bo-alt" });
@@ -153,6 +174,12 @@ export class ModeTable {
     this.cue = element("p", { class: "bo-scroll-cue", "aria-hidden": "true", text: "⟷ the table scrolls" });
     container.append(this.summary, this.wrap, this.cue);
     this.wrap.addEventListener("scroll", () => this.window());
+    // a row clicked highlights its mode in the table, the eigenvalues and the shapes
+    this.table.addEventListener("click", (e) => {
+      const row = e.target.closest("tr[data-mode]");
+      if (row && onPick) onPick(Number(row.dataset.mode));
+    });
+    this.marked = null;
     new ResizeObserver(() => this.cueVisible()).observe(this.wrap);
   }
 
@@ -194,7 +221,7 @@ export class ModeTable {
       return [String(m.index), formatValue(m.lambda), formatValue(m.hz), n === null ? m.kind : `node: ${sine(n)}`, ...c, formatValue(m.margin), formatValue(m.decay_rate), formatValue(m.zeta), m.observed ? "yes" : "NO"];
     };
     const row = (m) => {
-      const tr = element("tr", { class: m.observed ? "" : "bo-unobserved", "data-mode": String(m.index) });
+      const tr = element("tr", { class: `${m.observed ? "" : "bo-unobserved"}${m.index === this.marked ? " bo-highlight" : ""}`.trim(), "data-mode": String(m.index) });
       cells(m).forEach((text, i) => tr.append(element("td", { text, ...(i === 1 ? { "data-col": "lambda" } : {}), ...(i === cells(m).length - 1 ? { "data-col": "observed" } : {}) })));
       return tr;
     };
@@ -204,6 +231,15 @@ export class ModeTable {
     for (let j = start; j < end; j++) body.append(row(a.modes[j]));
     if (end < n) body.append(spacer(n - end));
     this.table.replaceChildren(this.caption, element("thead", {}, element("tr", {}, ...this.columns.map((t) => element("th", { text: t, scope: "col" })))), body);
+  }
+
+  /** Mode j's row highlighted and scrolled into the table's view. */
+  highlight(j) {
+    this.marked = j;
+    if (!this.analysis) return;
+    const top = (j - 1) * ROW_HEIGHT;
+    if (top < this.wrap.scrollTop || top + 2 * ROW_HEIGHT > this.wrap.scrollTop + this.wrap.clientHeight) this.wrap.scrollTop = Math.max(0, top - ROW_HEIGHT);
+    this.window(true);
   }
 
   cueVisible() {

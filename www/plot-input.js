@@ -3,9 +3,16 @@
 // reset, a click for the figure's own action, and the hover readout of the
 // nearest point (or the heat cell under the pointer) with units.
 
-/** The pointer, the wheel and the keys of `plot`'s canvas: pan, zoom, hover, click. */
+/**
+ * The pointer, the wheel and the keys of `plot`'s canvas: pan, zoom, hover,
+ * click. On a touch screen one finger scrolls the page over a plot until
+ * the plot is tapped (focused: its touch-action becomes none, widget.css);
+ * two fingers pinch-zoom it at any time.
+ */
 export function listen(plot) {
   const c = plot.canvas;
+  const focused = () => document.activeElement === c || c.getRootNode().activeElement === c;
+  const engaged = (e) => e.pointerType !== "touch" || focused() || plot.pointers.size === 2;
   c.addEventListener("pointerdown", (e) => {
     plot.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, startX: e.clientX, startY: e.clientY });
     if (c.setPointerCapture) c.setPointerCapture(e.pointerId);
@@ -27,7 +34,7 @@ export function listen(plot) {
     const dy = e.clientY - p.y;
     p.x = e.clientX;
     p.y = e.clientY;
-    if (Math.hypot(e.clientX - p.startX, e.clientY - p.startY) > 3) plot.pan(dx, dy);
+    if (Math.hypot(e.clientX - p.startX, e.clientY - p.startY) > 3 && engaged(e)) plot.pan(dx, dy);
   });
   const up = (e) => {
     const p = plot.pointers.get(e.pointerId);
@@ -42,7 +49,7 @@ export function listen(plot) {
   });
   c.addEventListener("dblclick", () => plot.reset());
   c.addEventListener("wheel", (e) => {
-    if (document.activeElement !== c && c.getRootNode().activeElement !== c) return;
+    if (!focused()) return;
     e.preventDefault();
     const rect = c.getBoundingClientRect();
     plot.zoom(e.deltaY > 0 ? 1.25 : 0.8, e.clientX - rect.left, e.clientY - rect.top);

@@ -10,6 +10,8 @@ import { THEMES, paint } from "./theme.js";
 /** The frame's margins around the plot area, and a legend row's height. */
 export const MARGIN = { left: 64, right: 14, top: 24, bottom: 42 };
 export const LEGEND_ROW = 15;
+/** A wrapped title's further lines, each this much lower. */
+export const TITLE_LINE = 15;
 
 /**
  * Draws `plot`'s figure on `ctx` (a canvas context or an SvgContext) in
@@ -25,9 +27,11 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
   ctx.fillStyle = theme.fg;
   ctx.textAlign = "left";
   ctx.textBaseline = "top";
-  ctx.fillText(o.title, MARGIN.left, 6);
+  const title = plot.titleLayout((t) => ctx.measureText(t).width, width);
+  plot.titleLines = title.lines.length;
+  title.lines.forEach((line, i) => ctx.fillText(line, title.left, 6 + i * TITLE_LINE));
   if (!plot.data) {
-    const frame = { left: MARGIN.left, right: width - MARGIN.right, top: MARGIN.top, bottom: height - MARGIN.bottom };
+    const frame = { left: MARGIN.left, right: width - MARGIN.right, top: MARGIN.top + (title.lines.length - 1) * TITLE_LINE, bottom: height - MARGIN.bottom };
     ctx.strokeStyle = theme.ref;
     ctx.lineWidth = 1;
     ctx.strokeRect(frame.left, frame.top, frame.right - frame.left, frame.bottom - frame.top);
@@ -53,8 +57,12 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
   ctx.fillStyle = theme.fg;
   ctx.lineWidth = 1;
   ctx.setLineDash([]);
-  const xTicks = x.ticks(Math.max(3, Math.floor((right - left) / 80))).filter((t) => x(t) >= left - 0.5 && x(t) <= right + 0.5);
-  const yTicks = y.ticks(Math.max(4, Math.floor((bottom - top) / 36))).filter((t) => y(t) >= top - 0.5 && y(t) <= bottom + 0.5);
+  const inside = (s, lo, hi) => (t) => s(t) >= Math.min(lo, hi) - 0.5 && s(t) <= Math.max(lo, hi) + 0.5;
+  let xTicks = x.ticks(Math.max(3, Math.floor((right - left) / 80))).filter(inside(x, left, right));
+  let yTicks = y.ticks(Math.max(4, Math.floor((bottom - top) / 36))).filter(inside(y, bottom, top));
+  // a mode-number axis: integers only
+  if (d.xIntegers) xTicks = integerTicks(x, xTicks, Math.floor((right - left) / 40)).filter(inside(x, left, right));
+  if (d.yIntegers) yTicks = integerTicks(y, yTicks, Math.floor((bottom - top) / 18)).filter(inside(y, bottom, top));
   ctx.textAlign = "center";
   ctx.textBaseline = "top";
   x.format(xTicks).forEach((label, i) => {
@@ -141,5 +149,13 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
   }
   ctx.restore();
   if (d.heat && d.heat.scale) drawColorbar(ctx, d.heat, frame, theme);
-  drawLegend(ctx, legend, MARGIN.top, LEGEND_ROW, theme);
+  drawLegend(ctx, legend, legend.top, LEGEND_ROW, theme);
+}
+
+/** The integer ticks of an axis: every integer where `room` of them fit, else the integer ones of `ticks`. */
+export function integerTicks(scale, ticks, room) {
+  const lo = Math.ceil(Math.min(scale.lo, scale.hi));
+  const hi = Math.floor(Math.max(scale.lo, scale.hi));
+  if (hi - lo + 1 <= Math.max(2, room)) return Array.from({ length: Math.max(0, hi - lo + 1) }, (_, k) => lo + k);
+  return ticks.filter((t) => Number.isInteger(t));
 }

@@ -12,7 +12,7 @@
 
 import { listen } from "./plot-input.js";
 import { COLORS } from "./marks.js";
-import { LEGEND_ROW, MARGIN, render } from "./plot-render.js";
+import { LEGEND_ROW, MARGIN, TITLE_LINE, render } from "./plot-render.js";
 import { extent, formatValue, makeScale, makeSymlogScale } from "./scale.js";
 import { SvgContext } from "./svg.js";
 import { THEMES, themeOf } from "./theme.js";
@@ -172,7 +172,8 @@ export class Plot {
     const d = this.data;
     const legend = this.legendLayout(measure, width);
     const right = MARGIN.right + (d.heat && d.heat.scale ? COLORBAR : 0);
-    const frame = { left: MARGIN.left, right: width - right, top: MARGIN.top + legend.height, bottom: height - MARGIN.bottom };
+    const extra = (this.titleLines || 1) - 1;
+    const frame = { left: MARGIN.left, right: width - right, top: MARGIN.top + extra * TITLE_LINE + legend.height, bottom: height - MARGIN.bottom };
     const xs = d.series.map((s) => s.x).concat(d.vlines ? [d.vlines.map((v) => v.x)] : []).concat(d.heat ? [d.heat.x] : []);
     const ys = d.series.map((s) => s.y).concat(d.hlines ? [d.hlines.map((h) => h.y)] : []);
     let xr = d.xRange;
@@ -187,6 +188,29 @@ export class Plot {
     return { x, y, frame, legend };
   }
 
+  /**
+   * The title's lines and where they start: at the frame's left edge where
+   * it fits, else from the canvas's edge, else wrapped at spaces (never
+   * cut). `measure` gives a text's width in the title's font.
+   */
+  titleLayout(measure, width) {
+    const title = this.options.title;
+    if (measure(title) <= width - MARGIN.left - 6) return { lines: [title], left: MARGIN.left };
+    const room = width - 12;
+    if (measure(title) <= room) return { lines: [title], left: 6 };
+    const lines = [];
+    let line = "";
+    for (const word of title.split(" ")) {
+      const next = line ? `${line} ${word}` : word;
+      if (line && measure(next) > room) {
+        lines.push(line);
+        line = word;
+      } else line = next;
+    }
+    if (line) lines.push(line);
+    return { lines, left: 6 };
+  }
+
   /** The legend's entries laid out in rows above the frame. */
   legendLayout(measure, width) {
     const d = this.data;
@@ -197,6 +221,7 @@ export class Plot {
     const rows = [];
     let row = [];
     let used = MARGIN.left;
+    const top = MARGIN.top + ((this.titleLines || 1) - 1) * TITLE_LINE;
     for (const e of entries) {
       const w = measure(e.label) + 34;
       if (row.length && used + w > width - MARGIN.right) {
@@ -208,7 +233,7 @@ export class Plot {
       used += w;
     }
     if (row.length) rows.push(row);
-    return { rows, height: rows.length ? rows.length * LEGEND_ROW + 4 : 0 };
+    return { rows, top, height: rows.length ? rows.length * LEGEND_ROW + 4 : 0 };
   }
 
   draw(highlight = null) {

@@ -26,7 +26,17 @@ export function logTicks(lo, hi, count = 8) {
   const every = Math.max(1, Math.ceil(decades / count));
   const ticks = [];
   for (let e = first; e <= last; e += every) ticks.push(10 ** e);
-  if (ticks.length === 0) return linearTicks(lo, hi, 3).filter((v) => v > 0);
+  // under two decades: 1-2-5 steps (and every digit where even those are too few)
+  if (ticks.length < 2) {
+    for (const mantissas of [[1, 2, 5], [1, 2, 3, 4, 5, 6, 7, 8, 9]]) {
+      const more = [];
+      for (let e = first - 1; e <= last + 1; e++) for (const m of mantissas) {
+        const v = Number((m * 10 ** e).toPrecision(12));
+        if (v >= lo * (1 - 1e-12) && v <= hi * (1 + 1e-12)) more.push(v);
+      }
+      if (more.length >= 3 || mantissas.length === 9) return more.length >= 2 ? more : linearTicks(lo, hi, 3).filter((v) => v > 0);
+    }
+  }
   return ticks;
 }
 
@@ -150,7 +160,11 @@ export function formatTicks(ticks, log = false) {
   if (log) {
     return ticks.map((t) => {
       const e = Math.log10(t);
-      return Math.abs(e - Math.round(e)) < 1e-9 ? `10${superscript(Math.round(e))}` : formatTick(t);
+      if (Math.abs(e - Math.round(e)) < 1e-9) return `10${superscript(Math.round(e))}`;
+      // m×10ⁿ between the decades, in the decades' notation
+      const n = Math.floor(e + 1e-12);
+      const m = Number((t / 10 ** n).toPrecision(3));
+      return n >= -2 && n <= 3 ? String(Number(t.toPrecision(3))) : `${m}×10${superscript(n)}`;
     });
   }
   const exponent = ticks.some((t) => t !== 0 && (Math.abs(t) >= 1e5 || Math.abs(t) < 1e-3));

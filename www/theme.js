@@ -20,7 +20,7 @@ export const THEMES = {
     frame: "#444444",
     ref: "#767676",
     cursor: "#000000",
-    palette: ["#0072B2", "#D55E00", "#117733", "#B25F00", "#7B3294", "#8C510A", "#B0307A", "#00748A", "#6E6E6E", "#6B6B00"],
+    palette: ["#0072B2", "#D55E00", "#117733", "#946C00", "#7B3294", "#8C510A", "#B0307A", "#00748A", "#6E6E6E", "#6B6B00"],
     fills: { sensor: "rgba(0,114,178,0.15)", actuator: "rgba(178,95,0,0.18)", span: "rgba(178,95,0,0.18)" },
   },
   dark: {
@@ -32,7 +32,7 @@ export const THEMES = {
     frame: "#b0b0b0",
     ref: "#9a9a9a",
     cursor: "#ffffff",
-    palette: ["#56B4E9", "#F07E4A", "#2BC38F", "#E69F00", "#C18FE0", "#D9A066", "#EE88C4", "#5FD7E8", "#A0A0A0", "#CFCF55"],
+    palette: ["#56B4E9", "#FF7A7A", "#2BC38F", "#E6A800", "#C18FE0", "#D9A066", "#EE88C4", "#5FD7E8", "#A0A0A0", "#CFCF55"],
     fills: { sensor: "rgba(86,180,233,0.22)", actuator: "rgba(230,159,0,0.22)", span: "rgba(230,159,0,0.22)" },
   },
 };

@@ -19,6 +19,7 @@ import { element } from "./dom.js";
 import { addSensor, withNumber, withSimulation } from "./edits.js";
 import { fieldOfError, unknownFieldOf } from "./field-values.js";
 import { Fields } from "./fields.js";
+import { Guide } from "./guide.js";
 import { FIGURES } from "./figures.js";
 import { decodeHash, encodeHash } from "./hash.js";
 import { clone, withoutPath } from "./paths.js";
@@ -126,13 +127,31 @@ export class Widget {
       this.tool("Figures PNG", "export every figure shown on one sheet, as PNG", () => this.exportSheet(), "export-png"),
       this.scaleChoice(),
       file);
+    // the guided path and the controls first (the tab order, and narrow
+    // screens), the figures after; a skip link past the controls
+    const side = element("div", { class: "bo-side" });
+    this.guide = new Guide(side, {
+      go: (s) => this.change(complete(s), { render: true }),
+      look: (id, mode) => this.look(id, mode),
+    });
+    side.append(controls);
+    const skip = element("a", { class: "bo-skip", href: `#${this.name}-figures`, text: "Skip to the figures" });
+    skip.addEventListener("click", (e) => {
+      e.preventDefault();
+      const target = this.root.querySelector(".bo-results");
+      target.focus();
+      target.scrollIntoView({ block: "start" });
+    });
     this.root.replaceChildren(
       styleNode(),
-      element("div", { class: "bo-top" }, this.status, tools),
+      skip,
+      this.status,
       this.announcer,
       this.message,
       this.notes,
-      element("div", { class: "bo-layout" }, element("div", { class: "bo-results" }, this.staleNote, figures), controls),
+      element("div", { class: "bo-layout" }, side, element("div", { class: "bo-results", id: `${this.name}-figures`, tabindex: "-1" }, this.staleNote, figures)),
+      // shown beside the status line (widget.css), reached after the figures
+      tools,
     );
     this.controls = new Fields(controls, {
       onNumber: (path, value) => {
@@ -155,6 +174,7 @@ export class Widget {
         this.change(s, { render: true, focus: "observer.gamma[0]" });
       },
       addSensor: (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }),
+      highlightMode: (j) => this.highlightMode(j),
       setHorizon: (horizon, samples) => {
         const s = clone(this.scenario);
         s.simulation = { ...s.simulation, horizon, samples };
@@ -169,6 +189,28 @@ export class Widget {
       this.figures.set(f.id, f.make(panel, actions));
     }
     this.plots = [...this.figures.values()].flatMap((f) => f.plots || (f.plot ? [f.plot] : []));
+  }
+
+  /**
+   * Brings figure `id` into view and outlines it for a moment; with a mode,
+   * that mode is highlighted in the table, the eigenvalues and the shapes.
+   */
+  look(id, mode) {
+    const panel = this.root.querySelector(`.bo-panel[data-role="${id}"]`);
+    if (mode) this.highlightMode(mode);
+    if (!panel) return;
+    panel.scrollIntoView({ block: "nearest" });
+    panel.classList.add("bo-look");
+    clearTimeout(this.lookTimer);
+    this.lookTimer = setTimeout(() => panel.classList.remove("bo-look"), 2500);
+  }
+
+  /** Mode j highlighted together in the mode table, the eigenvalue plot and the mode shapes. */
+  highlightMode(j) {
+    this.highlighted = j;
+    this.figure("table").highlight(j);
+    this.figure("eigenvalues").highlight(j);
+    this.figure("shapes").highlight(j);
   }
 
   /** The figure of the registry with this id (figures.js). */
@@ -373,6 +415,8 @@ export class Widget {
       slice = performance.now();
     }
     this.markCurrent(true);
+    if (this.highlighted && this.highlighted <= result.analysis.modes.length) this.highlightMode(this.highlighted);
+    this.guide.shown(result.analysis, scenario);
     const a = result.analysis;
     this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${a.modes.length} modes, error spectrum by ${a.observer.method} solver)`;
     const loop = a.control ? ` Feedback: ${a.control.stable ? "stable" : "not stable"}, ${a.control.slowest_decay_rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(a.control.slowest_decay_rate))} 1/s.` : "";
@@ -466,6 +510,7 @@ export class Widget {
     if (this.destroyed) return;
     this.destroyed = true;
     clearInterval(this.timer);
+    clearTimeout(this.lookTimer);
     this.computer.destroy();
     for (const cleanup of this.cleanups.splice(0)) cleanup();
     for (const plot of this.plots) plot.destroy();

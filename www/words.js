@@ -94,12 +94,18 @@ export function horizonToSee(rate, scenario) {
   return { horizon, samples, feasible };
 }
 
+/** Two significant digits: "0.52", "5.2e-4", "8.9e+6". */
+export function formatShort(v) {
+  const a = Math.abs(v);
+  return a !== 0 && (a >= 1e4 || a < 1e-3) ? v.toExponential(1) : String(Number(v.toPrecision(2)));
+}
+
 /** "20 s", "1.8e+5 s (2.1 days)". */
 export function formatDuration(seconds) {
   const days = seconds / 86400;
-  const plain = `${formatValue(seconds)} s`;
-  if (days >= 365 * 2) return `${plain} (${formatValue(days / 365.25)} years)`;
-  if (days >= 1) return `${plain} (${formatValue(days)} days)`;
-  if (seconds >= 3600) return `${plain} (${formatValue(seconds / 3600)} h)`;
+  const plain = `${formatShort(seconds)} s`;
+  if (days >= 365 * 2) return `${plain} (${formatShort(days / 365.25)} years)`;
+  if (days >= 1) return `${plain} (${formatShort(days)} days)`;
+  if (seconds >= 3600) return `${plain} (${formatShort(seconds / 3600)} h)`;
   return plain;
 }

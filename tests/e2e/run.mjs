@@ -6,7 +6,7 @@ import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
 import { FIGURES } from "../../www/figures.js";
 import { controlTests } from "./control.mjs";
 import { frequencyTests } from "./frequency.mjs";
-import { storyTests } from "./story.mjs";
+import { accessTests, layoutTests, pathTests, storyTests } from "./story.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
@@ -58,6 +58,8 @@ async function canvasHashes(page) {
 
 async function fill(page, path, value) {
   const input = page.locator(`[data-path="${path}"]`);
+  // its section opened first (some start closed)
+  await input.evaluate((el) => { const d = el.closest("details"); if (d) d.open = true; });
   await input.fill(String(value));
 }
 
@@ -194,7 +196,7 @@ await test("a heavy request does not freeze the page", async () => {
 await test("use best gamma applies the sweep's maximiser", async () => {
   const page = await newPage();
   const rateBefore = await page.evaluate(() => document.querySelector('[data-role="summary"]').textContent);
-  assert.match(await page.textContent('[data-role="why"]'), /mode 4 decays slowest/);
+  assert.match(await page.textContent('[data-role="why"]'), /Mode 4 decays slowest/);
   await page.click('[data-role="use-best-gamma"]');
   await page.waitForFunction(() => Number(document.querySelector('[data-path="observer.gamma[0]"]').value) > 1000);
   await ready(page);
@@ -223,6 +225,7 @@ await test("clicking the placement map adds a sensor there", async () => {
 
 await test("the Kalman filter comparison draws both observers on noisy data", async () => {
   const page = await newPage();
+  await page.evaluate(() => (document.querySelector('details[data-section="kalman"]').open = true));
   await page.check('[data-role="kalman-toggle"]');
   await page.waitForFunction(() => /Kalman filter/.test(document.querySelector('[data-role="kalman-summary"]').textContent));
   await ready(page);
@@ -250,6 +253,9 @@ await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
 await controlTests({ test, newPage, ready, artifacts, fill });
 await frequencyTests({ test, newPage, ready, artifacts, fill });
 await storyTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
+await pathTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
+await layoutTests({ test, ready, base, artifacts, browser, suite });
+await accessTests({ test, ready, base, browser, suite });
 
 await browser.close();
 server.kill();

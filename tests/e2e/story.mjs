@@ -53,7 +53,8 @@ export async function storyTests({ test, newPage, ready, base, artifacts, browse
       await page.close();
     }
     const page = await schemePage(`${base}tests/e2e/hosts.html?host=jupyter-dark`, { colorScheme: "dark" });
-    const versions = () => page.$$eval(".bo-plot", (figures) => figures.map((f) => f.dataset.version || ""));
+    // every figure but the animated beam (it draws a new frame every 40 ms)
+    const versions = () => page.$$eval(".bo-panel:not([data-role=beam]) .bo-plot", (figures) => figures.map((f) => f.dataset.version || ""));
     const before = await versions();
     await page.evaluate(() => (document.body.dataset.jpThemeLight = "true"));
     await page.waitForFunction(() => document.querySelector(".bo-widget").dataset.theme === "light");
@@ -89,4 +90,226 @@ export async function storyTests({ test, newPage, ready, base, artifacts, browse
       await page.close();
     }
   });
+}
+
+export async function pathTests({ test, newPage, ready, base, artifacts, browser, suite, fill }) {
+  const w = (page, pick, arg) => page.evaluate(pick, arg);
+  const say = (page) => page.textContent('[data-role="guide-say"]');
+  const step = async (page, id) => {
+    const before = await page.getAttribute(".bo-widget", "data-state");
+    await page.click(`[data-step="${id}"]`);
+    await page.waitForFunction(() => !/computing/.test(document.querySelector('[data-role="guide-say"]').textContent));
+    await ready(page);
+    return before;
+  };
+
+  await test("Try this: the path from the paper to spillover, above the fold, one click a step, each sentence true of its figures", async () => {
+    const page = suite.watch(await browser.newPage({ viewport: { width: 1400, height: 900 } }));
+    await page.goto(base);
+    await ready(page);
+    const guide = await page.locator('[data-role="guide"]').boundingBox();
+    assert.ok(guide.y + guide.height < 900, `the guide ends at ${guide.y + guide.height} px, within the first screen`);
+    // the paper's best gain, as the sweep finds it, is the one step 3 sets
+    const best = await w(page, () => document.querySelector(".bo-widget").beamObserver.analysis.tuning.best_gamma[0]);
+    const { PAPER_BEST_GAMMA } = await import("../../www/story.js");
+    assert.equal(Number(best.toPrecision(3)), PAPER_BEST_GAMMA);
+
+    await step(page, "paper");
+    assert.match(await say(page), /γ = 3 the observation error ‖e‖² barely moves in 20 s: its slowest mode decays at 1\.29625e-7 1\/s/);
+    assert.ok(await page.$eval('.bo-panel[data-role="error"]', (p) => p.classList.contains("bo-look")), "Fig. 1 outlined");
+
+    await step(page, "why");
+    assert.match(await say(page), /^Mode 4 \(highlighted in the table\) holds it back: the sensor at l₀ = 1\.4 m sits 6\.61413 mm from that mode's node/);
+    assert.deepEqual(await page.$$eval("tr.bo-highlight", (rows) => rows.map((r) => r.dataset.mode)), ["4"]);
+    const marks = await w(page, () => {
+      const b = document.querySelector(".bo-widget").beamObserver;
+      return { eig: b.figure("eigenvalues").plot.data.cursor, shapes: b.figure("shapes").plot.data.series.map((s) => [s.symbol, s.width || 1.5]) };
+    });
+    assert.deepEqual(marks.eig, { x: 4 }, "the eigenvalue plot marks mode 4");
+    assert.ok(marks.shapes.some(([symbol, width]) => symbol === "W4" && width > 3), "W4 drawn thick among the shapes");
+
+    await step(page, "best");
+    const fell = await w(page, () => {
+      const a = document.querySelector(".bo-widget").beamObserver.analysis;
+      const e = a.simulation.error_norm2;
+      return { rate: a.observer.slowest_decay_rate, best: a.tuning.base_rate, ratio: e[e.length - 1] / e[0] };
+    });
+    assert.match(await say(page), /γ = 4\.68e\+5, the sweep's best single gain, makes the slowest mode decay at 0\.0101\d* 1\/s/);
+    assert.ok(fell.rate > 0.009 && fell.ratio < 0.7, `Fig. 1 falls: ${JSON.stringify(fell)}`);
+
+    await step(page, "feedback");
+    // the two energy curves end visibly apart on the figure
+    const apart = await w(page, () => {
+      const p = document.querySelector(".bo-widget").beamObserver.figure("control-energy").plot;
+      const { y } = p.scales();
+      const [without, withK] = p.data.series;
+      return Math.abs(y(without.y[without.y.length - 1]) - y(withK.y[withK.y.length - 1]));
+    });
+    assert.ok(apart > 40, `the curves end ${apart} px apart`);
+    assert.match(await say(page), /falls from [\d.]+ J to [\d.]+ J in 20 s; without feedback it stays near/);
+    assert.equal(await page.getAttribute('[data-role="control-energy"] .bo-plot', "data-state"), "drawn");
+
+    await step(page, "fewer");
+    assert.match(await say(page), /models 4 modes of the beam's 12: modes 5–12 are spillover.*The loop stays stable/);
+    assert.match(await page.textContent('[data-role="control-verdict"]'), /^Stable/);
+
+    await step(page, "spillover");
+    const spill = await w(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control.spillover_modes.map((m) => m.mode));
+    assert.deepEqual(spill, [4, 8, 10]);
+    assert.match(await say(page), /pushes plant modes 4, 8, 10 right of the axis \(✕, numbered\): the loop grows at 0\.178/);
+    const tags = await w(page, () => document.querySelector(".bo-widget").beamObserver.figure("closed-loop").plot.data.series.find((s) => s.tags).tags);
+    assert.deepEqual(tags, ["4", "8", "10"], "the crosses carry their mode numbers");
+    await page.screenshot({ path: `${artifacts}guide-spillover.png` });
+
+    // the user goes on: with feedback on, fewer observer modes keep the plant's 12
+    await fill(page, "modes", 3);
+    await page.waitForFunction(() => document.querySelector(".bo-widget").beamObserver.analysis.modes.length === 3);
+    assert.equal(await w(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control.open_loop_eigenvalues.length), 2 * 12 + 2 * 3, "the plant kept 12 modes");
+    await page.waitForFunction(() => /You changed step 6's scenario/.test(document.querySelector('[data-role="guide-say"]').textContent));
+    await page.close();
+  });
+
+  await test("a decay or growth too slow to see within T says so, and one click simulates the horizon that shows it", async () => {
+    const page = await newPage();
+    const note = page.locator('[data-role="error-slow"]');
+    assert.ok(await note.isVisible(), "the paper's observer: Fig. 1 says it is too slow to see");
+    assert.match(await note.textContent(), /At 1\.29625e-7 1\/s the error energy falls by only 5\.2e-4 % over T = 20 s: too little to see here\. It falls tenfold over T = 8\.9e\+6 s \(100 days\)\./);
+    await page.click('[data-role="error-slow-horizon"]');
+    await page.waitForFunction(() => document.querySelector(".bo-widget").beamObserver.analysed.simulation.horizon === 8.9e6);
+    await ready(page);
+    const run = await w(page, () => {
+      const s = document.querySelector(".bo-widget").beamObserver.analysis.simulation;
+      const e = s.error_norm2;
+      // the energy's envelope over the first and the last tenth
+      const tenth = Math.floor(e.length / 10);
+      const max = (a) => a.reduce((m, v) => Math.max(m, v), 0);
+      return { end: s.t[s.t.length - 1], samples: s.t.length, first: max(e.slice(0, tenth)), last: max(e.slice(-tenth)) };
+    });
+    assert.equal(run.end, 8.9e6);
+    // the fastest simulated mode (bounded by the bare beam's 7th, or the body's kappa/m) turns at most 1e6 rad per sample
+    const omega = Math.sqrt(Math.max((7 * Math.PI / 1.875) ** 4 * 7.1e10 * 1.6875e-10 / 0.5985, 2630 / 0.045));
+    assert.ok(omega * run.end / (run.samples - 1) <= 1e6, `${run.samples} samples`);
+    assert.ok(run.last < 0.3 * run.first, `the error's envelope falls from ${run.first} to ${run.last}`);
+    assert.ok(!(await note.isVisible()), "now it shows: the note goes");
+    await page.close();
+  });
+}
+
+export async function layoutTests({ test, ready, base, artifacts, browser, suite }) {
+  const open = async (viewport, more = {}) => {
+    const page = suite.watch(await browser.newPage({ viewport, ...more }));
+    await page.goto(base);
+    await ready(page);
+    return page;
+  };
+  /** Every plot's title against its canvas: the width it needs and the width it has. */
+  const titles = (page) => page.$$eval(".bo-plot", (figures) => figures.filter((f) => f.getClientRects().length).map((f) => {
+    const p = f.closest(".bo-widget").beamObserver.plots.find((q) => q.figure === f);
+    const ctx = document.createElement("canvas").getContext("2d");
+    ctx.font = "600 12px system-ui, sans-serif";
+    const { lines, left } = p.titleLayout((t) => ctx.measureText(t).width, p.canvas.clientWidth);
+    return { title: p.options.title, widest: Math.max(...lines.map((l) => ctx.measureText(l).width)) + left, width: p.canvas.clientWidth, text: lines.join(" ") };
+  }));
+
+  for (const [width, height] of [[390, 844], [768, 1024]]) {
+    await test(`${width} px wide: the guide and the controls come first and compact, the figures soon after, no title clipped`, async () => {
+      const page = await open({ width, height }, { deviceScaleFactor: 2, hasTouch: true, isMobile: width < 500 });
+      const box = (selector) => page.locator(selector).first().boundingBox();
+      const [guide, controls, figure] = [await box('[data-role="guide"]'), await box('[data-role="controls"]'), await box(".bo-panel")];
+      assert.ok(guide.y < controls.y && controls.y < figure.y, "guide, controls, figures, in that order");
+      assert.ok(figure.y < (width < 500 ? 1500 : 1200), `the first figure starts at ${figure.y} px`);
+      const opened = await page.$$eval("details[data-section]", (ds) => ds.filter((d) => d.open).map((d) => d.dataset.section));
+      assert.deepEqual(opened, ["beam", "model"], "compact: the other sections closed until opened");
+      for (const t of await titles(page)) {
+        assert.ok(t.widest <= t.width - 4, `"${t.title}" needs ${t.widest} px of ${t.width}`);
+        assert.equal(t.text.replace(/\s+/g, " "), t.title.replace(/\s+/g, " "), "the whole title, wrapped, never cut");
+      }
+      const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+      assert.ok(overflow <= 0, `no sideways scrolling (${overflow} px)`);
+      await page.screenshot({ path: `${artifacts}narrow-${width}.png` });
+      await page.close();
+    });
+  }
+
+  await test("touch: a swipe over a plot scrolls the page; after a tap the plot pans", async () => {
+    const page = await open({ width: 390, height: 844 }, { deviceScaleFactor: 2, hasTouch: true, isMobile: true });
+    const canvas = page.locator('[data-role="error"] canvas');
+    await canvas.scrollIntoViewIfNeeded();
+    const before = await page.evaluate(() => window.scrollY);
+    const b = await canvas.boundingBox();
+    const cdp = await page.context().newCDPSession(page);
+    // one finger dragged up the plot, as a thumb does
+    const swipe = async (dx, dy) => {
+      const x = Math.round(b.x + b.width / 2);
+      const y = Math.round(b.y + b.height / 2);
+      await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: [{ x, y }] });
+      for (let k = 1; k <= 10; k++) {
+        await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: [{ x: x + (dx * k) / 10, y: y + (dy * k) / 10 }] });
+        await page.waitForTimeout(16);
+      }
+      await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+      await page.waitForTimeout(200);
+    };
+    await swipe(0, -200);
+    const after = await page.evaluate(() => window.scrollY);
+    assert.ok(after > before + 100, `the page scrolled from ${before} to ${after}`);
+    const view = () => page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("error").plot.view);
+    assert.equal(await view(), null, "the plot did not pan");
+    assert.equal(await canvas.evaluate((c) => getComputedStyle(c).touchAction), "pan-x pan-y");
+    // a tap, and the plot takes the gestures: a drag pans it, the page stays
+    await canvas.tap();
+    assert.equal(await canvas.evaluate((c) => getComputedStyle(c).touchAction), "none", "once tapped the plot takes the gestures");
+    const still = await page.evaluate(() => window.scrollY);
+    Object.assign(b, await canvas.boundingBox());
+    await swipe(-120, 0);
+    assert.notEqual(await view(), null, "the plot panned");
+    assert.equal(await page.evaluate(() => window.scrollY), still, "the page did not move");
+    await page.close();
+  });
+}
+
+export async function accessTests({ test, ready, base, browser, suite }) {
+  const AXE_SOURCE = AXE;
+  await test("the keyboard: a skip link first, the guide and the controls next, the figures after", async () => {
+    const page = suite.watch(await browser.newPage({ viewport: { width: 1400, height: 900 } }));
+    await page.goto(base);
+    await ready(page);
+    const focused = () => page.evaluate(() => {
+      const a = document.activeElement;
+      return a.dataset.step || a.dataset.role || a.dataset.focus || a.className || a.tagName;
+    });
+    await page.keyboard.press("Tab");
+    assert.equal(await page.evaluate(() => document.activeElement.textContent), "Skip to the figures");
+    await page.keyboard.press("Tab");
+    assert.equal(await focused(), "paper", "then the guide's first step");
+    const order = [];
+    for (let i = 0; i < 12; i++) {
+      await page.keyboard.press("Tab");
+      order.push(await focused());
+    }
+    assert.ok(order.includes("preset"), `the preset within the first stops: ${order}`);
+    assert.ok(order.indexOf("preset") < 8);
+    // the skip link moves past the controls to the figures
+    await page.focus(".bo-skip");
+    await page.keyboard.press("Enter");
+    assert.equal(await page.evaluate(() => document.activeElement.classList.contains("bo-results")), true);
+    await page.keyboard.press("Tab");
+    assert.ok(await page.evaluate(() => Boolean(document.activeElement.closest(".bo-figures"))), "the next stop is in the figures");
+    await page.close();
+  });
+
+  for (const colorScheme of ["light", "dark"]) {
+    await test(`axe-core: no serious or critical violation in the ${colorScheme} theme (its experimental rules on)`, async () => {
+      const page = suite.watch(await browser.newPage({ viewport: { width: 1400, height: 1700 }, colorScheme }));
+      await page.goto(base);
+      await ready(page);
+      await page.addScriptTag({ content: AXE_SOURCE });
+      const result = await page.evaluate(async () => {
+        const r = await window.axe.run(document, { rules: { "label-content-name-mismatch": { enabled: true } }, resultTypes: ["violations"] });
+        return r.violations.filter((v) => v.impact === "serious" || v.impact === "critical").map((v) => ({ id: v.id, impact: v.impact, nodes: v.nodes.slice(0, 3).map((n) => n.target.join(" ")), count: v.nodes.length }));
+      });
+      assert.deepEqual(result, [], JSON.stringify(result, null, 1));
+      await page.close();
+    });
+  }
 }

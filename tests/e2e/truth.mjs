@@ -156,6 +156,8 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     await page.selectOption('[data-role="preset"]', "heavy");
     await ready(page);
     assert.equal(await focused(), "preset");
+    // the sections that start closed, opened
+    await page.evaluate(() => document.querySelectorAll("details[data-section]").forEach((d) => (d.open = true)));
     await page.click('[data-role="kalman-toggle"]');
     await ready(page);
     assert.equal(await focused(), "kalman-toggle");
@@ -380,7 +382,7 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
       const l = sheetLayout(shown.map((p) => p.options.height));
       return { shown: shown.length, size: [l.width, l.height] };
     });
-    assert.equal(expected.shown, 9, "Fig. 1, the modes' errors, the shapes, the beam, the Bode figure's two plots, the eigenvalues, the sweep and the map");
+    assert.equal(expected.shown, 11, "Fig. 1, the loop's two (the open loop), the modes' errors, the shapes, the beam, the Bode figure's two plots, the eigenvalues, the sweep and the map");
     const sheet = await saved(() => page.click('[data-role="export-png"]'));
     await page.waitForTimeout(500);
     assert.deepEqual(names, ["beam-observer-figures.png"], "one sheet, one download");
@@ -453,8 +455,8 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
   await test("on first load, Fig. 1 says why the error barely decays, with the best gain right there", async () => {
     const page = await newPage();
     const why = page.locator('[data-role="error"] [data-role="why"]');
-    assert.match(await why.textContent(), /mode 4 decays slowest, at 1\.296e-7 1\/s/);
-    assert.match(await why.textContent(), /6\.614e-3 m from a node of mode 4/);
+    assert.match(await why.textContent(), /Mode 4 decays slowest, at 1\.29625e-7 1\/s \(the weak-gain estimate Σₛ γₛ c²ₛⱼ \/ \(2λⱼ\) gives 1\.29625e-7 1\/s\); the sensors see it with margin 0\.0442555; sensor 1 at x = 1\.4 m is 6\.61413 mm from a node of mode 4\./);
+    assert.match(await why.textContent(), /6\.61413 mm from a node of mode 4/);
     assert.ok(await page.isVisible('[data-role="error"] [data-role="use-best-gamma"]'));
     await page.close();
   });

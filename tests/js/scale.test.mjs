@@ -80,3 +80,12 @@ test("signed log ticks are 0 and ±powers of ten inside the range, labelled in o
   assert.deepEqual(symlogTicks(-0.5, 0.5, 1, 6), linearTicks(-0.5, 0.5, 6));
   assert.deepEqual(formatSymlogTicks([-0.4, 0, 0.4]), ["-0.4", "0", "0.4"]);
 });
+
+test("log ticks over less than two decades: 1-2-5 steps, then every digit, labelled in the axis's notation", () => {
+  assert.deepEqual(logTicks(246, 4010), [500, 1000, 2000]);
+  assert.deepEqual(logTicks(300, 2500), [500, 1000, 2000]);
+  const narrow = logTicks(6e4, 1.5e5);
+  assert.deepEqual(narrow, [6e4, 7e4, 8e4, 9e4, 1e5]);
+  assert.deepEqual(formatTicks([500, 1000, 2000], true), ["500", "10³", "2000"]);
+  assert.deepEqual(formatTicks([6e4, 1e5], true), ["6×10⁴", "10⁵"]);
+});
