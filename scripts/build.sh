@@ -29,4 +29,8 @@ else
 fi
 cp dist/beam-observer.js docs/observable/beam-observer.js
 notebooks build --root docs/observable -- docs/observable/index.html > /dev/null
+# opened from disk (file://) a browser blocks the notebook's modules and
+# shows nothing of it: a note says to serve it (a classic script, which
+# file:// runs, removes it where the page is served)
+python3 scripts/served-note.py docs/observable/.observable/dist/index.html
 echo "docs/observable/.observable/dist/index.html"

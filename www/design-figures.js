@@ -24,8 +24,8 @@ export class TuningPlot {
     this.plot.set({
       series: [
         { label: "slowest decay rate", x, y },
-        { label: "current γ", x: [g0], y: [t.base_rate > 0 ? t.base_rate : NaN], mode: "points", color: COLORS[1] },
-        { label: "best γ", x: [t.best_gamma[0]], y: [t.best_rate], mode: "points", color: COLORS[2] },
+        { label: "current γ", x: [g0], y: [t.base_rate > 0 ? t.base_rate : NaN], mode: "points", marker: "cross", color: COLORS[1], width: 2 },
+        { label: "best γ", x: [t.best_gamma[0]], y: [t.best_rate], mode: "points", marker: "ring", color: COLORS[2], width: 2 },
       ],
     });
     this.plot.describe(`Slowest error decay rate against the gain: ${formatValue(t.base_rate)} 1/s at the current γ, best ${formatValue(t.best_rate)} 1/s at γ1 = ${formatValue(t.best_gamma[0])}.`);

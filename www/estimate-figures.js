@@ -190,6 +190,7 @@ export class BeamAnimation {
     const k = this.frame;
     this.slider.value = String(k);
     this.time.textContent = `t = ${f.t[k].toFixed(2)} s`;
+    if (this.onFrame) this.onFrame(k);
     this.plot.set({
       series: [
         { label: "w (plant)", symbol: "w", x: f.x, y: f.w[k], color: COLORS[0], width: 2 },

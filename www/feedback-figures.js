@@ -42,6 +42,11 @@ export function verdictOf(analysis) {
     const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
     parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (✕, numbered in the figure; the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
   } else if (plant > n) parts.push(`Spillover: the plant's modes ${n + 1}–${plant}, which the observer does not model, all stay in the left half plane or on the axis.`);
+  // the loop no faster than the observer: the feedback acts on an estimate that has not converged
+  const o = analysis.observer;
+  if (c.slowest_decay_rate > 0 && Math.abs(c.slowest_decay_rate - o.slowest_decay_rate) <= 1e-6 * o.slowest_decay_rate + 1e-15) {
+    parts.push(`The loop is only as fast as the observer: its slowest eigenvalue is the observer's error in mode ${o.slowest_mode} (${formatValue(o.slowest_decay_rate)} 1/s). u = u_ext − K ẑ acts on the estimate ẑ, which converges no faster; a faster observer (Use best γ by Fig. 1, or step 3 of Try this) lets the feedback act.`);
+  }
   if (c.uncontrollable_modes.length) parts.push(`No input moves ${modeList(c.uncontrollable_modes)}: the feedback leaves ${c.uncontrollable_modes.length > 1 ? "them" : "it"} undamped.`);
   parts.push(c.method === "given" ? "K is the gain given." : `K is the LQR gain (Riccati residual ${c.residual.toExponential(1)}, ${c.method === "secular" ? "secular equation" : "matrix sign function"}).`);
   return parts.join(" ");

@@ -12,11 +12,12 @@ import { ClosedLoopPlot, ControlEnergyPlot } from "./feedback-figures.js";
 import { BodeFigure } from "./frequency-figures.js";
 import { HorizonNote } from "./horizon-note.js";
 import { EigenvaluePlot, ModeTable, ShapePlot } from "./model-figures.js";
+import { Schematic } from "./schematic.js";
 
 /**
  * @typedef {{save: (name: string, blob: Blob) => void, useGamma: (gamma: number[]) => void,
  *   addSensor: (kind: string, at: number) => void, setHorizon: (horizon: number, samples: number) => void,
- *   highlightMode: (j: number) => void}} Actions
+ *   highlightMode: (j: number) => void, move: (path: string, value: number) => void}} Actions
  *   what a figure may ask the widget to do
  */
 
@@ -38,6 +39,7 @@ class ErrorFigure {
 }
 
 export const FIGURES = [
+  { id: "schematic", make: (panel, actions) => new Schematic(panel, actions.move, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "table", make: (panel, actions) => new ModeTable(panel, actions.highlightMode), draw: (f, a, s) => f.show(a, s) },
   { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a, s) => f.show(a, s) },
   { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },

@@ -58,9 +58,14 @@ export function drawColorbar(ctx, h, frame, theme) {
     const t = (Math.log10(decades[i]) - Math.log10(from)) / (Math.log10(to) - Math.log10(from));
     ctx.fillText(text, x0 + w + 3, frame.bottom - t * (frame.bottom - frame.top));
   });
-  ctx.textAlign = "right";
-  ctx.textBaseline = "bottom";
-  ctx.fillText(label, x0 + w + 24, frame.top - 6);
+  // the label along the bar, right of its ticks (clear of every tick's text)
+  ctx.save();
+  ctx.translate(x0 + w + 38, (frame.top + frame.bottom) / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textAlign = "center";
+  ctx.textBaseline = "middle";
+  ctx.fillText(label, 0, 0);
+  ctx.restore();
 }
 
 /** The legend rows in their band above the frame, from y = top. */

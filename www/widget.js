@@ -175,6 +175,8 @@ export class Widget {
       },
       addSensor: (kind, at) => this.change(addSensor(this.scenario, kind, at), { render: true }),
       highlightMode: (j) => this.highlightMode(j),
+      // a position dragged on the configuration's drawing
+      move: (path, value) => this.change(withNumber(this.scenario, path, value), { render: true, path }),
       setHorizon: (horizon, samples) => {
         const s = clone(this.scenario);
         s.simulation = { ...s.simulation, horizon, samples };
@@ -189,6 +191,8 @@ export class Widget {
       this.figures.set(f.id, f.make(panel, actions));
     }
     this.plots = [...this.figures.values()].flatMap((f) => f.plots || (f.plot ? [f.plot] : []));
+    // the configuration's beam bends with the animation's frame
+    this.figure("beam").onFrame = (k) => this.figure("schematic").frame(k);
   }
 
   /**
@@ -441,6 +445,7 @@ export class Widget {
   /** Draws every plot again as it is (a theme change: nothing recomputed). */
   redraw() {
     for (const plot of this.plots) plot.draw();
+    this.figure("schematic").draw();
   }
 
   /** Draws every figure at once. */
@@ -514,6 +519,7 @@ export class Widget {
     this.computer.destroy();
     for (const cleanup of this.cleanups.splice(0)) cleanup();
     for (const plot of this.plots) plot.destroy();
+    this.figure("schematic").destroy();
     this.figure("beam").stop();
     this.root.replaceChildren();
     this.root.classList.remove("bo-widget");

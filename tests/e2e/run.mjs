@@ -6,7 +6,7 @@ import { PAPER, Suite, launch, port as pickPort, serve } from "../browser.mjs";
 import { FIGURES } from "../../www/figures.js";
 import { controlTests } from "./control.mjs";
 import { frequencyTests } from "./frequency.mjs";
-import { accessTests, layoutTests, pathTests, storyTests } from "./story.mjs";
+import { accessTests, layoutTests, pathTests, readmeTests, schematicTests, storyTests } from "./story.mjs";
 import { truthTests } from "./truth.mjs";
 import assert from "node:assert/strict";
 
@@ -151,9 +151,9 @@ await test("an invalid value shows the inline message and keeps the plots", asyn
   const message = await page.textContent('[data-error-for="beam.l0"]');
   assert.match(message, /^beam\.l0: must lie strictly between 0 and l/);
   assert.deepEqual(await tableLambdas(page), lambdasBefore);
-  // every figure kept as it was (the beam animation runs on)
-  const { beam: _, ...kept } = await canvasHashes(page);
-  const { beam: __, ...was } = before;
+  // every figure kept as it was (the beam animation runs on, and the configuration's beam bends with it)
+  const { beam: _, schematic: _s, ...kept } = await canvasHashes(page);
+  const { beam: __, schematic: __s, ...was } = before;
   assert.deepEqual(kept, was, "every figure kept as it was");
   await page.screenshot({ path: `${artifacts}invalid-l0.png`, fullPage: true });
   await fill(page, "beam.l0", "");
@@ -256,6 +256,8 @@ await storyTests({ test, newPage, ready, base, artifacts, fill, browser, suite }
 await pathTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
 await layoutTests({ test, ready, base, artifacts, browser, suite });
 await accessTests({ test, ready, base, browser, suite });
+await schematicTests({ test, newPage, ready, artifacts });
+await readmeTests({ test, ready, base, artifacts, browser, suite });
 
 await browser.close();
 server.kill();

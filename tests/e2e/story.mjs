@@ -169,6 +169,16 @@ export async function pathTests({ test, newPage, ready, base, artifacts, browser
     await page.close();
   });
 
+  await test("from the paper preset, feedback on says why nothing changes: the loop is only as fast as the paper's observer", async () => {
+    const page = await newPage();
+    await page.selectOption('[data-role="control-kind"]', "lqr");
+    await page.waitForFunction(() => /^(Stable|Not)/.test(document.querySelector('[data-role="control-verdict"]').textContent));
+    await ready(page);
+    assert.match(await page.textContent('[data-role="control-verdict"]'), /The loop is only as fast as the observer: its slowest eigenvalue is the observer's error in mode 4 \(1\.29625e-7 1\/s\)\. u = u_ext − K ẑ acts on the estimate ẑ/);
+    assert.ok(await page.isVisible('[data-role="loop-slow"]'), "and the energy figure says its change is too small to see");
+    await page.close();
+  });
+
   await test("a decay or growth too slow to see within T says so, and one click simulates the horizon that shows it", async () => {
     const page = await newPage();
     const note = page.locator('[data-role="error-slow"]');
@@ -203,7 +213,7 @@ export async function layoutTests({ test, ready, base, artifacts, browser, suite
     return page;
   };
   /** Every plot's title against its canvas: the width it needs and the width it has. */
-  const titles = (page) => page.$$eval(".bo-plot", (figures) => figures.filter((f) => f.getClientRects().length).map((f) => {
+  const titles = (page) => page.$$eval(".bo-plot", (figures) => figures.filter((f) => f.getClientRects().length && f.closest(".bo-widget").beamObserver.plots.some((q) => q.figure === f)).map((f) => {
     const p = f.closest(".bo-widget").beamObserver.plots.find((q) => q.figure === f);
     const ctx = document.createElement("canvas").getContext("2d");
     ctx.font = "600 12px system-ui, sans-serif";
@@ -312,4 +322,63 @@ export async function accessTests({ test, ready, base, browser, suite }) {
       await page.close();
     });
   }
+}
+
+export async function schematicTests({ test, newPage, ready, artifacts }) {
+  await test("the configuration drawn to scale above the figures bends with the animation; dragging the shaker moves l0, the arrow keys too", async () => {
+    const page = await newPage();
+    const panels = await page.$$eval(".bo-panel", (ps) => ps.map((p) => p.dataset.role));
+    assert.equal(panels[0], "schematic", "first, above the figures");
+    const geometry = await page.evaluate(() => {
+      const s = document.querySelector(".bo-widget").beamObserver.figure("schematic");
+      const px = s.scale(s.canvas.clientWidth);
+      return { zero: px(0), l0: px(1.4), l: px(1.875), width: s.canvas.clientWidth };
+    });
+    assert.ok(Math.abs((geometry.l0 - geometry.zero) / (geometry.l - geometry.zero) - 1.4 / 1.875) < 1e-12, "l0 to scale");
+    // the shaker is drawn where the scale puts it: its mass's colour in the column at l0
+    const column = (x) => page.evaluate((at) => {
+      const c = document.querySelector('[data-role="schematic-canvas"]');
+      const dpr = c.width / c.clientWidth;
+      const { data } = c.getContext("2d").getImageData(Math.round(at * dpr), 0, 1, c.height);
+      let hits = 0;
+      for (let i = 0; i < data.length; i += 4) if (data[i] === 0 && data[i + 1] === 114 && data[i + 2] === 178) hits++;
+      return hits / dpr;
+    }, x);
+    assert.ok((await column(geometry.l0 + 9)) >= 12, "the mass m (the palette's c0) under the beam at l0");
+    assert.equal(await column(geometry.l0 + 40), 0, "and nowhere else");
+    // it bends while the animation plays
+    await page.waitForFunction(() => document.querySelector(".bo-widget").beamObserver.figure("schematic").deflection !== null);
+    await page.locator('[data-role="schematic"]').screenshot({ path: `${artifacts}schematic.png` });
+    // drag the shaker from l0 = 1.4 m to about 1.0 m
+    const box = await page.locator('[data-role="schematic-canvas"]').boundingBox();
+    const target = geometry.zero + (1.0 / 1.875) * (geometry.l - geometry.zero);
+    await page.mouse.move(box.x + geometry.l0, box.y + 80);
+    await page.mouse.down();
+    await page.mouse.move(box.x + target, box.y + 80, { steps: 8 });
+    await page.mouse.up();
+    await page.waitForFunction(() => Math.abs(document.querySelector(".bo-widget").beamObserver.analysed.beam.l0 - 1.0) < 0.01);
+    await ready(page);
+    const l0 = Number(await page.inputValue('[data-path="beam.l0"]'));
+    assert.ok(Math.abs(l0 - 1.0) < 0.01, `the field says l0 = ${l0}`);
+    await page.focus('[data-role="schematic-canvas"]');
+    await page.keyboard.press("ArrowRight");
+    await page.waitForFunction((before) => document.querySelector(".bo-widget").beamObserver.analysed.beam.l0 > before, l0);
+    const moved = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.analysed.beam.l0);
+    assert.ok(Math.abs(moved - (l0 + 1.875 / 200)) < 1e-4, `one step is l/200: ${moved}`);
+    await page.close();
+  });
+}
+
+export async function readmeTests({ test, ready, base, artifacts, browser, suite }) {
+  await test("the README's screenshot is this page as the browser suite draws it (docs/screenshot.png, from artifacts/readme.png)", async () => {
+    const page = suite.watch(await browser.newPage({ viewport: { width: 1400, height: 900 }, deviceScaleFactor: 1, colorScheme: "light" }));
+    await page.goto(base);
+    await ready(page);
+    await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("beam").stop());
+    await page.screenshot({ path: `${artifacts}readme.png` });
+    const size = (bytes) => [bytes.readUInt32BE(16), bytes.readUInt32BE(20)];
+    const shipped = readFileSync(new URL("../../docs/screenshot.png", import.meta.url));
+    assert.deepEqual(size(shipped), [1400, 900], "the README's screenshot has this test's size (copy artifacts/readme.png over it after a change of the page)");
+    await page.close();
+  });
 }

@@ -238,7 +238,9 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     assert.equal(announcements, 1, "one announcement, not one per status tick");
     const alternatives = await page.$$eval(".bo-plot canvas", (cs) => cs.map((c) => (document.getElementById(c.getAttribute("aria-describedby")) || {}).textContent || ""));
     alternatives.forEach((text, i) => assert.ok(text.length > 20, `figure ${i} has no text alternative`));
-    assert.match(alternatives[0], /J/, "Fig. 1's alternative has its numbers");
+    const fig1 = await page.$eval('[data-role="error"] canvas', (c) => document.getElementById(c.getAttribute("aria-describedby")).textContent);
+    assert.match(fig1, /J/, "Fig. 1's alternative has its numbers");
+    assert.match(alternatives[0], /shaker .* at l₀ = 1\.4 m/, "the configuration's says where everything is");
     assert.equal(await page.locator("main").count(), 1);
     await page.close();
   });

@@ -15,6 +15,7 @@ import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { PAPER, port as pickPort } from "../browser.mjs";
 import { isLocal, start, venv } from "./servers.mjs";
+import { auditContrast } from "../contrast.mjs";
 
 const RUN_ALL = [
   "from beam_observer import BeamObserver\nfirst = BeamObserver(scenario={'modes': 4})\nfirst",
@@ -52,6 +53,8 @@ export async function jupyterlabTests(suite, browser) {
     "lab", "--no-browser", "--ServerApp.ip=127.0.0.1", `--ServerApp.port=${port}`, "--ServerApp.token=", "--ServerApp.password=",
     "--ServerApp.allow_root=True", "--LabApp.expose_app_in_browser=True", "--LabApp.extension_manager=readonly",
     `--ServerApp.root_dir=${dir}`, "--LabApp.news_url=", "--ServerApp.open_browser=False",
+    // settings and workspaces of its own: a theme switched or a notebook left open by an earlier run does not carry over
+    `--LabApp.user_settings_dir=${join(dir, ".settings")}`, `--LabApp.workspaces_dir=${join(dir, ".workspaces")}`,
   ], { cwd: dir, url: `${origin}/api/status` });
   const outside = [];
   let page = null;
@@ -154,6 +157,21 @@ export async function jupyterlabTests(suite, browser) {
       assert.equal(await lab.widget().locator('[data-role="closed-loop"] .bo-plot').getAttribute("data-state"), "drawn");
       await lab.ready();
       await lab.widget().locator('[data-role="closed-loop"]').screenshot({ path: `${suite.artifacts}jupyterlab-spillover.png` });
+    });
+
+    await step("JupyterLab Dark: the widget follows the theme switch, every text 4.5:1 and every field 3:1, figures drawn dark; and back", async () => {
+      const audit = () => page.evaluate(auditContrast, ".jp-OutputArea .bo-widget");
+      await page.evaluate(() => window.jupyterapp.commands.execute("apputils:change-theme", { theme: "JupyterLab Dark" }));
+      await page.waitForFunction(() => document.body.dataset.jpThemeLight === "false" && document.querySelector(".jp-OutputArea .bo-widget").dataset.theme === "dark", null, { timeout: 60000 });
+      await page.waitForTimeout(500);
+      const dark = await audit();
+      assert.ok(dark.texts > 100 && dark.controls > 30, `${dark.texts} texts, ${dark.controls} controls`);
+      assert.deepEqual(dark.failures, [], "in contrast on JupyterLab's dark background");
+      assert.ok(dark.canvases.every(([r, g, b]) => r + g + b < 180), `dark canvases ${JSON.stringify(dark.canvases)}`);
+      await page.screenshot({ path: `${suite.artifacts}jupyterlab-dark.png` });
+      await page.evaluate(() => window.jupyterapp.commands.execute("apputils:change-theme", { theme: "JupyterLab Light" }));
+      await page.waitForFunction(() => document.querySelector(".jp-OutputArea .bo-widget").dataset.theme === "light", null, { timeout: 60000 });
+      assert.deepEqual((await audit()).failures, [], "and in the light theme again");
     });
 
     await step("a refused scenario shows its message in the widget and in error", async () => {

@@ -5,6 +5,7 @@
 import assert from "node:assert/strict";
 import { PAPER, port as pickPort, root } from "../browser.mjs";
 import { isLocal, start, venv } from "./servers.mjs";
+import { auditContrast } from "../contrast.mjs";
 
 export async function marimoTests(suite, browser) {
   const port = pickPort(20000);
@@ -41,6 +42,18 @@ export async function marimoTests(suite, browser) {
       const inShadow = await widget.evaluate((w) => w.getRootNode() instanceof ShadowRoot);
       assert.ok(inShadow, "marimo renders the widget inside a shadow root");
       assert.equal(await widget.evaluate((w) => getComputedStyle(w.querySelector(".bo-layout")).display), "grid", "the stylesheet reached the shadow root");
+      // marimo's own stylesheet (a CSS reset) reaches the shadow root: fields and buttons keep their look, in contrast
+      const contrast = await page.evaluate(auditContrast, ".bo-widget");
+      assert.ok(contrast.widgets === 1 && contrast.texts > 100 && contrast.controls > 30, JSON.stringify({ ...contrast, failures: contrast.failures.length }));
+      assert.deepEqual(contrast.failures, []);
+      const look = await widget.evaluate((w) => {
+        const s = (el) => getComputedStyle(el);
+        const input = w.querySelector('input[data-path="beam.l0"]');
+        const button = w.querySelector('[data-role="undo"]');
+        return [s(input).borderTopWidth, s(input).borderTopStyle, s(button).borderTopWidth, s(button).backgroundColor];
+      });
+      assert.deepEqual(look.slice(0, 3), ["1px", "solid", "1px"], "fields and buttons keep their borders");
+      assert.notEqual(look[3], "rgba(0, 0, 0, 0)", "and buttons their face");
       const lambdas = (await widget.locator('[data-role="mode-table"] td[data-col="lambda"]').allTextContents()).map(Number);
       assert.equal(lambdas.length, 6);
       const reactive = page.locator('[data-role="marimo-eigenvalues"]');

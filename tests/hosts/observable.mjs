@@ -5,7 +5,7 @@
 // the host.
 
 import assert from "node:assert/strict";
-import { PAPER, port as pickPort, serve } from "../browser.mjs";
+import { PAPER, port as pickPort, root, serve } from "../browser.mjs";
 import { isLocal } from "./servers.mjs";
 
 export async function observableTests(suite, browser) {
@@ -31,8 +31,18 @@ export async function observableTests(suite, browser) {
       assert.match(await summary.textContent(), /observable \(rank 12\)/);
       await page.locator('beam-observer-widget [data-path="modes"]').fill("3");
       await page.waitForFunction(() => /^N = 3:/.test(document.querySelector('[data-role="observable-summary"]').textContent), null, { timeout: 60000 });
+      assert.equal(await page.locator("#bo-served-note").count(), 0, "served: no note about serving it");
       await page.screenshot({ path: `${suite.artifacts}observable.png`, fullPage: true });
       assert.deepEqual(outside, [], "no request leaves the host");
+      await page.close();
+    });
+    await suite.test("Observable: the built notebook opened from disk says it must be served", async () => {
+      // file:// blocks the notebook's modules (their errors are what this page is about)
+      const page = suite.watch(await browser.newPage(), { allowed: () => true });
+      await page.goto(`file://${root}docs/observable/.observable/dist/index.html`);
+      const note = page.locator("#bo-served-note");
+      assert.ok(await note.isVisible(), "the note shows");
+      assert.match(await note.textContent(), /must be served, not opened from disk.*python3 -m http\.server/);
       await page.close();
     });
   } finally {
