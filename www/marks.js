@@ -161,12 +161,37 @@ export function drawMarker(ctx, marker, px, py) {
   }
 }
 
+/**
+ * Every point's marker in one path, filled or stroked once (thousands of
+ * eigenvalues draw in a few milliseconds); points on one pixel drawn once.
+ */
 export function drawPoints(ctx, s, x, y, marker) {
   const n = Math.min(s.x.length, s.y.length);
+  const seen = new Set();
+  ctx.beginPath();
   for (let i = 0; i < n; i++) {
     const px = x(s.x[i]);
     const py = y(s.y[i]);
     if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
-    drawMarker(ctx, marker, px, py);
+    const key = Math.round(px) * 65536 + Math.round(py);
+    if (seen.has(key)) continue;
+    seen.add(key);
+    if (marker === "dash") {
+      ctx.moveTo(px - 5, py);
+      ctx.lineTo(px + 5, py);
+    } else if (marker === "cross") {
+      ctx.moveTo(px - 4, py - 4);
+      ctx.lineTo(px + 4, py + 4);
+      ctx.moveTo(px - 4, py + 4);
+      ctx.lineTo(px + 4, py - 4);
+    } else if (marker === "ring") {
+      ctx.moveTo(px + 3.5, py);
+      ctx.arc(px, py, 3.5, 0, 2 * Math.PI);
+    } else {
+      ctx.moveTo(px + 3, py);
+      ctx.arc(px, py, 3, 0, 2 * Math.PI);
+    }
   }
+  if (marker === "circle" || !marker) ctx.fill();
+  else ctx.stroke();
 }

@@ -40,6 +40,8 @@ let widgets = 0;
 
 /** The figures are drawn in tasks of about this long (half a frame at 60 Hz). */
 const DRAW_SLICE_MS = 8;
+/** Above this many modes the drawing waits for a task of its own. */
+const LARGE_MODES = 200;
 
 function download(root, name, blob) {
   const a = element("a", { href: URL.createObjectURL(blob), download: name });
@@ -410,6 +412,12 @@ export class Widget {
     // the figures in slices of about half a frame, so that no task keeps
     // the page busy and the first ones show at once; a newer result stops
     // an older drawing
+    // a large analysis took its own task to arrive (its message is
+    // deserialised on this thread): the drawing starts in a task of its own
+    if (result.analysis.modes.length > LARGE_MODES) {
+      await new Promise((r) => setTimeout(r, 0));
+      if (this.destroyed || serial !== this.serial) return;
+    }
     let slice = performance.now();
     for (const step of this.drawing()) {
       step();
