@@ -163,7 +163,8 @@ export function drawMarker(ctx, marker, px, py) {
 
 /**
  * Every point's marker in one path, filled or stroked once (thousands of
- * eigenvalues draw in a few milliseconds); points on one pixel drawn once.
+ * eigenvalues draw in a few milliseconds); points within 1.5 px of one
+ * drawn already are not drawn again.
  */
 export function drawPoints(ctx, s, x, y, marker) {
   const n = Math.min(s.x.length, s.y.length);
@@ -173,7 +174,8 @@ export function drawPoints(ctx, s, x, y, marker) {
     const px = x(s.x[i]);
     const py = y(s.y[i]);
     if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
-    const key = Math.round(px) * 65536 + Math.round(py);
+    // one marker per cell of 1.5 px: the same picture, thousands fewer arcs
+    const key = Math.round(px / 1.5) * 65536 + Math.round(py / 1.5);
     if (seen.has(key)) continue;
     seen.add(key);
     if (marker === "dash") {

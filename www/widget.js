@@ -74,6 +74,8 @@ export class Widget {
     this.cleanups = [];
     this.history = [];
     this.serial = 0;
+    // how long each figure took to draw last time (ms), to slice the drawing
+    this.drawTimes = new Map();
     this.build();
     this.cleanups.push(watchTheme(root, options.theme, () => this.redraw()));
     let initial = scenario;
@@ -418,13 +420,24 @@ export class Widget {
       await new Promise((r) => setTimeout(r, 0));
       if (this.destroyed || serial !== this.serial) return;
     }
+    // each figure's last drawing time tells whether it still fits in this
+    // task: a task holds at most about one figure's drawing past the slice
     let slice = performance.now();
-    for (const step of this.drawing()) {
-      step();
-      if (performance.now() - slice < DRAW_SLICE_MS) continue;
+    let worked = false;
+    const pause = async () => {
       await new Promise((r) => setTimeout(r, 0));
-      if (this.destroyed || serial !== this.serial) return;
       slice = performance.now();
+      worked = false;
+      return this.destroyed || serial !== this.serial;
+    };
+    for (const [id, step] of this.drawing()) {
+      const expected = this.drawTimes.get(id) || 0;
+      if (worked && performance.now() - slice + expected > 3 * DRAW_SLICE_MS && (await pause())) return;
+      const started = performance.now();
+      step();
+      worked = true;
+      this.drawTimes.set(id, performance.now() - started);
+      if (performance.now() - slice >= DRAW_SLICE_MS && (await pause())) return;
     }
     this.markCurrent(true);
     if (this.highlighted && this.highlighted <= result.analysis.modes.length) this.highlightMode(this.highlighted);
@@ -447,7 +460,7 @@ export class Widget {
   /** The figures' drawing, one step per figure, in the registry's order (the key ones first). */
   drawing() {
     const [a, s] = [this.analysis, this.analysed];
-    return FIGURES.map((f) => () => f.draw(this.figures.get(f.id), a, s));
+    return FIGURES.map((f) => [f.id, () => f.draw(this.figures.get(f.id), a, s)]);
   }
 
   /** Draws every plot again as it is (a theme change: nothing recomputed). */
@@ -458,7 +471,7 @@ export class Widget {
 
   /** Draws every figure at once. */
   draw() {
-    for (const step of this.drawing()) step();
+    for (const [, step] of this.drawing()) step();
   }
 
   /** True when the figures show the scenario the fields hold. */
