@@ -577,3 +577,40 @@ fn feedback_keeps_v_of_the_error_as_it_is_without_it() {
         assert!((a - b).abs() <= 1e-14 * a.abs(), "the error does not depend on K: {a} vs {b}");
     }
 }
+
+/// The loop's spectrum by its structure (src/control/structured.rs) against
+/// mpmath's 60-digit eigendecomposition of the loop matrix assembled in
+/// Python from the model's numbers (tests/fixtures/loop_reference.py):
+/// spillover stable and unstable, damped and over-damped residual modes,
+/// two sensors, a given K, the paper's slow observer. Each eigenvalue
+/// within 2e-15 of the largest |s| (measured: at most 5e-16, each root from
+/// its own anchored equation; the dense Schur decomposition of the same
+/// loops, refined, is off by up to 3e-15), and its real part of the
+/// reference's sign.
+#[test]
+fn the_loops_spectrum_by_its_structure_matches_a_60_digit_eigendecomposition() {
+    let fixture: Value = serde_json::from_str(include_str!("fixtures/loop-reference.json")).expect("fixture");
+    for case in fixture["cases"].as_array().expect("cases") {
+        let text = case["scenario"].to_string();
+        let a = analyze_text(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let control = a.control.expect("control");
+        assert_eq!(control.loop_method, "structure", "{text}");
+        let reference: Vec<[f64; 2]> = serde_json::from_value(case["eigenvalues"].clone()).expect("eigenvalues");
+        assert_eq!(control.closed_loop_eigenvalues.len(), reference.len(), "{text}");
+        let largest = reference.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max);
+        let mut free = vec![true; reference.len()];
+        for z in &control.closed_loop_eigenvalues {
+            let (i, distance) = reference
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| free[*i])
+                .map(|(i, r)| (i, (r[0] - z[0]).hypot(r[1] - z[1])))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("a free reference value");
+            assert!(distance <= 2e-15 * largest, "{text}: {z:?} is {distance:e} from {:?}", reference[i]);
+            // a spillover mode's sign of Re s is the reference's
+            assert_eq!(z[0] > 0.0, reference[i][0] > 0.0, "{text}: {z:?} vs {:?}", reference[i]);
+            free[i] = false;
+        }
+    }
+}

@@ -105,6 +105,7 @@ export interface Analysis {
     slowest_decay_rate: number; stable: boolean;
     spillover_modes: { mode: number; open_loop: [number, number]; closed_loop: [number, number]; shift: number }[];
     residual: number | null; method: "secular" | "sign" | "given" | "none"; uncontrollable_modes: number[];
+    loop_method: "separation" | "open" | "structure" | "dense";
   };
   /** [sensor][input]: the continuum, the N-mode model, the loop (with control) */
   frequency?: {

@@ -10,7 +10,12 @@
 //!
 //! Without spillover (plant_modes = N) its spectrum is eig(A - BK) ∪
 //! eig(A - FC) (separation), both known to full relative accuracy (the LQR's
-//! secular roots, the observer's). With spillover the loop is taken whole:
+//! secular roots, the observer's). With spillover its structure gives every
+//! eigenvalue from a scalar equation anchored at its open-loop value
+//! (structured.rs: the core of the first N plant modes and the observer,
+//! the residual modes through the inputs and sensors), at a cost linear in
+//! the plant's modes per eigenvalue. Where those roots fail their checks,
+//! the loop is taken whole (the fallback, within the work budget):
 //! a dense Schur decomposition locates its roots, and each plant mode l
 //! beyond N, whose open-loop eigenvalue i omega_l the feedback moves, is
 //! refined on its own: with T(s) = sum_j c_j b_j^T / (s^2 + lambda_j) the
@@ -28,6 +33,7 @@
 //! (`simulate`), given K.
 
 use crate::control::lqr;
+use crate::control::structured;
 use crate::error::InputError;
 use crate::estimate::observer::Observer;
 use crate::model::balanced::Balanced;
@@ -65,6 +71,12 @@ pub struct ControlReport {
     /// 1-based observer modes no input moves (controllability margin at most
     /// 1e-9: the LQR leaves them undamped, and no gain reaches them)
     pub uncontrollable_modes: Vec<usize>,
+    /// how the loop's eigenvalues were found: "separation" (no spillover:
+    /// eig(A - BK) and eig(A - FC)), "open" (no input moves the plant: the
+    /// open loop's), "structure" (the residual modes' and the core's scalar
+    /// equations, structured.rs) or "dense" (a Schur decomposition of the
+    /// whole loop, refined: where the structured roots fail their checks)
+    pub loop_method: &'static str,
 }
 
 /// A plant mode the spillover destabilises.
@@ -114,7 +126,8 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         }
         (regulated, _) => regulated,
     };
-    let eigenvalues = in_order(loop_spectrum(plant, n, observer, &blocks, regulated, given)?);
+    let (eigenvalues, loop_method) = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
+    let eigenvalues = in_order(eigenvalues);
     let slowest = slowest_decay_rate(&eigenvalues);
     let balanced = Balanced::of(plant);
     let spillover_modes = (n..plant.modes())
@@ -137,6 +150,7 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         residual,
         method,
         uncontrollable_modes: uncontrollable,
+        loop_method,
     };
     Ok(Feedback { gain, report })
 }
@@ -216,15 +230,19 @@ impl Blocks {
 /// frequency. The field named is the larger part of ||m||: the gain's
 /// (B K, `control`) or the observer's (F C, `observer.gamma`).
 fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<(), InputError> {
+    resolvable_size(m.norm(), plant, n, blocks, given, m.nrows() > 2 * n)
+}
+
+/// [`resolvable`] for a loop of Frobenius norm `size` (`whole`: the loop
+/// with the plant's modes, which holds F C_P; A - BK alone holds none).
+fn resolvable_size(size: f64, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool, whole: bool) -> Result<(), InputError> {
     let omega_1 = plant.lambda[0].sqrt();
     let allowed = crate::scenario::limits::LOOP_RESOLUTION * omega_1 / f64::EPSILON;
-    let size = m.norm();
     if size <= allowed {
         return Ok(());
     }
     let gain_part = blocks.bk.rows(0, n).norm();
-    // the whole loop holds F C_P (every plant mode); A - BK alone none
-    let observer_part = if m.nrows() > 2 * n { blocks.fc.norm() } else { 0.0 };
+    let observer_part = if whole { blocks.fc.norm() } else { 0.0 };
     let reason = format!(
         "its matrix (norm {size:.2e} in the balanced coordinates (omega q, p)) exceeds {allowed:.1e}, beyond which double precision no longer resolves the plant's slowest mode ({omega_1:.4} rad/s) and the eigenvalues would be rounding"
     );
@@ -284,7 +302,7 @@ fn stabilises(model: &Balanced, regulated: &[C64], uncontrollable: &[usize], res
 /// The loop's 2 plant_modes + 2N eigenvalues (module doc); `regulated`
 /// eig(A - BK) where it is known (the Riccati roots, or the check of an
 /// approximate LQR gain), else computed here from K.
-fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: Option<Vec<C64>>, given: bool) -> Result<Vec<C64>, InputError> {
+fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: Option<Vec<C64>>, given: bool) -> Result<(Vec<C64>, &'static str), InputError> {
     let total = plant.modes();
     if total == n {
         // separation: eig(A - BK) and eig(A - FC)
@@ -292,7 +310,7 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
             Some(e) => e,
             None => regulated_spectrum(plant, n, blocks, given)?,
         };
-        return Ok(regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect());
+        return Ok((regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect(), "separation"));
     }
     if blocks.bk.iter().all(|&x| x == 0.0) {
         // no input moves the plant through K (K = 0, or b = 0): the loop is
@@ -301,11 +319,30 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
         // decomposition of it converged slowly on the uncoupled blocks)
         let balanced = Balanced::of(plant);
         let poles = (0..total).flat_map(|j| balanced.poles(j));
-        return Ok(poles.chain(observer.error_eigenvalues.iter().copied()).collect());
+        return Ok((poles.chain(observer.error_eigenvalues.iter().copied()).collect(), "open"));
+    }
+    // by the loop's structure first (structured.rs): the core's spectrum is
+    // the separation's, the residual modes meet it through the inputs and
+    // sensors only; the dense decomposition where its checks fail
+    let regulated = match regulated {
+        Some(e) => e,
+        None => regulated_spectrum(plant, n, blocks, given)?,
+    };
+    let structure = structure(plant, n, observer, blocks, &regulated);
+    resolvable_size(structure.size, plant, n, blocks, given, true)?;
+    if let Some(roots) = structured::loop_roots(&structure) {
+        return Ok((roots, "structure"));
+    }
+    // the fallback, within the budget
+    let dimension = 2 * total + 2 * n;
+    if !crate::scenario::limits::dense_loop_fits(dimension) {
+        return Err(InputError::new(
+            "simulation.plant_modes",
+            format!("the loop's eigenvalues could not be found by its structure (a cluster of eigenvalues or one the iteration does not settle on), and a dense decomposition of its {dimension} x {dimension} matrix is beyond one analysis's work: lower simulation.plant_modes"),
+        ));
     }
     let whole = balanced_loop(plant, n, blocks);
     resolvable(&whole, plant, n, blocks, given)?;
-    let dimension = whole.nrows();
     let size = whole.norm();
     let trace = whole.trace();
     let located = dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
@@ -318,7 +355,7 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     if !((sum - trace).abs() <= 1e-8 * (size * dimension as f64).max(trace.abs())) {
         return Err(unsolved());
     }
-    Ok(eigenvalues)
+    Ok((eigenvalues, "dense"))
 }
 
 /// The loop's eigenvalues from the Schur values `located` (exact for a
@@ -399,6 +436,32 @@ fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, s
         }
     }
     located
+}
+
+/// The loop's structure (structured.rs): the core loop of the plant's
+/// first N modes and the observer (4N x 4N, balanced coordinates), with
+/// its spectrum by separation (`regulated` eig(A - BK), then the observer's
+/// error eigenvalues), P and Q, and the whole loop's trace and Frobenius
+/// norm from its blocks.
+fn structure<'a>(plant: &'a Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: &[C64]) -> structured::Structure<'a> {
+    let core = balanced_loop(&plant.truncated(n), n, blocks);
+    let (sensors, inputs) = (plant.sensors(), plant.inputs());
+    let p = DMatrix::from_fn(4 * n, sensors, |r, a| if r >= 2 * n { blocks.f[(r - 2 * n, a)] } else { 0.0 });
+    let q = DMatrix::from_fn(inputs, 4 * n, |b, c| if c >= 2 * n { blocks.k[(b, c - 2 * n)] } else { 0.0 });
+    let balanced = Balanced::of(plant);
+    let trace = -balanced.damping.iter().sum::<f64>() + blocks.a_hat.trace();
+    let plant_part: f64 = (0..plant.modes()).map(|j| 2.0 * plant.lambda[j] + balanced.damping[j] * balanced.damping[j]).sum();
+    let size = (plant_part + blocks.bk.norm_squared() + blocks.fc.norm_squared() + blocks.a_hat.norm_squared()).sqrt();
+    structured::Structure {
+        plant,
+        n,
+        core,
+        p,
+        q,
+        core_eigenvalues: regulated.iter().chain(observer.error_eigenvalues.iter()).copied().collect(),
+        trace,
+        size,
+    }
 }
 
 /// The whole loop in balanced coordinates (module doc).

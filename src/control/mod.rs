@@ -3,3 +3,4 @@
 
 pub mod feedback;
 pub mod lqr;
+pub mod structured;

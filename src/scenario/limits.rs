@@ -44,6 +44,11 @@ pub use crate::numeric::secular::{MAX_ITERATIONS as SECULAR_ITERATIONS, POLISH_I
 /// Newton's iteration cap for each plant mode beyond N in a feedback loop
 /// (from the first-order guess it settles in one or two steps).
 pub const REST_MODE_ITERATIONS: usize = 8;
+/// The structured loop spectrum's secant iterations per eigenvalue, as the
+/// work model counts them (measured: 3 to 8; the cap is
+/// [`crate::control::structured::SECANT_ITERATIONS`], and where the roots
+/// fail their checks the dense fallback is refused beyond the budget).
+pub const STRUCTURED_ITERATIONS: f64 = 10.0;
 
 /// The largest growth e^x an unstable feedback loop's state may show over
 /// the horizon (its energy grows by e^2x, and a double ends near e^709;
@@ -132,6 +137,12 @@ fn secular(iterations: usize, roots: f64, anchors: f64, r: f64) -> f64 {
 /// (measured: about 4 ns (2N)^3 for the error matrices, BENCHMARKS.md).
 fn schur(n: f64) -> f64 {
     12.0 * n * n * n
+}
+
+/// Whether a dense Schur decomposition of a d x d feedback loop (the
+/// structured spectrum's fallback) fits in one analysis's budget.
+pub fn dense_loop_fits(d: usize) -> bool {
+    schur(d as f64) <= MAX_OPERATIONS
 }
 
 /// The observer's error spectrum at worst: the anchored secular iteration
@@ -250,9 +261,17 @@ impl Demand {
         let plant = self.simulation.as_ref().map_or(self.modes, |sim| sim.plant_modes.max(self.modes)) as f64;
         let lqr = secular(SECULAR_ITERATIONS, n, n, inputs) + 100.0 * (4.0 * n).powi(3);
         let rest = plant - n;
-        // every located value next to a plant pole is refined (at most one
-        // per plant mode and two per observer mode in the upper half plane)
-        let refinement = if rest > 0.0 { schur(2.0 * plant + 2.0 * n) + (plant + 2.0 * n) * REST_MODE_ITERATIONS as f64 * (4.0 * (2.0 * n).powi(3) + 8.0 * plant * s * inputs + 16.0 * n * n * (s + inputs)) } else { 0.0 };
+        // by the loop's structure (control/structured.rs): the core (4N)
+        // reduced to Hessenberg form once, then per eigenvalue in the upper
+        // half plane (one per residual mode, about 2N of the core) each
+        // secant step sums the residual modes' transfer function and solves
+        // the core once per sensor
+        let core = 4.0 * n;
+        let refinement = if rest > 0.0 {
+            10.0 * core.powi(3) + (rest + 2.0 * n) * STRUCTURED_ITERATIONS * (8.0 * rest * s * inputs + 8.0 * core * core * s + 8.0 * s.powi(3))
+        } else {
+            0.0
+        };
         let simulation = self.simulation.as_ref().map_or(0.0, |sim| {
             let d = 2.0 * plant + 2.0 * n + 2.0 * self.sines as f64 + self.steps as f64;
             (1.0 + 2.0 * self.steps as f64) * loop_expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
@@ -491,8 +510,10 @@ mod tests {
             }
         }
         assert!(seen >= 3, "the cases reach the budget");
-        let e = demand(60, 51, 0).check().expect_err("the Schur decomposition of an 842 x 842 loop");
-        assert!(!e.message.contains("simulation.samples"), "{e}");
+        // the loop's spectrum by its structure: a 60-mode observer with a
+        // 400-mode plant is within budget (its dense Schur decomposition of
+        // 920 x 920 was not), with few samples
+        demand(60, 51, 0).check().expect("the loop's spectrum by its structure");
     }
 
     #[test]

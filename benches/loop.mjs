@@ -1,0 +1,52 @@
+// The feedback loop with spillover at scale, in wasm under node: medians of
+// the analysis with the loop's spectrum and a two-sample simulation (the
+// spectrum's share; the dense exponential of the loop is the rest), for
+// plants of 100 to 400 modes (N = 20, LQR) and the loop_method each took.
+// With BASELINE_PKG=path/to/another/pkg the same cases run on that build too,
+// in the same process (variants compared in one run).
+// Usage: node benches/loop.mjs   (after scripts/build.sh)
+import { readFileSync } from "node:fs";
+import os from "node:os";
+import { pathToFileURL } from "node:url";
+
+async function load(dir) {
+  const glue = await import(pathToFileURL(`${dir}/beam_observer.js`).href);
+  await glue.default({ module_or_path: readFileSync(`${dir}/beam_observer_bg.wasm`) });
+  return glue;
+}
+
+function median(name, body, seconds = 3) {
+  body();
+  const samples = [];
+  const start = performance.now();
+  while (performance.now() - start < seconds * 1000 || samples.length < 5) {
+    const t = performance.now();
+    body();
+    samples.push(performance.now() - t);
+  }
+  samples.sort((a, b) => a - b);
+  const m = samples[samples.length >> 1];
+  console.log(`${name.padEnd(66)} median ${m.toFixed(1).padStart(8)} ms  (${samples.length} runs)`);
+  return m;
+}
+
+const PATCH = [{ kind: "piezo_patch", from: 0.2, to: 0.9 }];
+const loop = (modes, plant, samples = 2) => ({
+  modes, actuators: PATCH, input: { torques: [{ kind: "zero" }] }, observer: { gamma: 3e5 },
+  control: { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 },
+  simulation: { horizon: 1, samples, plant_modes: plant },
+});
+
+console.log(`node ${process.version}, ${os.cpus()[0].model}, ${os.cpus().length} cores`);
+const builds = [["this build", new URL("../pkg", import.meta.url).pathname]];
+if (process.env.BASELINE_PKG) builds.push(["baseline", process.env.BASELINE_PKG]);
+for (const [label, dir] of builds) {
+  const { analyze } = await load(dir);
+  for (const [n, plant] of [[20, 100], [20, 200], [20, 400], [6, 400]]) {
+    const s = loop(n, plant);
+    const method = analyze(s).control.loop_method || "dense";
+    median(`${label}: N = ${n}, plant ${plant}, 2 samples (loop_method ${method})`, () => analyze(s), plant >= 400 && label === "baseline" ? 8 : 3);
+  }
+  const sim = loop(20, 400, 2001);
+  median(`${label}: N = 20, plant 400, 2001 samples`, () => analyze(sim), 8);
+}
