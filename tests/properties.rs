@@ -27,11 +27,21 @@ const FEEDBACK_CASES: u64 = 300;
 
 #[test]
 fn every_generated_feedback_loop_is_refused_by_name_or_agrees_with_a_dense_computation() {
-    run(FEEDBACK_CASES, generator::feedback_scenario, 50);
+    let methods = run(FEEDBACK_CASES, generator::feedback_scenario, 50);
+    // the loop's spectrum by its structure for the spillover loops, the
+    // dense fallback only where its checks fail (clusters, real core
+    // eigenvalues that the coupling moves far or into a pair: 24 of 158 in
+    // this adversarial stream, nodes and ulps off them, strong couplings)
+    let count = |m: &str| methods.iter().filter(|x| x.as_str() == m).count();
+    let (structure, dense) = (count("structure"), count("dense"));
+    eprintln!("loop_method: {structure} structure, {dense} dense, {} separation, {} open", count("separation"), count("open"));
+    assert!(structure >= 40 && structure >= 4 * dense, "{structure} by structure, {dense} dense");
 }
 
-/// Runs `cases` of a stream; at least one in `refusals` is refused.
-fn run(cases: u64, scenario: fn(u64, u64) -> String, refusals: u64) {
+/// Runs `cases` of a stream; at least one in `refusals` is refused. The
+/// accepted feedback loops' `loop_method`s come back.
+fn run(cases: u64, scenario: fn(u64, u64) -> String, refusals: u64) -> Vec<String> {
+    let mut methods = Vec::new();
     let (mut accepted, mut refused) = (0, 0);
     let mut slowest = (Duration::ZERO, 0);
     let mut broken = Vec::new();
@@ -53,9 +63,15 @@ fn run(cases: u64, scenario: fn(u64, u64) -> String, refusals: u64) {
         if let Err(why) = invariants::check(&text, &outcome) {
             broken.push(format!("case {i}: {why}\n  {text}"));
         }
+        if let Ok(a) = &outcome {
+            if let Some(c) = &a.control {
+                methods.push(c.loop_method.to_string());
+            }
+        }
         if outcome.is_ok() { accepted += 1 } else { refused += 1 }
     }
     eprintln!("{accepted} accepted, {refused} refused; slowest case {} took {:?}", slowest.1, slowest.0);
     assert!(broken.is_empty(), "{} of {cases} cases broke an invariant:\n{}", broken.len(), broken.join("\n"));
     assert!(accepted > cases / 2 && refused > cases / refusals, "the stream covers both outcomes: {accepted} accepted, {refused} refused");
+    methods
 }

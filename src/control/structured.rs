@@ -67,6 +67,9 @@ pub struct Structure<'a> {
 struct Evaluator<'a> {
     plant: &'a Galerkin,
     n: usize,
+    /// the core's largest entry: sI - L_core is singular to working
+    /// precision within about eps times it of an eigenvalue
+    scale: f64,
     shifted: Shifted,
     /// Q^T P in the Hessenberg coordinates, and Q in them (inputs x 4N)
     p_reduced: DMatrix<C64>,
@@ -79,7 +82,7 @@ impl<'a> Evaluator<'a> {
         let p_reduced = shifted.reduce(&s.p).map(|v| C64::new(v, 0.0));
         // Q (sI - M)^-1 P = (Q Qh) (sI - H)^-1 (Qh^T P)
         let q_reduced = shifted.expand_left(&s.q);
-        Evaluator { plant: s.plant, n: s.n, shifted, p_reduced, q_reduced }
+        Evaluator { plant: s.plant, n: s.n, scale: s.core.amax(), shifted, p_reduced, q_reduced }
     }
 
     /// H(s) = Q (sI - L_core)^-1 P (inputs x sensors); None where sI - L_core is singular.
@@ -205,17 +208,24 @@ pub fn loop_roots(s: &Structure) -> Option<Vec<C64>> {
             }
         }
     }
-    // the core's eigenvalues, each from itself
+    // the core's eigenvalues, each from itself; one the residual modes do
+    // not move keeps its value exactly (a repeated one, as a mode neither
+    // moved nor seen gives, A - BK's and A - FC's, counts as often as it is
+    // repeated)
     let upper_or_real: Vec<C64> = s.core_eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect();
+    let mut kept = vec![false; roots.len()];
     for mu in upper_or_real {
         let root = solve_core(&evaluator, mu, tiny)?;
+        let unmoved = root == mu;
         roots.push(root);
+        kept.push(unmoved);
         if mu.im > 0.0 {
             roots.push(root.conj());
+            kept.push(unmoved);
         }
     }
     crate::progress::report(0.97);
-    checked(roots, total, s.trace, s.size)
+    checked(roots, &kept, total, s.trace, s.size)
 }
 
 fn solve_residual(e: &Evaluator, j: usize, pole: C64, other: C64, tiny: f64) -> Option<C64> {
@@ -233,18 +243,26 @@ fn solve_residual(e: &Evaluator, j: usize, pole: C64, other: C64, tiny: f64) -> 
 
 fn solve_core(e: &Evaluator, mu: C64, tiny: f64) -> Option<C64> {
     let real = mu.im == 0.0;
+    // within this of mu, sI - L_core is singular to working precision: an
+    // offset below it is mu itself to what the core's rounding holds
+    let rounding = 1e3 * f64::EPSILON * (e.scale + mu.norm());
     // two points off the pole of H at mu (it is singular there)
-    let delta = 1e-7 * mu.norm().max(tiny);
+    let delta = (1e-7 * mu.norm()).max(10.0 * rounding).max(tiny);
     let d = if real { C64::new(delta, 0.0) } else { C64::new(delta, delta) };
     let f = |sigma: C64| e.core(mu, if real { C64::new(sigma.re, 0.0) } else { sigma });
     // s = mu + sigma holds sigma to rounding of |mu|
-    let sigma = secant(f, d, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), 64.0 * f64::EPSILON * mu.norm())?;
+    let sigma = secant(f, d, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), rounding)?;
+    // below what s = mu + sigma can hold (or where the core is singular
+    // to working precision and nothing moved it further): mu itself
+    if sigma.norm() <= 4.0 * f64::EPSILON * mu.norm() {
+        return Some(mu);
+    }
     Some(mu + if real { C64::new(sigma.re, 0.0) } else { sigma })
 }
 
 /// The roots as a set: the loop's count, no two on one root (within 1e-10
 /// of their size), their sum the loop's trace (to 1e-8 of its scale).
-fn checked(roots: Vec<C64>, total: usize, trace: f64, size: f64) -> Option<Vec<C64>> {
+fn checked(roots: Vec<C64>, kept: &[bool], total: usize, trace: f64, size: f64) -> Option<Vec<C64>> {
     if roots.len() != total || roots.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
         return None;
     }
@@ -261,11 +279,14 @@ fn checked(roots: Vec<C64>, total: usize, trace: f64, size: f64) -> Option<Vec<C
             if roots[b].im - roots[a].im > tolerance {
                 break;
             }
-            if (roots[a] - roots[b]).norm() <= tolerance {
+            // two unmoved copies of a repeated core eigenvalue are both right
+            let repeated = kept[a] && kept[b] && roots[a] == roots[b];
+            if !repeated && (roots[a] - roots[b]).norm() <= tolerance {
                 return None;
             }
         }
     }
     Some(roots)
 }
+
 

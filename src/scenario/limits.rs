@@ -498,7 +498,7 @@ mod tests {
             ..Demand::default()
         };
         let mut seen = 0;
-        for d in [demand(60, 51, 0), demand(4, 2001, 1), demand(40, 20001, 3), demand(60, 200_001, 0)] {
+        for d in [demand(60, 51, 0), demand(4, 2001, 1), demand(40, 20001, 3), demand(60, 200_001, 0), demand(60, 20001, 2), demand(30, 100_001, 1)] {
             let Err(e) = d.check() else { continue };
             seen += 1;
             let candidates = REMEDIES.iter().find(|(f, _)| *f == e.field).map_or(REMEDIES[REMEDIES.len() - 1].1, |(_, r)| *r);
