@@ -91,6 +91,24 @@ fn main() {
             black_box(beam_observer::control::lqr::lqr(&galerkin50, 1.0, &[1.0, 1.0]).expect("lqr"));
         });
     }
+    // the feedback loop's spectrum alone (feedback(): the LQR, the loop's
+    // eigenvalues by its structure, the verdict), N = 20 with the shaker
+    // and a patch, gamma 3e5, for plants of 100 to 2000 modes
+    for plant in [21usize, 100, 200, 400, 1000, 2000] {
+        let name = format!("control: loop spectrum by structure, N = 20, plant {plant} (LQR)");
+        if run(&name) {
+            let model = Model::new(&beam, plant);
+            let patch = [beam_observer::scenario::Actuator::PiezoPatch { from: 0.2, to: 0.9 }];
+            let galerkin = beam_observer::model::galerkin::Galerkin::new(&model.modes, beam.l0, &paper.sensors, &patch);
+            let observer = beam_observer::estimate::observer::observer(&galerkin.truncated(20), &[3e5]).expect("observer");
+            let control = beam_observer::scenario::Control::Lqr { state_weight: 1e4, input_weight: vec![1e-4; 2] };
+            let f = beam_observer::control::feedback::feedback(&galerkin, 20, &observer, &control).expect("feedback");
+            assert_eq!(f.report.loop_method, "structure", "{name}");
+            median_time(&name, || {
+                black_box(beam_observer::control::feedback::feedback(&galerkin, 20, &observer, &control).expect("feedback"));
+            });
+        }
+    }
     for (name, s) in &cases {
         if run(name) {
             median_time(name, || {

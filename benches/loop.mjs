@@ -34,7 +34,7 @@ const PATCH = [{ kind: "piezo_patch", from: 0.2, to: 0.9 }];
 const loop = (modes, plant, samples = 2) => ({
   modes, actuators: PATCH, input: { torques: [{ kind: "zero" }] }, observer: { gamma: 3e5 },
   control: { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 },
-  simulation: { horizon: 1, samples, plant_modes: plant },
+  simulation: { horizon: samples > 2 ? 1 : 0.1, samples, plant_modes: plant },
 });
 
 console.log(`node ${process.version}, ${os.cpus()[0].model}, ${os.cpus().length} cores`);

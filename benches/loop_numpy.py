@@ -25,8 +25,9 @@ def analyze(s):
 
 def loop_matrix(n, p):
     base = {"actuators": PATCH, "input": {"torques": [{"kind": "zero"}]}, "observer": {"gamma": 3e5}}
-    a = analyze({**base, "modes": n, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"horizon": 1, "samples": 2, "plant_modes": p}})
-    plant = analyze({**base, "modes": p, "simulation": False, "output": {"galerkin": False}})["modes"]
+    a = analyze({**base, "modes": n, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"horizon": 0.1, "samples": 2, "plant_modes": p}})
+    # the plant's modes (gamma does not change them; a small one keeps the observer solvable at 400 modes)
+    plant = analyze({**base, "observer": {"gamma": 1}, "modes": p, "simulation": False, "output": {"galerkin": False}})["modes"]
     K, F = np.array(a["control"]["K"]), np.array(a["observer"]["F"])
     lam = np.array([m["lambda"] for m in plant])
     B = np.array([m["b"] for m in plant])
