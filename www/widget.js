@@ -14,7 +14,7 @@
 //   (remove an unknown field, reset) and does not overwrite the link.
 
 import { Computer } from "./compute.js";
-import { eigenvalueColumns, modeColumns, seriesColumns, toCsv } from "./csv.js";
+import { eigenvalueColumns, modeColumns } from "./csv.js";
 import { element } from "./dom.js";
 import { addSensor, withNumber, withSimulation } from "./edits.js";
 import { fieldOfError, unknownFieldOf } from "./field-values.js";
@@ -24,9 +24,8 @@ import { FIGURES } from "./figures.js";
 import { decodeHash, encodeHash } from "./hash.js";
 import { clone, withoutPath } from "./paths.js";
 import { styleNode } from "./platform.js";
-import { PNG_SCALE } from "./plot.js";
+import * as exports from "./exports.js";
 import { formatValue } from "./scale.js";
-import { figureSheet } from "./sheet.js";
 import { completeScenario as complete, requestFor, unrenderable } from "./scenario.js";
 import { summaryOf } from "./summary.js";
 import { watchTheme } from "./theme.js";
@@ -42,14 +41,6 @@ let widgets = 0;
 const DRAW_SLICE_MS = 8;
 /** Above this many modes the drawing waits for a task of its own. */
 const LARGE_MODES = 200;
-
-function download(root, name, blob) {
-  const a = element("a", { href: URL.createObjectURL(blob), download: name });
-  (root.getRootNode() instanceof ShadowRoot ? root : document.body).append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
-}
 
 export class Widget {
   /**
@@ -129,7 +120,7 @@ export class Widget {
       this.tool("Modes CSV", "export the mode table as CSV", () => this.exportTable("modes", modeColumns), "export-modes"),
       this.tool("Eigenvalues CSV", "export every eigenvalue (model, observer error, loop) as CSV", () => this.exportTable("eigenvalues", eigenvalueColumns), "export-eigenvalues"),
       this.tool("Figures PNG", "export every figure shown on one sheet, as PNG", () => this.exportSheet(), "export-png"),
-      this.scaleChoice(),
+      exports.scaleChoice(this.root),
       file);
     // the guided path and the controls first (the tab order, and narrow
     // screens), the figures after; a skip link past the controls
@@ -171,7 +162,7 @@ export class Widget {
       firstMode: () => (this.analysis && this.analysis.modes.length ? this.analysis.modes[0] : null),
     });
     const actions = {
-      save: (name, blob) => download(this.root, `${this.name}-${name}`, blob),
+      save: (name, blob) => exports.download(this.root, `${this.name}-${name}`, blob),
       useGamma: (gamma) => {
         const s = clone(this.scenario);
         s.observer.gamma = gamma.map((g) => Number(g.toPrecision(6)));
@@ -233,15 +224,6 @@ export class Widget {
     return b;
   }
 
-  /** The PNG exports' resolution: 1x, 2x or 3x the figure's CSS pixels. */
-  scaleChoice() {
-    const select = element("select", { "data-role": "png-scale", title: "pixels per screen pixel of every PNG export" },
-      ...[1, 2, 3].map((k) => element("option", { value: String(k), text: `${k}×` })));
-    select.value = String(PNG_SCALE);
-    this.root.dataset.pngScale = select.value;
-    select.addEventListener("change", () => (this.root.dataset.pngScale = select.value));
-    return element("label", { class: "bo-inline bo-scale" }, "PNG ", select);
-  }
 
   /** The banner: a message, with buttons for the ways out. */
   banner(text, actions = []) {
@@ -480,32 +462,21 @@ export class Widget {
   }
 
   exportScenario() {
-    download(this.root, `${this.name}-scenario.json`, new Blob([JSON.stringify(this.scenario, null, 2) + "\n"], { type: "application/json" }));
+    exports.scenarioFile(this);
   }
 
   exportCsv() {
-    if (!this.analysis || !this.current) return this.say("nothing to export: the figures do not show the current scenario (it is refused or computing)");
-    if (!this.analysis.simulation) return this.say("nothing to export: the current scenario is not simulated (switch the simulation on)");
-    const header = `# beam-observer series; scenario: ${JSON.stringify(this.analysed)}\r\n`;
-    download(this.root, `${this.name}-series.csv`, new Blob([header + toCsv(seriesColumns(this.analysis))], { type: "text/csv" }));
+    exports.seriesFile(this);
   }
 
   /** A table of the figures shown as CSV (the modes, the eigenvalues). */
   exportTable(name, columnsOf) {
-    if (!this.analysis || !this.current) return this.say("nothing to export: the figures do not show the current scenario (it is refused or computing)");
-    const header = `# beam-observer ${name}; scenario: ${JSON.stringify(this.analysed)}\r\n`;
-    download(this.root, `${this.name}-${name}.csv`, new Blob([header + toCsv(columnsOf(this.analysis))], { type: "text/csv" }));
+    exports.tableFile(this, name, columnsOf);
   }
 
   /** Every figure shown, on one PNG sheet, drawn for print (light theme, the chosen scale). */
   exportSheet() {
-    const shown = this.plots.filter((p) => p.shown);
-    if (shown.length === 0) return this.say("nothing to export: no figure shows data");
-    const a = this.analysis;
-    const title = `beam-observer: N = ${a.modes.length} modes, l₀ = ${this.analysed.beam.l0} m, ${a.observability.observable ? "observable" : "not observable"}` +
-      (a.control ? `, feedback ${a.control.stable ? "stable" : "unstable"}` : "") + (this.current ? "" : " (an earlier scenario: the fields are refused)");
-    const sheet = figureSheet(shown, title, Number(this.root.dataset.pngScale) || PNG_SCALE);
-    sheet.toBlob((blob) => blob && download(this.root, `${this.name}-figures.png`, blob), "image/png");
+    exports.sheetFile(this);
   }
 
   /** A one-line answer in the status line (and to screen readers). */
