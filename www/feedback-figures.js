@@ -169,7 +169,7 @@ export class ClosedLoopPlot {
           { label: "observer error", x: error.map(([re]) => re), y: error.map(([, im]) => im), names: error.map((_, k) => `observer mode ${k + 1}`), mode: "points", marker: "ring", color: COLORS[0] },
         ],
         vlines: [{ x: 0, color: "ref" }],
-        xRange: this.range(all, symlog),
+        xRange: this.range(all),
         xPad: 0.06,
         constant: { x: linearPart(all.map(([re]) => re)) },
       });
@@ -183,7 +183,7 @@ export class ClosedLoopPlot {
     const spilled = c.spillover_modes.map((m) => m.closed_loop);
     const oscillatory = upper.filter(([, im]) => im > 0);
     const shown = symlog || !oscillatory.length ? upper : oscillatory;
-    const [left, right] = this.range(shown, true);
+    const [left, right] = this.range(shown);
     const pad = 0.08 * (right - left || 1);
     const beyond = symlog ? 0 : upper.filter(([re]) => re < left - pad).length;
     this.plot.set({

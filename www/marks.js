@@ -137,28 +137,37 @@ export function drawLine(ctx, s, x, y, logY) {
 }
 
 /**
- * One marker: a filled circle, a short horizontal dash, or the pole-zero
- * map's signs: a cross (a pole) and a ring (a zero).
+ * One marker's outline added to the current path: a circle (filled), a
+ * short horizontal dash, or the pole-zero map's signs: a cross (a pole)
+ * and a ring (a zero).
  */
-export function drawMarker(ctx, marker, px, py) {
-  ctx.beginPath();
+export function markerPath(ctx, marker, px, py) {
   if (marker === "dash") {
     ctx.moveTo(px - 5, py);
     ctx.lineTo(px + 5, py);
-    ctx.stroke();
   } else if (marker === "cross") {
     ctx.moveTo(px - 4, py - 4);
     ctx.lineTo(px + 4, py + 4);
     ctx.moveTo(px - 4, py + 4);
     ctx.lineTo(px + 4, py - 4);
-    ctx.stroke();
-  } else if (marker === "ring") {
-    ctx.arc(px, py, 3.5, 0, 2 * Math.PI);
-    ctx.stroke();
   } else {
-    ctx.arc(px, py, 3, 0, 2 * Math.PI);
-    ctx.fill();
+    const r = marker === "ring" ? 3.5 : 3;
+    ctx.moveTo(px + r, py);
+    ctx.arc(px, py, r, 0, 2 * Math.PI);
   }
+}
+
+/** Fills a circle marker's path, strokes the others'. */
+function paintMarkers(ctx, marker) {
+  if (marker === "circle" || !marker) ctx.fill();
+  else ctx.stroke();
+}
+
+/** One marker, drawn on its own (the legend's). */
+export function drawMarker(ctx, marker, px, py) {
+  ctx.beginPath();
+  markerPath(ctx, marker, px, py);
+  paintMarkers(ctx, marker);
 }
 
 /**
@@ -178,22 +187,7 @@ export function drawPoints(ctx, s, x, y, marker) {
     const key = Math.round(px / 1.5) * 65536 + Math.round(py / 1.5);
     if (seen.has(key)) continue;
     seen.add(key);
-    if (marker === "dash") {
-      ctx.moveTo(px - 5, py);
-      ctx.lineTo(px + 5, py);
-    } else if (marker === "cross") {
-      ctx.moveTo(px - 4, py - 4);
-      ctx.lineTo(px + 4, py + 4);
-      ctx.moveTo(px - 4, py + 4);
-      ctx.lineTo(px + 4, py - 4);
-    } else if (marker === "ring") {
-      ctx.moveTo(px + 3.5, py);
-      ctx.arc(px, py, 3.5, 0, 2 * Math.PI);
-    } else {
-      ctx.moveTo(px + 3, py);
-      ctx.arc(px, py, 3, 0, 2 * Math.PI);
-    }
+    markerPath(ctx, marker, px, py);
   }
-  if (marker === "circle" || !marker) ctx.fill();
-  else ctx.stroke();
+  paintMarkers(ctx, marker);
 }

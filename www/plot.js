@@ -238,16 +238,9 @@ export class Plot {
 
   draw(highlight = null) {
     if (!this.canvas.isConnected) return;
-    const dpr = window.devicePixelRatio || 1;
     const width = Math.max(200, this.canvas.clientWidth || 400);
     const height = this.options.height;
-    if (this.canvas.width !== Math.round(width * dpr) || this.canvas.height !== Math.round(height * dpr)) {
-      this.canvas.width = Math.round(width * dpr);
-      this.canvas.height = Math.round(height * dpr);
-    }
-    const ctx = this.canvas.getContext("2d");
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    this.render(ctx, width, height, highlight, themeOf(this.canvas));
+    this.render(screenContext(this.canvas, width, height), width, height, highlight, themeOf(this.canvas));
     this.size = { width, height };
   }
 
@@ -273,13 +266,7 @@ export class Plot {
    * pixel (the widget's choice, PNG_SCALE by default), on a canvas of its own.
    */
   toCanvas(scale = exportScale(this.figure)) {
-    const canvas = document.createElement("canvas");
-    canvas.width = Math.round(this.width * scale);
-    canvas.height = Math.round(this.options.height * scale);
-    const ctx = canvas.getContext("2d");
-    ctx.setTransform(scale, 0, 0, scale, 0, 0);
-    this.render(ctx, this.width, this.options.height);
-    return canvas;
+    return printCanvas(this.width, this.options.height, scale, (ctx) => this.render(ctx, this.width, this.options.height));
   }
 
   exportPng() {
@@ -344,6 +331,33 @@ export class Plot {
     const label = [series.label, name].filter(Boolean).join(", ");
     return `${label ? `${label}: ` : ""}${quantity(o.x, null, xv)}, ${quantity(o.y, series.symbol, yv)}`;
   }
+}
+
+/**
+ * `canvas` sized for `width` x `height` CSS pixels at the screen's pixel
+ * ratio (its pixels reallocated only when that changes), and its context
+ * scaled to CSS pixels.
+ */
+export function screenContext(canvas, width, height) {
+  const dpr = window.devicePixelRatio || 1;
+  if (canvas.width !== Math.round(width * dpr) || canvas.height !== Math.round(height * dpr)) {
+    canvas.width = Math.round(width * dpr);
+    canvas.height = Math.round(height * dpr);
+  }
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  return ctx;
+}
+
+/** A new canvas of `width` x `height` CSS pixels at `scale` pixels each, drawn by `draw(ctx)` (a print). */
+export function printCanvas(width, height, scale, draw) {
+  const canvas = document.createElement("canvas");
+  canvas.width = Math.round(width * scale);
+  canvas.height = Math.round(height * scale);
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(scale, 0, 0, scale, 0, 0);
+  draw(ctx);
+  return canvas;
 }
 
 /** The PNG scale the widget around `node` asks for (data-png-scale), else PNG_SCALE. */

@@ -8,7 +8,7 @@
 // Shift for ten steps; Tab stops on it once). PNG and SVG as the plots.
 
 import { element } from "./dom.js";
-import { exportScale } from "./plot.js";
+import { exportScale, printCanvas, screenContext } from "./plot.js";
 import { formatValue } from "./scale.js";
 import { SvgContext } from "./svg.js";
 import { THEMES, paint, themeOf } from "./theme.js";
@@ -137,15 +137,8 @@ export class Schematic {
 
   draw() {
     if (!this.canvas.isConnected) return;
-    const dpr = window.devicePixelRatio || 1;
     const width = Math.max(240, this.canvas.clientWidth || 600);
-    if (this.canvas.width !== Math.round(width * dpr) || this.canvas.height !== Math.round(HEIGHT * dpr)) {
-      this.canvas.width = Math.round(width * dpr);
-      this.canvas.height = Math.round(HEIGHT * dpr);
-    }
-    const ctx = this.canvas.getContext("2d");
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    this.render(ctx, width, themeOf(this.canvas));
+    this.render(screenContext(this.canvas, width, HEIGHT), width, themeOf(this.canvas));
     this.width = width;
   }
 
@@ -286,14 +279,8 @@ export class Schematic {
   }
 
   exportPng() {
-    const scale = exportScale(this.figure);
     const width = this.width || 600;
-    const canvas = document.createElement("canvas");
-    canvas.width = Math.round(width * scale);
-    canvas.height = Math.round(HEIGHT * scale);
-    const ctx = canvas.getContext("2d");
-    ctx.setTransform(scale, 0, 0, scale, 0, 0);
-    this.render(ctx, width);
+    const canvas = printCanvas(width, HEIGHT, exportScale(this.figure), (ctx) => this.render(ctx, width));
     canvas.toBlob((blob) => blob && this.onExport && this.onExport("configuration.png", blob), "image/png");
   }
 

@@ -1,6 +1,9 @@
 // Every figure shown, on one sheet for a paper or a slide: the plots in two
-// columns (one below a figure width of 400 px), each drawn for print (the
-// light theme, one width for all) at the export scale, under a title line.
+// columns, each drawn for print (the light theme, one width for all) at the
+// export scale, under a title line.
+
+import { printCanvas } from "./plot.js";
+import { THEMES } from "./theme.js";
 
 /** The width in CSS pixels each figure is drawn at on the sheet. */
 export const SHEET_FIGURE_WIDTH = 560;
@@ -25,23 +28,20 @@ export function sheetLayout(heights, columns = 2, width = SHEET_FIGURE_WIDTH) {
 /** One canvas with `plots` (Plot objects) laid out under `title`, `scale` pixels per CSS pixel. */
 export function figureSheet(plots, title, scale) {
   const layout = sheetLayout(plots.map((p) => p.options.height));
-  const canvas = document.createElement("canvas");
-  canvas.width = Math.round(layout.width * scale);
-  canvas.height = Math.round(layout.height * scale);
-  const ctx = canvas.getContext("2d");
-  ctx.setTransform(scale, 0, 0, scale, 0, 0);
-  ctx.fillStyle = "#ffffff";
-  ctx.fillRect(0, 0, layout.width, layout.height);
-  ctx.fillStyle = "#111111";
-  ctx.font = "600 14px system-ui, sans-serif";
-  ctx.textBaseline = "middle";
-  ctx.fillText(title, GAP, HEAD / 2);
-  plots.forEach((plot, i) => {
-    const cell = layout.cells[i];
-    ctx.save();
-    ctx.setTransform(scale, 0, 0, scale, cell.x * scale, cell.y * scale);
-    plot.render(ctx, cell.width, cell.height);
-    ctx.restore();
+  return printCanvas(layout.width, layout.height, scale, (ctx) => {
+    const paper = THEMES.light;
+    ctx.fillStyle = paper.bg;
+    ctx.fillRect(0, 0, layout.width, layout.height);
+    ctx.fillStyle = paper.fg;
+    ctx.font = "600 14px system-ui, sans-serif";
+    ctx.textBaseline = "middle";
+    ctx.fillText(title, GAP, HEAD / 2);
+    plots.forEach((plot, i) => {
+      const cell = layout.cells[i];
+      ctx.save();
+      ctx.setTransform(scale, 0, 0, scale, cell.x * scale, cell.y * scale);
+      plot.render(ctx, cell.width, cell.height);
+      ctx.restore();
+    });
   });
-  return canvas;
 }
