@@ -145,7 +145,8 @@ impl Model {
                 progress::stage(start, middle);
                 let response = self.plant_response(&plant, scenario, spec);
                 progress::stage(middle, 0.9);
-                let lp = Loop { plant: &plant, modes: all, observer: &observer, gain: feedback.as_ref().map(|f| &f.gain), kappa: beam.kappa, m: beam.m };
+                let eigenvalues: Vec<nalgebra::Complex<f64>> = feedback.as_ref().map_or_else(Vec::new, |f| f.report.closed_loop_eigenvalues.iter().map(|z| nalgebra::Complex::new(z[0], z[1])).collect());
+                let lp = Loop { plant: &plant, modes: all, observer: &observer, gain: feedback.as_ref().map(|f| &f.gain), eigenvalues: &eigenvalues, kappa: beam.kappa, m: beam.m };
                 let run = Run { input: &scenario.input, initial: &scenario.initial, spec };
                 Some(simulate::simulate(&lp, &run, &response)?)
             }

@@ -1,13 +1,14 @@
 // Runs analyses in a Web Worker, latest request first: while one runs, a
-// newer request replaces any waiting one; if the running one is slow, the
-// worker is restarted so the newest request starts at once. The running
+// newer request replaces any waiting one, and the running one, once it has
+// run 40 ms, is ended (the worker restarted) so that the newest starts at
+// once instead of waiting for superseded work. The running
 // analysis reports its progress. Validations (a scenario's refusal message
 // without computing) go beside the queue. The wasm core is compiled once
 // per page (platform.js) and handed to each worker.
 
 import { createWorker, wasmModule } from "./platform.js";
 
-const RESTART_AFTER_MS = 400;
+const RESTART_AFTER_MS = 40;
 
 const NO_CORE =
   "this browser cannot run the computation core (it needs WebAssembly with SIMD: Chrome or Edge 91+, Firefox 89+, Safari 16.4+)";
@@ -72,18 +73,33 @@ export class Computer {
       if (!this.running) return this.start(job);
       if (this.waiting) this.waiting.resolve({ stale: true });
       this.waiting = job;
-      if (performance.now() - this.running.started > RESTART_AFTER_MS) {
-        if (this.worker) this.worker.terminate();
-        for (const done of this.validations.values()) done(undefined);
-        this.validations.clear();
-        this.running.resolve({ stale: true });
-        this.running = null;
-        this.spawn();
-        const next = this.waiting;
-        this.waiting = null;
-        this.start(next);
-      }
+      this.supersede();
     });
+  }
+
+  /**
+   * Ends a running analysis that a newer request superseded: at once when
+   * it has run RESTART_AFTER_MS (a worker's restart costs about that), else
+   * when it reaches that age, unless it finished first.
+   */
+  supersede() {
+    const job = this.running;
+    if (!job || !this.waiting) return;
+    const age = performance.now() - job.started;
+    if (age < RESTART_AFTER_MS) {
+      clearTimeout(this.restartTimer);
+      this.restartTimer = setTimeout(() => this.running === job && this.supersede(), RESTART_AFTER_MS - age);
+      return;
+    }
+    if (this.worker) this.worker.terminate();
+    for (const done of this.validations.values()) done(undefined);
+    this.validations.clear();
+    job.resolve({ stale: true });
+    this.running = null;
+    this.spawn();
+    const next = this.waiting;
+    this.waiting = null;
+    this.start(next);
   }
 
   /** The refusal message of a scenario (undefined when valid), without computing. */
@@ -139,6 +155,7 @@ export class Computer {
   /** Ends the worker; pending requests resolve as stale. */
   destroy() {
     this.destroyed = true;
+    clearTimeout(this.restartTimer);
     if (this.worker) this.worker.terminate();
     this.worker = null;
     for (const job of [this.running, this.waiting]) if (job) job.resolve({ stale: true });

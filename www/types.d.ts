@@ -68,7 +68,7 @@ export interface SimulationResult {
   y: Float64Array[]; y_hat: Float64Array[];
   field?: { x: Float64Array; t: Float64Array; w: Float64Array[]; w_hat: Float64Array[] };
   /** with `control`: the applied inputs, the plant's energy with and without feedback */
-  u?: Float64Array[]; energy?: Float64Array; open_loop_energy?: Float64Array;
+  u?: Float64Array[]; energy?: Float64Array; open_loop_energy?: Float64Array; propagation?: "eigenvectors" | "exponential";
 }
 
 /** The analysis of contract.md. */

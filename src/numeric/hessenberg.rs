@@ -26,6 +26,11 @@ impl Shifted {
         self.q.transpose() * r
     }
 
+    /// Q^T R for a complex R.
+    pub fn reduce_complex(&self, r: &DMatrix<C64>) -> DMatrix<C64> {
+        self.q.transpose().map(|v| C64::new(v, 0.0)) * r
+    }
+
     /// L Q: a row block that reads a solution (L (sI - M)^-1 R = (L Q) (sI - H)^-1 (Q^T R)), computed once.
     pub fn expand_left(&self, l: &DMatrix<f64>) -> DMatrix<C64> {
         (l * &self.q).map(|v| C64::new(v, 0.0))

@@ -6,6 +6,7 @@
 //! solves (the loop's frequency response).
 
 pub mod aberth;
+pub mod bordered;
 pub mod eigen;
 pub mod expm;
 pub mod hessenberg;

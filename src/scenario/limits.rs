@@ -273,8 +273,24 @@ impl Demand {
             0.0
         };
         let simulation = self.simulation.as_ref().map_or(0.0, |sim| {
-            let d = 2.0 * plant + 2.0 * n + 2.0 * self.sines as f64 + self.steps as f64;
-            (1.0 + 2.0 * self.steps as f64) * loop_expm(d) + sim.samples as f64 * (d * d + 4.0 * plant + 2.0 * n * inputs)
+            let exo = 2.0 * self.sines as f64 + self.steps as f64;
+            let d = 2.0 * plant + 2.0 * n;
+            let samples = sim.samples as f64;
+            let dense = (1.0 + 2.0 * self.steps as f64) * loop_expm(d + exo) + samples * ((d + exo).powi(2) + 4.0 * plant + 2.0 * n * inputs);
+            if rest == 0.0 {
+                return dense;
+            }
+            // by the loop's eigenvectors (simulate/spectral.rs): per
+            // eigenvalue, right and left, (S + 3) complex solves of the core
+            // in Hessenberg form and two products with the loop, the
+            // residual blocks' sums for each; then one real product of V
+            // (d x (d + exosystem)) per sample; where the basis is not
+            // trusted, the dense exponential (only where it fits)
+            let eigenvectors = d * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
+            let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
+            let products = samples * (2.0 * d * (d + exo) + 12.0 * d);
+            let fallback = if dense_loop_fits((d + exo) as usize) { dense } else { 0.0 };
+            10.0 * core.powi(3) + eigenvectors + particular + products + fallback
         });
         let samples = self.simulation.as_ref().map_or(0.0, |sim| sim.samples as f64);
         Share {

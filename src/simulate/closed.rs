@@ -7,6 +7,7 @@ use crate::simulate::exosystem::Exosystem;
 use crate::simulate::observed::error_response;
 use crate::simulate::plant::PlantResponse;
 use crate::simulate::propagate::propagate;
+use crate::simulate::spectral;
 use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run};
 use nalgebra::{DMatrix, DVector};
@@ -70,28 +71,44 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         x0[2 * j + 1] = initial.p.value(j);
     }
     let rotations: Vec<(usize, f64, f64)> = exo.rotations_at(np + nh).collect();
-    let (states, errors) = if total == n {
-        // the error alone in closed form, then the plant driven by it
-        let errors = error_response(plant, observer, &e0, h, samples);
-        let exo_states = exo.states(h, samples);
-        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
-        let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
-        (states, errors.as_slice().to_vec())
-    } else {
-        x0.rows_mut(np, nh).copy_from(&e0);
-        x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
-        let mut errors = Vec::with_capacity(nh * samples);
-        for column in states.as_slice().chunks_exact(d) {
-            errors.extend_from_slice(&column[np..np + nh]);
+    // with spillover: by the loop's eigenvectors where they are a trusted
+    // basis (spectral.rs), else by the dense exponential
+    let modal = if total > n { spectral::simulate(lp, run, gain, lp.eigenvalues) } else { None };
+    let propagation = if modal.is_some() { "eigenvectors" } else { "exponential" };
+    let (q, p, errors) = match modal {
+        Some(m) => (m.q, m.p, m.errors),
+        None => {
+            if total > n && !crate::scenario::limits::dense_loop_fits(d) {
+                return Err(InputError::new(
+                    "simulation.plant_modes",
+                    format!("the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"),
+                ));
+            }
+            let (states, errors) = if total == n {
+                // the error alone in closed form, then the plant driven by it
+                let errors = error_response(plant, observer, &e0, h, samples);
+                let exo_states = exo.states(h, samples);
+                let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
+                let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
+                let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
+                (states, errors.as_slice().to_vec())
+            } else {
+                x0.rows_mut(np, nh).copy_from(&e0);
+                x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
+                let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+                let mut errors = Vec::with_capacity(nh * samples);
+                for column in states.as_slice().chunks_exact(d) {
+                    errors.extend_from_slice(&column[np..np + nh]);
+                }
+                (states, errors)
+            };
+            // unbalanced plant coordinates
+            let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
+            let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
+            let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
+            (q, p, errors)
         }
-        (states, errors)
     };
-    // unbalanced plant coordinates
-    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
-    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
-    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
     let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
         (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
     };
@@ -106,7 +123,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
             external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
         })
         .collect();
-    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p) });
+    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
     if !simulation.is_finite() {
         return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
     }

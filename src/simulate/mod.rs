@@ -18,13 +18,14 @@ pub mod observed;
 pub mod plant;
 pub mod propagate;
 pub mod series;
+pub mod spectral;
 
 use crate::error::InputError;
 use crate::estimate::observer::Observer;
 use crate::model::galerkin::Galerkin;
 use crate::model::modes::Mode;
 use crate::scenario::{Initial, Input, SimulationSpec};
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 
 pub use plant::{PlantResponse, plant_response};
 pub use series::{ControlSeries, DeflectionField, Simulation};
@@ -38,6 +39,9 @@ pub struct Loop<'a> {
     pub observer: &'a Observer,
     /// K (inputs x 2N): u = u_ext - K z_hat; None without feedback
     pub gain: Option<&'a DMatrix<f64>>,
+    /// the loop's eigenvalues with the gain (2 plant_modes + 2N; empty
+    /// without it), which its simulation by eigenvectors starts from
+    pub eigenvalues: &'a [Complex<f64>],
     /// the body's kappa and m, which weigh the error measures of Figs. 1-3
     pub kappa: f64,
     pub m: f64,

@@ -53,6 +53,11 @@ pub struct ControlSeries {
     pub energy: Vec<f64>,
     /// the same without feedback
     pub open_loop_energy: Vec<f64>,
+    /// how the loop was propagated: "eigenvectors" (with spillover, by the
+    /// loop's eigenvectors found by its structure) or "exponential" (its
+    /// dense exponential: without spillover, or where the eigenvectors are
+    /// not a trusted basis)
+    pub propagation: &'static str,
 }
 
 impl Simulation {
