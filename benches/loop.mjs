@@ -4,6 +4,9 @@
 // plants of 100 to 400 modes (N = 20, LQR) and the loop_method each took.
 // With BASELINE_PKG=path/to/another/pkg the same cases run on that build too,
 // in the same process (variants compared in one run).
+// Then whole analyses with a simulation: plant 400 over 2001 samples, plants
+// of 1000 and 2000 modes over 401 (the loop by its eigenvectors, or the
+// dense exponential of the baseline where it is not refused).
 // Usage: node benches/loop.mjs   (after scripts/build.sh)
 import { readFileSync } from "node:fs";
 import os from "node:os";
@@ -47,6 +50,15 @@ for (const [label, dir] of builds) {
     const method = analyze(s).control.loop_method || "dense";
     median(`${label}: N = ${n}, plant ${plant}, 2 samples (loop_method ${method})`, () => analyze(s), plant >= 400 && label === "baseline" ? 8 : 3);
   }
-  const sim = loop(20, 400, 2001);
-  median(`${label}: N = 20, plant 400, 2001 samples`, () => analyze(sim), 8);
+  for (const [n, plant, samples] of [[20, 400, 2001], [20, 1000, 401], [20, 2000, 401]]) {
+    const sim = loop(n, plant, samples);
+    let outcome;
+    try {
+      outcome = analyze(sim).simulation.propagation;
+    } catch (e) {
+      console.log(`${label}: N = ${n}, plant ${plant}, ${samples} samples: refused (${String(e.message || e).slice(0, 90)})`);
+      continue;
+    }
+    median(`${label}: N = ${n}, plant ${plant}, ${samples} samples (propagation ${outcome || "exponential"})`, () => analyze(sim), 8);
+  }
 }

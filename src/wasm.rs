@@ -185,6 +185,7 @@ fn simulation_object(s: &Simulation) -> Result<JsValue, JsError> {
         set(&o, "u", &series_list(&c.u))?;
         set(&o, "energy", &series(&c.energy))?;
         set(&o, "open_loop_energy", &series(&c.open_loop_energy))?;
+        set(&o, "propagation", &JsValue::from_str(c.propagation))?;
     }
     Ok(o.into())
 }
