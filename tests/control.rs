@@ -7,8 +7,8 @@
 
 mod common;
 use beam_observer::report::Analysis;
-use beam_observer::model::galerkin::Galerkin;
-use beam_observer::{Model, analyze, analyze_text};
+use beam_observer::{analyze, analyze_text};
+use common::loops::{Loop, matrix};
 use common::*;
 use nalgebra::{Complex, DMatrix};
 use serde_json::Value;
@@ -58,65 +58,6 @@ fn same_spectrum(got: &[[f64; 2]], reference: &[C64], tolerance: f64) {
             .expect("a free reference value");
         assert!(distance <= tolerance * z.norm().max(1.0), "{z} is {distance:e} from {}", reference[i]);
         free[i] = false;
-    }
-}
-
-fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
-
-/// The plant of `plant_modes` modes, the observer's F and the gain K of a
-/// scenario.
-struct Loop {
-    plant: Galerkin,
-    n: usize,
-    f: DMatrix<f64>,
-    k: DMatrix<f64>,
-}
-
-impl Loop {
-    fn of(json: &str, analysis: &Analysis) -> Loop {
-        let s = scenario(json);
-        let plant_modes = s.simulation.as_ref().map_or(s.modes, |sim| sim.plant_modes);
-        let model = Model::new(&s.beam, plant_modes);
-        let plant = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators);
-        let control = analysis.control.as_ref().expect("control");
-        Loop { plant, n: s.modes, f: matrix(&analysis.observer.F), k: matrix(&control.K) }
-    }
-
-    fn omega(&self) -> Vec<f64> {
-        self.plant.lambda.iter().map(|l| l.sqrt()).collect()
-    }
-
-    /// A, B, C of the first `modes` modes in model coordinates.
-    fn abc(&self, modes: usize) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-        let p = &self.plant;
-        let a = DMatrix::from_fn(2 * modes, 2 * modes, |i, j| {
-            if i % 2 == 0 && j == i + 1 {
-                1.0
-            } else if i % 2 == 1 && j + 1 == i {
-                -p.lambda[i / 2]
-            } else {
-                0.0
-            }
-        });
-        let b = DMatrix::from_fn(2 * modes, p.inputs(), |i, u| if i % 2 == 1 { p.b[(i / 2, u)] } else { 0.0 });
-        let c = DMatrix::from_fn(p.sensors(), 2 * modes, |s, j| if j % 2 == 0 { p.c[(j / 2, s)] } else { 0.0 });
-        (a, b, c)
-    }
-
-    /// [z; z_hat]' = [[A_P, -B_P K], [F C_P, A_N - B_N K - F C_N]] [z; z_hat]
-    fn matrix(&self) -> DMatrix<f64> {
-        let total = self.plant.modes();
-        let (ap, bp, cp) = self.abc(total);
-        let (an, bn, cn) = self.abc(self.n);
-        let (np, nn) = (2 * total, 2 * self.n);
-        let mut m = DMatrix::zeros(np + nn, np + nn);
-        m.view_mut((0, 0), (np, np)).copy_from(&ap);
-        m.view_mut((0, np), (np, nn)).copy_from(&(-&bp * &self.k));
-        m.view_mut((np, 0), (nn, np)).copy_from(&(&self.f * &cp));
-        m.view_mut((np, np), (nn, nn)).copy_from(&(&an - &bn * &self.k - &self.f * &cn));
-        m
     }
 }
 
@@ -194,24 +135,9 @@ fn the_whole_loop_with_spillover_is_exact_and_its_verdict_independent() {
 /// exosystem of the force a sin(omega t): z' = A z + B (u_ext - K z_hat),
 /// z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F (C z - C_N z_hat).
 fn loop_ode(l: &Loop, omega: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
-    let total = l.plant.modes();
-    let m = l.matrix();
-    let d = m.nrows() + 2;
-    let mut ode = vec![vec![0.0; d]; d];
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            ode[i][j] = m[(i, j)];
-        }
-    }
-    for j in 0..total {
-        ode[2 * j + 1][d - 2] = l.plant.b[(j, 0)];
-    }
-    for j in 0..l.n {
-        ode[2 * total + 2 * j + 1][d - 2] = l.plant.b[(j, 0)];
-    }
-    ode[d - 2][d - 1] = omega;
-    ode[d - 1][d - 2] = -omega;
-    let mut x0 = vec![0.1; 2 * total];
+    let m = l.forced(Some(omega));
+    let ode = (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect();
+    let mut x0 = vec![0.1; 2 * l.plant.modes()];
     x0.extend(vec![0.0; 2 * l.n]);
     x0.extend([0.0, 1.0]);
     (ode, x0)

@@ -7,16 +7,17 @@
 //! adaptive Dormand-Prince integration.
 
 mod common;
-use beam_observer::model::galerkin::Galerkin;
+use beam_observer::analyze;
 use beam_observer::report::Analysis;
-use beam_observer::{Model, analyze};
+use common::loops::Loop;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 
 /// The loop's ODE in balanced coordinates, [z (plant); z_hat; exosystem of
-/// the force], as the paper writes it: z' = A z + B (u_ext - K z_hat),
-/// z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F (C z - C_N z_hat). The
-/// force's exosystem: two states (sin, cos) of a sine, one of a step.
+/// the force], as the paper writes it (common::loops): z' = A z + B (u_ext
+/// - K z_hat), z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F (C z - C_N
+/// z_hat). The force's exosystem: two states (sin, cos) of a sine, one of a
+/// step.
 struct Ode {
     m: DMatrix<f64>,
     scale: Vec<f64>,
@@ -25,57 +26,12 @@ struct Ode {
 }
 
 fn ode(json: &str, a: &Analysis, force: &serde_json::Value) -> Ode {
-    let s = scenario(json);
-    let total = s.simulation.as_ref().expect("simulation").plant_modes;
-    let n = s.modes;
-    let model = Model::new(&s.beam, total);
-    let plant = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators).damped(&s.beam.damping);
-    let f = &a.observer.F;
-    let k = &a.control.as_ref().expect("control").K;
-    let exo = if force["kind"] == "sine" { 2 } else { 1 };
-    let d = 2 * total + 2 * n + exo;
-    let mut m = DMatrix::zeros(d, d);
-    let (np, ex) = (2 * total, 2 * total + 2 * n);
-    let mode = |m: &mut DMatrix<f64>, row: usize, j: usize| {
-        m[(row, row + 1)] = 1.0;
-        m[(row + 1, row)] = -plant.lambda[j];
-        m[(row + 1, row + 1)] = -plant.damping[j];
-    };
-    for j in 0..total {
-        mode(&mut m, 2 * j, j);
-        for i in 0..plant.inputs() {
-            for c in 0..2 * n {
-                m[(2 * j + 1, np + c)] -= plant.b[(j, i)] * k[i][c];
-            }
-        }
-        m[(2 * j + 1, ex)] += plant.b[(j, 0)];
-    }
-    for j in 0..n {
-        mode(&mut m, np + 2 * j, j);
-        for i in 0..plant.inputs() {
-            for c in 0..2 * n {
-                m[(np + 2 * j + 1, np + c)] -= plant.b[(j, i)] * k[i][c];
-            }
-        }
-        m[(np + 2 * j + 1, ex)] += plant.b[(j, 0)];
-    }
-    // F (2N x S) on y - y_hat
-    for r in 0..2 * n {
-        for sensor in 0..plant.sensors() {
-            for l in 0..total {
-                m[(np + r, 2 * l)] += f[r][sensor] * plant.c[(l, sensor)];
-            }
-            for l in 0..n {
-                m[(np + r, np + 2 * l)] -= f[r][sensor] * plant.c[(l, sensor)];
-            }
-        }
-    }
-    if exo == 2 {
-        let omega = force["omega"].as_f64().expect("omega");
-        m[(ex, ex + 1)] = omega;
-        m[(ex + 1, ex)] = -omega;
-    }
-    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+    let l = Loop::of(json, a);
+    let (total, n) = (l.plant.modes(), l.n);
+    let sine = force["kind"] == "sine";
+    let m = l.forced(sine.then(|| force["omega"].as_f64().expect("omega")));
+    let (d, exo) = (m.nrows(), if sine { 2 } else { 1 });
+    let omega = l.omega();
     let mut scale: Vec<f64> = (0..total).flat_map(|j| [omega[j], 1.0]).collect();
     scale.extend((0..n).flat_map(|j| [omega[j], 1.0]));
     scale.extend(vec![1.0; exo]);

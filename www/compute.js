@@ -1,8 +1,8 @@
 // Runs analyses in a Web Worker, latest request first: while one runs, a
 // newer request replaces any waiting one, and the running one, once it has
 // run 40 ms, is ended (the worker restarted) so that the newest starts at
-// once instead of waiting for superseded work. The running
-// analysis reports its progress. Validations (a scenario's refusal message
+// once instead of waiting for superseded work. The running analysis
+// reports its progress. Validations (a scenario's refusal message
 // without computing) go beside the queue. The wasm core is compiled once
 // per page (platform.js) and handed to each worker.
 
@@ -79,8 +79,9 @@ export class Computer {
 
   /**
    * Ends a running analysis that a newer request superseded: at once when
-   * it has run RESTART_AFTER_MS (a worker's restart costs about that), else
-   * when it reaches that age, unless it finished first.
+   * it has run RESTART_AFTER_MS, else when it reaches that age unless it
+   * finished first (a quick analysis is let finish rather than pay for a
+   * worker's restart).
    */
   supersede() {
     const job = this.running;

@@ -7,6 +7,20 @@ import { COLORS, paint } from "./theme.js";
 
 export { COLORS };
 
+/**
+ * A figure's ground: the canvas cleared to the theme's background, the
+ * title's font and colour set, text anchored at its top left.
+ */
+export function beginFigure(ctx, width, height, theme) {
+  ctx.clearRect(0, 0, width, height);
+  ctx.fillStyle = theme.bg;
+  ctx.fillRect(0, 0, width, height);
+  ctx.font = "600 12px system-ui, sans-serif";
+  ctx.fillStyle = theme.fg;
+  ctx.textAlign = "left";
+  ctx.textBaseline = "top";
+}
+
 /** Viridis-like colour for t in [0, 1]. */
 export function heatColour(t) {
   const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];

@@ -3,7 +3,7 @@
 // spans, the series (marks.js), the heat map and its colour bar, the
 // legend, the hover highlight; or the empty frame with its reason.
 
-import { COLORS, drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
+import { COLORS, beginFigure, drawColorbar, drawHeat, drawLegend, drawLine, drawPoints } from "./marks.js";
 import { formatTick } from "./scale.js";
 import { THEMES, paint } from "./theme.js";
 
@@ -20,13 +20,7 @@ export const TITLE_LINE = 15;
 export function render(plot, ctx, width, height, highlight = null, theme = THEMES.light) {
   const o = plot.options;
   const c = (color) => paint(theme, color);
-  ctx.clearRect(0, 0, width, height);
-  ctx.fillStyle = theme.bg;
-  ctx.fillRect(0, 0, width, height);
-  ctx.font = "600 12px system-ui, sans-serif";
-  ctx.fillStyle = theme.fg;
-  ctx.textAlign = "left";
-  ctx.textBaseline = "top";
+  beginFigure(ctx, width, height, theme);
   const title = plot.titleLayout((t) => ctx.measureText(t).width, width);
   plot.titleLines = title.lines.length;
   title.lines.forEach((line, i) => ctx.fillText(line, title.left, 6 + i * TITLE_LINE));

@@ -8,6 +8,7 @@
 // Shift for ten steps; Tab stops on it once). PNG and SVG as the plots.
 
 import { element } from "./dom.js";
+import { beginFigure } from "./marks.js";
 import { exportScale, printCanvas, screenContext } from "./plot.js";
 import { formatValue } from "./scale.js";
 import { SvgContext } from "./svg.js";
@@ -144,13 +145,7 @@ export class Schematic {
 
   /** The drawing on a canvas context or an SvgContext. */
   render(ctx, width, theme = THEMES.light) {
-    ctx.clearRect(0, 0, width, HEIGHT);
-    ctx.fillStyle = theme.bg;
-    ctx.fillRect(0, 0, width, HEIGHT);
-    ctx.font = "600 12px system-ui, sans-serif";
-    ctx.fillStyle = theme.fg;
-    ctx.textAlign = "left";
-    ctx.textBaseline = "top";
+    beginFigure(ctx, width, HEIGHT, theme);
     ctx.fillText("The configuration, to scale along the beam", 6, 4);
     const s = this.scenario;
     if (!s) return;

@@ -28,7 +28,7 @@ impl Shifted {
 
     /// Q^T R for a complex R.
     pub fn reduce_complex(&self, r: &DMatrix<C64>) -> DMatrix<C64> {
-        self.q.transpose().map(|v| C64::new(v, 0.0)) * r
+        split_product(r, |part| self.q.tr_mul(&part))
     }
 
     /// L Q: a row block that reads a solution (L (sI - M)^-1 R = (L Q) (sI - H)^-1 (Q^T R)), computed once.
@@ -38,7 +38,7 @@ impl Shifted {
 
     /// Q Y: a solution back in M's coordinates.
     pub fn expand(&self, y: &DMatrix<C64>) -> DMatrix<C64> {
-        self.q.map(|v| C64::new(v, 0.0)) * y
+        split_product(y, |part| &self.q * part)
     }
 
     /// Y = (sI - H)^-1 R for R in the Hessenberg coordinates ([`reduce`]);
@@ -88,6 +88,14 @@ impl Shifted {
         }
         Some(r)
     }
+}
+
+/// A real matrix times a complex X, as the real products of X's real and
+/// imaginary parts (no complex copy of the real matrix per call).
+fn split_product(x: &DMatrix<C64>, real: impl Fn(DMatrix<f64>) -> DMatrix<f64>) -> DMatrix<C64> {
+    let re = real(x.map(|z| z.re));
+    let im = real(x.map(|z| z.im));
+    re.zip_map(&im, C64::new)
 }
 
 #[cfg(test)]

@@ -7,33 +7,82 @@ use crate::simulate::exosystem::Exosystem;
 use crate::simulate::observed::error_response;
 use crate::simulate::plant::PlantResponse;
 use crate::simulate::propagate::propagate;
-use crate::simulate::spectral;
+use crate::simulate::spectral::{self, States};
 use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
-/// The loop simulated exactly, in the plant's and the error's coordinates
-/// [z; e; exosystem], e = z_N - z_hat: u = u_ext - K z_hat = u_ext - K
-/// (z_N - e), and the error obeys e' = (A - FC) e - F C_rest z_rest whatever
-/// K (the observer knows the u it applies). Without spillover the error is
-/// autonomous: it is propagated on its own in closed form, exactly as
-/// without feedback (so Theorem 1's V(e) is measured the same way with and
-/// without it), and the plant driven by it through the exponential of the
-/// loop's matrix; with spillover [z; e; exosystem] is propagated whole. The
-/// estimate is z_N - e, the inputs applied follow from it, and the plant's
-/// energy is reported with and without feedback (the latter from the
-/// open-loop response).
+/// The loop simulated exactly: with spillover by the loop's eigenvectors
+/// where they are a trusted basis (spectral.rs), else, and without
+/// spillover always, by the exponential of the loop's matrix
+/// ([`by_exponential`]). The estimate is z_N - e, the inputs applied follow
+/// from it, and the plant's energy is reported with and without feedback
+/// (the latter from the open-loop response).
 pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResponse) -> Result<Simulation, InputError> {
-    let (plant, observer, n) = (lp.plant, lp.observer, lp.n());
-    let (input, initial, spec) = (run.input, run.initial, run.spec);
+    let (plant, n) = (lp.plant, lp.n());
+    let spec = run.spec;
     let total = plant.modes();
-    let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let samples = spec.samples;
     let (t, h) = time_grid(spec);
-    let exo = Exosystem::new(input);
+    let exo = Exosystem::new(run.input);
+    let nh = 2 * n;
+    let modal = if total > n { spectral::simulate(lp, run, gain) } else { None };
+    let propagation = if modal.is_some() { "eigenvectors" } else { "exponential" };
+    let states = match modal {
+        Some(states) => states,
+        None => by_exponential(lp, run, gain, &exo, h)?,
+    };
+    let States { q, p, errors } = states;
+    let error_scale = balanced::scale(&plant.lambda[..n], 0);
+    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
+        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
+    };
+    let plant_energy = energy(&q, &p);
+    let mut simulation = assemble(lp, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p));
+    let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
+    let applied: Vec<Vec<f64>> = exo
+        .inputs(h, samples)
+        .into_iter()
+        .enumerate()
+        .map(|(i, external)| {
+            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
+        })
+        .collect();
+    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
+    if !simulation.is_finite() {
+        return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
+    }
+    // the observer knows the u it applies: its error obeys Theorem 1 still
+    if total == n {
+        lyapunov_holds(&simulation)?;
+    }
+    Ok(simulation)
+}
+
+/// The loop by the exponential of its matrix, in the plant's and the
+/// error's coordinates [z; e; exosystem], e = z_N - z_hat: u = u_ext - K
+/// z_hat = u_ext - K (z_N - e), and the error obeys e' = (A - FC) e - F
+/// C_rest z_rest whatever K (the observer knows the u it applies). Without
+/// spillover the error is autonomous: it is propagated on its own in closed
+/// form, exactly as without feedback (so Theorem 1's V(e) is measured the
+/// same way with and without it), and the plant driven by it through the
+/// exponential of the loop's matrix; with spillover [z; e; exosystem] is
+/// propagated whole, refused beyond one analysis's work.
+fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h: f64) -> Result<States, InputError> {
+    let (plant, observer, n) = (lp.plant, lp.observer, lp.n());
+    let initial = run.initial;
+    let samples = run.spec.samples;
+    let total = plant.modes();
+    let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let (np, nh) = (2 * total, 2 * n);
     let d = np + nh + exo.dimension;
+    if total > n && !crate::scenario::limits::dense_loop_fits(d) {
+        return Err(InputError::new(
+            "simulation.plant_modes",
+            format!("the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"),
+        ));
+    }
     let bk = |j: usize, c: usize| -> f64 { (0..inputs).map(|i| plant.b[(j, i)] * gain[(i, c)]).sum() };
     let fc = |j: usize, k: usize| -> f64 { (0..sensors).map(|s| observer.f[(j, s)] * plant.c[(k, s)]).sum() };
     // the loop in the model's coordinates (propagate balances it)
@@ -71,66 +120,27 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         x0[2 * j + 1] = initial.p.value(j);
     }
     let rotations: Vec<(usize, f64, f64)> = exo.rotations_at(np + nh).collect();
-    // with spillover: by the loop's eigenvectors where they are a trusted
-    // basis (spectral.rs), else by the dense exponential
-    let modal = if total > n { spectral::simulate(lp, run, gain, lp.eigenvalues) } else { None };
-    let propagation = if modal.is_some() { "eigenvectors" } else { "exponential" };
-    let (q, p, errors) = match modal {
-        Some(m) => (m.q, m.p, m.errors),
-        None => {
-            if total > n && !crate::scenario::limits::dense_loop_fits(d) {
-                return Err(InputError::new(
-                    "simulation.plant_modes",
-                    format!("the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"),
-                ));
-            }
-            let (states, errors) = if total == n {
-                // the error alone in closed form, then the plant driven by it
-                let errors = error_response(plant, observer, &e0, h, samples);
-                let exo_states = exo.states(h, samples);
-                let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
-                let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
-                let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
-                (states, errors.as_slice().to_vec())
-            } else {
-                x0.rows_mut(np, nh).copy_from(&e0);
-                x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
-                let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
-                let mut errors = Vec::with_capacity(nh * samples);
-                for column in states.as_slice().chunks_exact(d) {
-                    errors.extend_from_slice(&column[np..np + nh]);
-                }
-                (states, errors)
-            };
-            // unbalanced plant coordinates
-            let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
-            let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
-            let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
-            (q, p, errors)
+    let (states, errors) = if total == n {
+        // the error alone in closed form, then the plant driven by it
+        let errors = error_response(plant, observer, &e0, h, samples);
+        let exo_states = exo.states(h, samples);
+        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
+        let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
+        (states, errors.as_slice().to_vec())
+    } else {
+        x0.rows_mut(np, nh).copy_from(&e0);
+        x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
+        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+        let mut errors = Vec::with_capacity(nh * samples);
+        for column in states.as_slice().chunks_exact(d) {
+            errors.extend_from_slice(&column[np..np + nh]);
         }
+        (states, errors)
     };
-    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
-        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
-    };
-    let plant_energy = energy(&q, &p);
-    let mut simulation = assemble(lp, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p));
-    let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
-    let applied: Vec<Vec<f64>> = exo
-        .inputs(h, samples)
-        .into_iter()
-        .enumerate()
-        .map(|(i, external)| {
-            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
-        })
-        .collect();
-    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
-    if !simulation.is_finite() {
-        return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
-    }
-    // the observer knows the u it applies: its error obeys Theorem 1 still
-    if total == n {
-        lyapunov_holds(&simulation)?;
-    }
-    Ok(simulation)
+    // unbalanced plant coordinates
+    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
+    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
+    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
+    Ok(States { q, p, errors })
 }
-

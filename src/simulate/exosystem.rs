@@ -27,6 +27,14 @@ pub struct Onset {
     pub amplitude: f64,
 }
 
+impl Onset {
+    /// The sample k whose interval (t_{k-1}, t_k] holds the onset, on the
+    /// grid t_k = k h of `samples` samples (the first at or after it).
+    pub fn sample(&self, h: f64, samples: usize) -> usize {
+        ((self.at / h).ceil() as usize).clamp(1, samples - 1)
+    }
+}
+
 impl Exosystem {
     pub fn new(input: &Input) -> Exosystem {
         let mut exo = Exosystem { dimension: 0, input_state: Vec::new(), onsets: Vec::new(), rotations: Vec::new(), initial: Vec::new() };
@@ -95,8 +103,7 @@ impl Exosystem {
         }
         let last = (samples - 1) as f64 * h;
         for o in self.onsets.iter().filter(|o| o.at > 0.0 && o.at <= last) {
-            let first = ((o.at / h).ceil() as usize).clamp(1, samples - 1);
-            s[o.state][first..].fill(o.amplitude);
+            s[o.state][o.sample(h, samples)..].fill(o.amplitude);
         }
         s
     }

@@ -122,7 +122,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
     let mut split: Vec<(usize, Onset)> = onsets
         .iter()
         .filter(|o| o.at > 0.0 && o.at <= last)
-        .map(|o| (((o.at / h).ceil() as usize).clamp(1, samples - 1), *o))
+        .map(|o| (o.sample(h, samples), *o))
         .collect();
     split.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
     let mut k = 1;

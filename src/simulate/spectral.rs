@@ -37,7 +37,7 @@ use crate::numeric::bordered::{Bordered, eigenvector};
 use crate::numeric::kernel::multiply_columns;
 use crate::scenario::Signal;
 use crate::simulate::exosystem::Exosystem;
-use crate::simulate::series::initial_error;
+use crate::simulate::series::{initial_error, time_grid};
 use crate::simulate::{Loop, Run};
 use nalgebra::{Complex, DMatrix};
 
@@ -49,10 +49,10 @@ const BLOCK: usize = 64;
 /// The largest amplification of rounding, sum |c_k| |v_k| / |x(0)|, trusted.
 pub const MAX_AMPLIFICATION: f64 = 1e6;
 
-/// The loop's states by its eigenvectors: per plant mode q_j, p_j (model
-/// coordinates, [mode][sample]) and the error in balanced coordinates
-/// (2N per sample, sample-major); None where the basis is not trusted.
-pub struct Modal {
+/// The loop's states: per plant mode q_j, p_j (model coordinates,
+/// [mode][sample]) and the error in balanced coordinates (2N per sample,
+/// sample-major).
+pub struct States {
     pub q: Vec<Vec<f64>>,
     pub p: Vec<Vec<f64>>,
     pub errors: Vec<f64>,
@@ -60,7 +60,7 @@ pub struct Modal {
 
 /// The loop (module doc) as a bordered system, and the external inputs'
 /// drive f_i (one vector of the state per input).
-fn bordered(lp: &Loop, gain: &DMatrix<f64>) -> (Bordered, Vec<Vec<f64>>) {
+fn bordered(lp: &Loop, gain: &DMatrix<f64>, rest: &balanced::Balanced) -> (Bordered, Vec<Vec<f64>>) {
     let (plant, n) = (lp.plant, lp.n());
     let total = plant.modes();
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
@@ -80,7 +80,6 @@ fn bordered(lp: &Loop, gain: &DMatrix<f64>) -> (Bordered, Vec<Vec<f64>>) {
     // y_R enters the error as -F_x y_R; u = u_ext - Q [z_N; e], Q = [K_x, -K_x]
     let p = DMatrix::from_fn(4 * n, sensors, |r, s| if r >= 2 * n { -f_x[(r - 2 * n, s)] } else { 0.0 });
     let q = DMatrix::from_fn(inputs, 4 * n, |i, c| if c < 2 * n { k_x[(i, c)] } else { -k_x[(i, c - 2 * n)] });
-    let rest = balanced::Balanced::of(plant);
     let blocks: Vec<[[f64; 2]; 2]> = (n..total).map(|j| [[0.0, rest.omega[j]], [-rest.omega[j], -rest.damping[j]]]).collect();
     // read q_x = omega_j q_j: y = sum c_j q_j = sum (c_j / omega_j) q_x
     let c = DMatrix::from_fn(total - n, sensors, |j, s| plant.c[(n + j, s)] / rest.omega[n + j]);
@@ -102,13 +101,14 @@ fn bordered(lp: &Loop, gain: &DMatrix<f64>) -> (Bordered, Vec<Vec<f64>>) {
 
 /// The loop simulated by its eigenvectors (module doc), or None where they
 /// are not a trusted basis.
-pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) -> Option<Modal> {
+pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
     let (plant, n) = (lp.plant, lp.n());
     let total = plant.modes();
-    let spec = run.spec;
-    let samples = spec.samples;
-    let h = spec.horizon / (samples - 1) as f64;
-    let (system, drives) = bordered(lp, gain);
+    let samples = run.spec.samples;
+    let (_, h) = time_grid(run.spec);
+    let eigenvalues = lp.eigenvalues;
+    let bal = balanced::Balanced::of(plant);
+    let (system, drives) = bordered(lp, gain, &bal);
     let d = system.dimension();
     let transposed = system.transpose();
     let scale = eigenvalues.iter().map(|z| z.norm()).fold(0.0, f64::max);
@@ -116,8 +116,6 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
     // the exosystem's state order
     let exo = Exosystem::new(run.input);
     let mut particular: Vec<Vec<f64>> = Vec::with_capacity(exo.dimension);
-    // (onset, amplitude, column) of each step
-    let mut steps: Vec<(f64, f64, usize)> = Vec::new();
     for (i, signal) in run.input.signals().enumerate() {
         let f: Vec<C64> = drives[i].iter().map(|&v| C64::new(v, 0.0)).collect();
         match *signal {
@@ -127,24 +125,21 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
                 particular.push(x.iter().map(|z| z.re).collect());
                 particular.push(x.iter().map(|z| z.im).collect());
             }
-            Signal::Step { at, amplitude } => {
+            Signal::Step { .. } => {
                 let x = system.at(C64::new(0.0, 0.0))?.solve(&f)?;
-                steps.push((at, amplitude, particular.len()));
                 particular.push(x.iter().map(|z| z.re).collect());
             }
         }
     }
     // the state at 0 in [z_N; e; z_R], balanced
     let mut x0 = vec![0.0; d];
-    let omega = |j: usize| plant.lambda[j].sqrt();
     for j in 0..total {
         let row = if j < n { 2 * j } else { 4 * n + 2 * (j - n) };
-        x0[row] = omega(j) * run.initial.q.value(j);
+        x0[row] = bal.omega[j] * run.initial.q.value(j);
         x0[row + 1] = run.initial.p.value(j);
     }
-    let error_scale = balanced::scale(&plant.lambda[..n], 0);
     for (r, e) in initial_error(run.initial, n).into_iter().enumerate() {
-        x0[2 * n + r] = error_scale[r] * e;
+        x0[2 * n + r] = bal.scale[r] * e;
     }
     // the homogeneous part's initial state, and its jumps at the onsets
     let mut homogeneous = x0.clone();
@@ -154,14 +149,16 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
         }
     }
     let last = (samples - 1) as f64 * h;
-    let jumps: Vec<(usize, f64, Vec<f64>)> = steps
-        .iter()
-        .filter(|&&(at, _, _)| at > 0.0 && at <= last)
-        .map(|&(at, amplitude, column)| (((at / h).ceil() as usize).clamp(1, samples - 1), at, particular[column].iter().map(|c| -amplitude * c).collect()))
+    // (sample, onset, jump) of each step that switches on within the grid:
+    // a step's column is its exosystem state
+    let jumps: Vec<(usize, f64, Vec<f64>)> = exo
+        .onsets_at(0)
+        .into_iter()
+        .filter(|o| o.at > 0.0 && o.at <= last)
+        .map(|o| (o.sample(h, samples), o.at, particular[o.state].iter().map(|c| -o.amplitude * c).collect()))
         .collect();
     // the eigenvectors: the upper half plane's and the real ones
-    let mut chosen: Vec<C64> = eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect();
-    chosen.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    let chosen: Vec<C64> = eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect();
     let columns: usize = chosen.iter().map(|z| if z.im > 0.0 { 2 } else { 1 }).sum();
     if columns != d {
         return None;
@@ -235,10 +232,11 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
             }
         }
     };
+    // (the particular columns' coordinates stay 0)
     let mut zeta = vec![0.0; width];
     coordinates(&coefficients, &mut zeta);
     let mut rebuilt = vec![0.0; d];
-    multiply_columns(&v_real.columns(0, d).clone_owned(), &zeta[..d], &mut rebuilt);
+    multiply_columns(&v_real, &zeta, &mut rebuilt);
     let error = rebuilt.iter().zip(&homogeneous).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     if !(error <= 1e-9 * size && amplification <= MAX_AMPLIFICATION * size) {
         return None;
@@ -246,7 +244,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
     for (jump, coefficient) in jumps.iter().zip(&jump_coefficients) {
         let jump_size = jump.2.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
         coordinates(coefficient, &mut zeta);
-        multiply_columns(&v_real.columns(0, d).clone_owned(), &zeta[..d], &mut rebuilt);
+        multiply_columns(&v_real, &zeta, &mut rebuilt);
         let error = rebuilt.iter().zip(&jump.2).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         if !(error <= 1e-9 * jump_size) {
             return None;
@@ -261,7 +259,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
     let mut errors = vec![0.0; 2 * n * samples];
     let mut block = vec![0.0; width * BLOCK];
     let mut states = vec![0.0; d * BLOCK];
-    let inverse_omega: Vec<f64> = (0..total).map(|j| 1.0 / omega(j)).collect();
+    let inverse_omega: Vec<f64> = bal.omega.iter().map(|w| 1.0 / w).collect();
     let mut start = 0;
     while start < samples {
         crate::progress::report(0.5 + 0.5 * start as f64 / samples as f64);
@@ -300,5 +298,5 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, eigenvalues: &[C64]) 
         }
         start += count;
     }
-    Some(Modal { q, p, errors })
+    Some(States { q, p, errors })
 }

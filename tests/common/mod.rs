@@ -96,3 +96,4 @@ pub fn dopri(m: &[Vec<f64>], x0: &[f64], times: &[f64], tolerance: f64) -> Vec<V
 
 pub mod generator;
 pub mod invariants;
+pub mod loops;
