@@ -132,19 +132,16 @@ fn series(values: &[f64]) -> JsValue {
 }
 
 /// Per-mode, per-sensor or per-frame series as an Array of Float64Array
-/// views of one ArrayBuffer: one allocation and copy out of wasm memory
-/// for all rows (the animation's field has hundreds of short rows).
+/// views of one ArrayBuffer: one allocation for all rows, each row copied
+/// once out of wasm memory (the animation's field has hundreds of short rows).
 fn series_list(rows: &[Vec<f64>]) -> JsValue {
-    let mut values = Vec::with_capacity(rows.iter().map(Vec::len).sum());
-    for row in rows {
-        values.extend_from_slice(row);
-    }
-    let buffer = Float64Array::from(values.as_slice());
+    let buffer = Float64Array::new_with_length(rows.iter().map(Vec::len).sum::<usize>() as u32);
     let mut start = 0u32;
     rows.iter()
         .map(|row| {
             let end = start + row.len() as u32;
             let view = buffer.subarray(start, end);
+            view.copy_from(row);
             start = end;
             view
         })

@@ -9,12 +9,21 @@
 // figure says so and offers the horizon that shows it.
 
 import { COLORS, Plot } from "./plot.js";
-import { formatValue } from "./scale.js";
+import { formatValue, symlog as signedLog } from "./scale.js";
+import { nearestIndices, thinned } from "./points.js";
 import { element } from "./dom.js";
 import { NO_SIMULATION } from "./estimate-figures.js";
 import { HorizonNote } from "./horizon-note.js";
 
 const SPILLOVER = "spill";
+
+/** Spillover modes numbered in the figure at most: the ones that moved
+ * furthest right (fewer where their numbers would overlap). */
+export const TAGGED = 10;
+
+/** From this many eigenvalues in the upper half plane on, the figure draws
+ * one per cell of its grid (and every one right of its open-loop value). */
+export const THIN_FROM = 1000;
 
 /** Where the feedback is switched on, said with the figures that need it. */
 export const FEEDBACK_OFF = "feedback is off: switch on the LQR in Control (or follow “Try this”, step 4)";
@@ -40,7 +49,8 @@ export function verdictOf(analysis) {
   else parts.push("Not asymptotically stable: an eigenvalue stays on the imaginary axis.");
   if (c.spillover_modes.length) {
     const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
-    parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (✕, numbered in the figure; the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
+    const numbered = c.spillover_modes.length > TAGGED ? "those that moved furthest numbered in the figure" : "numbered in the figure";
+    parts.push(`Spillover destabilises ${modeList(c.spillover_modes.map((m) => m.mode), "plant")} beyond the observer's N = ${n} (✕, ${numbered}; the worst, mode ${worst.mode}, moved right to Re = +${formatValue(worst.shift)} 1/s).`);
   } else if (plant > n) parts.push(`Spillover: the plant's modes ${n + 1}–${plant}, which the observer does not model, all stay in the left half plane or on the axis.`);
   // the loop no faster than the observer: the feedback acts on an estimate that has not converged
   const o = analysis.observer;
@@ -119,17 +129,29 @@ function modeEigenvalues(modes) {
  * closest to ("plant mode 3", "observer, mode 2"): the open loop lists ±iω_j
  * per plant mode, then the observer's error eigenvalues two per mode.
  */
-export function loopNames(closed, open, plantModes) {
-  return closed.map(([re, im]) => {
-    let best = 0;
-    let distance = Infinity;
-    open.forEach(([a, b], k) => {
-      const d = Math.hypot(a - re, b - im);
-      if (d < distance) [best, distance] = [k, d];
-    });
+export function loopNames(closed, open, plantModes, nearest = nearestIndices(closed, open)) {
+  return nearest.map((best) => {
     const mode = Math.floor(best / 2) + 1;
     return best < 2 * plantModes ? `near plant mode ${mode}` : `near observer mode ${mode - plantModes}`;
   });
+}
+
+/**
+ * What the closed-loop figure draws of the loop's eigenvalues (upper half
+ * plane) and of the open loop's: all of them up to THIN_FROM; beyond, one
+ * per cell of a grid over the figure (x through the axis's transform) and
+ * every closed-loop eigenvalue right of its nearest open-loop one, so that
+ * thinning never hides a mode the loop moved towards instability.
+ */
+export function drawnEigenvalues(upper, open, allOpen, tx) {
+  const nearest = nearestIndices(upper, allOpen);
+  const movedRight = (k) => upper[k][0] > allOpen[nearest[k]][0];
+  const all = (values) => values.map((_, k) => k);
+  return {
+    nearest,
+    closed: upper.length > THIN_FROM ? thinned(upper, { keep: movedRight, tx }) : all(upper),
+    open: open.length > THIN_FROM ? thinned(open, { tx }) : all(open),
+  };
 }
 
 /**
@@ -180,27 +202,37 @@ export class ClosedLoopPlot {
     const plantModes = c.open_loop_eigenvalues.length / 2 - analysis.modes.length;
     const open = c.open_loop_eigenvalues.filter(([, im]) => im >= 0);
     const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0);
-    const spilled = c.spillover_modes.map((m) => m.closed_loop);
+    // the spillover modes furthest right first: their tags win where tags would overlap
+    const spilling = [...c.spillover_modes].sort((a, b) => b.shift - a.shift);
+    const spilled = spilling.map((m) => m.closed_loop);
     const oscillatory = upper.filter(([, im]) => im > 0);
     const shown = symlog || !oscillatory.length ? upper : oscillatory;
     const [left, right] = this.range(shown);
     const pad = 0.08 * (right - left || 1);
     const beyond = symlog ? 0 : upper.filter(([re]) => re < left - pad).length;
+    const constant = linearPart(upper.map(([re]) => re));
+    const drawn = drawnEigenvalues(upper, open, c.open_loop_eigenvalues, symlog ? signedLog(constant).forward : (v) => v);
+    const pick = (values, indices) => indices.map((k) => values[k]);
+    const [closedShown, openShown] = [pick(upper, drawn.closed), pick(open, drawn.open)];
+    const names = loopNames(closedShown, c.open_loop_eigenvalues, plantModes, pick(drawn.nearest, drawn.closed));
     this.plot.set({
       series: [
-        { label: "open loop (K = 0)", x: open.map(([re]) => re), y: open.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
-        { label: "closed loop", x: upper.map(([re]) => re), y: upper.map(([, im]) => im), names: loopNames(upper, c.open_loop_eigenvalues, plantModes), mode: "points", color: COLORS[0] },
+        { label: "open loop (K = 0)", x: openShown.map(([re]) => re), y: openShown.map(([, im]) => im), mode: "points", marker: "dash", color: COLORS[8] },
+        { label: "closed loop", x: closedShown.map(([re]) => re), y: closedShown.map(([, im]) => im), names, mode: "points", color: COLORS[0] },
         ...(spilled.length ? [{
           label: "spillover (moved right)", x: spilled.map(([re]) => re), y: spilled.map(([, im]) => im), mode: "points", marker: "cross", color: SPILLOVER, width: 2,
-          names: c.spillover_modes.map((m) => `plant mode ${m.mode}`), tags: c.spillover_modes.map((m) => String(m.mode)),
+          names: spilling.map((m) => `plant mode ${m.mode}`), tags: spilling.map((m, k) => (k < TAGGED ? String(m.mode) : "")),
         }] : []),
       ],
       vlines: [{ x: 0, color: "ref" }],
       xRange: [left, right],
       xPad: 0.06,
-      constant: { x: linearPart(upper.map(([re]) => re)) },
+      constant: { x: constant },
     });
-    this.text.textContent = verdictOf(analysis) + (beyond ? ` ${beyond} real eigenvalue${beyond > 1 ? "s lie" : " lies"} further left, outside the view (zoom out).` : "");
+    const thin = drawn.closed.length < upper.length
+      ? ` The figure draws ${drawn.closed.length} of the ${upper.length} eigenvalues with Im ≥ 0: one per cell of a fine grid over it, and every one right of its open-loop value (zoom shows only these).`
+      : "";
+    this.text.textContent = verdictOf(analysis) + (beyond ? ` ${beyond} real eigenvalue${beyond > 1 ? "s lie" : " lies"} further left, outside the view (zoom out).` : "") + thin;
     this.plot.describe(this.text.textContent);
   }
 

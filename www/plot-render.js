@@ -123,7 +123,17 @@ export function render(plot, ctx, width, height, highlight = null, theme = THEME
       ctx.font = "600 10px system-ui, sans-serif";
       ctx.textAlign = "left";
       ctx.textBaseline = "bottom";
-      s.tags.forEach((tag, k) => tag && ctx.fillText(tag, x(s.x[k]) + 5, y(s.y[k]) - 3));
+      // in the order given (the caller's most important first), each tag
+      // only where it does not overlap one already drawn
+      const placed = [];
+      s.tags.forEach((tag, k) => {
+        if (!tag) return;
+        const [left, baseline] = [x(s.x[k]) + 5, y(s.y[k]) - 3];
+        const box = [left, baseline - 11, left + ctx.measureText(tag).width, baseline];
+        if (placed.some((b) => box[0] < b[2] && b[0] < box[2] && box[1] < b[3] && b[1] < box[3])) return;
+        placed.push(box);
+        ctx.fillText(tag, left, baseline);
+      });
     }
   });
   ctx.setLineDash([]);

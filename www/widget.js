@@ -361,7 +361,7 @@ export class Widget {
       const percent = this.progress === null ? "" : ` ${Math.round(100 * this.progress)} %`;
       this.status.textContent = `computing…${percent} ${((performance.now() - started) / 1000).toFixed(1)} s`;
       this.status.classList.add("bo-busy");
-    }, 150);
+    }, 100);
     const result = await this.computer.request(requestFor(scenario), (fraction) => {
       if (serial === this.serial) this.progress = fraction;
     });

@@ -182,7 +182,7 @@ impl Feedback {
 }
 
 fn nearest(values: &[C64], target: C64) -> C64 {
-    *values.iter().min_by(|a, b| (*a - target).norm().total_cmp(&(*b - target).norm())).expect("a spectrum")
+    *values.iter().min_by(|a, b| (*a - target).norm_sqr().total_cmp(&(*b - target).norm_sqr())).expect("a spectrum")
 }
 
 /// The loop's blocks in balanced coordinates, each product formed once.

@@ -226,6 +226,12 @@ pub fn eigenvector(system: &Bordered, lambda: C64, scale: f64) -> Option<(Vec<C6
         let shift = lambda + C64::new(delta, delta);
         let Some(at) = system.at(shift) else { continue };
         let Some(first) = at.solve(&start).and_then(unit) else { continue };
+        // one step amplifies the eigenvector over the rest by about
+        // 1/delta: mostly enough; a second where it is not
+        let r = residual(&first);
+        if r <= 64.0 * f64::EPSILON * (lambda.norm() + scale) {
+            return Some((first, r));
+        }
         let Some(second) = at.solve(&first).and_then(unit) else { continue };
         let r = residual(&second);
         return Some((second, r));

@@ -12,13 +12,18 @@ type C64 = Complex<f64>;
 /// M in Hessenberg form, for solves at many shifts.
 pub struct Shifted {
     q: DMatrix<f64>,
-    h: DMatrix<f64>,
+    n: usize,
+    /// -H row by row from the subdiagonal on (row i holds columns
+    /// i - 1.. n, row 0 columns 0..n): what each solve copies
+    rows: Vec<f64>,
 }
 
 impl Shifted {
     pub fn new(m: DMatrix<f64>) -> Self {
         let (q, h) = m.hessenberg().unpack();
-        Shifted { q, h }
+        let n = h.nrows();
+        let rows = (0..n).flat_map(|i| (i.saturating_sub(1)..n).map(|j| -h[(i, j)]).collect::<Vec<_>>()).collect();
+        Shifted { q, n, rows }
     }
 
     /// Q^T R: a right-hand side in the Hessenberg coordinates, computed once.
@@ -42,30 +47,42 @@ impl Shifted {
     }
 
     /// Y = (sI - H)^-1 R for R in the Hessenberg coordinates ([`reduce`]);
-    /// None when sI - H is singular to working precision.
+    /// None when sI - H is singular to working precision. The elimination
+    /// runs on rows held contiguous, pivots compared by |re| + |im| (as
+    /// LAPACK's cabs1: no square roots in the sweep).
     pub fn solve(&self, s: C64, r: DMatrix<C64>) -> Option<DMatrix<C64>> {
-        let n = self.h.nrows();
-        let mut a: DMatrix<C64> = self.h.map(|v| C64::new(-v, 0.0));
+        let n = self.n;
+        let cabs1 = |z: C64| z.re.abs() + z.im.abs();
+        // sI - H, row-major (below the subdiagonal never read)
+        let mut a: Vec<C64> = vec![C64::new(0.0, 0.0); n * n];
+        let mut from = 0;
         for i in 0..n {
-            a[(i, i)] += s;
+            let first = i.saturating_sub(1);
+            let row = &self.rows[from..from + n - first];
+            for (x, &v) in a[i * n + first..(i + 1) * n].iter_mut().zip(row) {
+                *x = C64::new(v, 0.0);
+            }
+            a[i * n + i] += s;
+            from += n - first;
         }
         let mut r = r;
-        let scale = a.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let scale = a.iter().fold(0.0f64, |m, &z| if cabs1(z) > m { cabs1(z) } else { m });
         // eliminate the subdiagonal, column by column
         for k in 0..n.saturating_sub(1) {
-            if a[(k + 1, k)].norm() > a[(k, k)].norm() {
-                a.swap_rows(k, k + 1);
+            if cabs1(a[(k + 1) * n + k]) > cabs1(a[k * n + k]) {
+                let (upper, lower) = a.split_at_mut((k + 1) * n);
+                upper[k * n + k..].swap_with_slice(&mut lower[k..n]);
                 r.swap_rows(k, k + 1);
             }
-            let pivot = a[(k, k)];
-            if pivot.norm() <= f64::EPSILON * scale {
+            let pivot = a[k * n + k];
+            if cabs1(pivot) <= f64::EPSILON * scale {
                 return None;
             }
-            let factor = a[(k + 1, k)] / pivot;
+            let factor = a[(k + 1) * n + k] / pivot;
             if factor != C64::new(0.0, 0.0) {
-                for j in k..n {
-                    let v = a[(k, j)];
-                    a[(k + 1, j)] -= factor * v;
+                let (upper, lower) = a.split_at_mut((k + 1) * n);
+                for (below, &above) in lower[k..n].iter_mut().zip(&upper[k * n + k..]) {
+                    *below -= factor * above;
                 }
                 for j in 0..r.ncols() {
                     let v = r[(k, j)];
@@ -73,17 +90,16 @@ impl Shifted {
                 }
             }
         }
-        if n > 0 && a[(n - 1, n - 1)].norm() <= f64::EPSILON * scale {
+        if n > 0 && cabs1(a[n * n - 1]) <= f64::EPSILON * scale {
             return None;
         }
         // back substitution
-        for j in 0..r.ncols() {
+        for mut column in r.column_iter_mut() {
+            let x = column.as_mut_slice();
             for i in (0..n).rev() {
-                let mut v = r[(i, j)];
-                for k in i + 1..n {
-                    v -= a[(i, k)] * r[(k, j)];
-                }
-                r[(i, j)] = v / a[(i, i)];
+                let row = &a[i * n..(i + 1) * n];
+                let tail: C64 = row[i + 1..].iter().zip(&x[i + 1..]).map(|(p, v)| p * v).sum();
+                x[i] = (x[i] - tail) / row[i];
             }
         }
         Some(r)

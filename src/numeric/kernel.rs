@@ -25,11 +25,17 @@ pub fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// Products with Phi up to this many entries (128 KiB, within a core's L2)
+/// run as [`register_tiles`]; larger ones as [`packed_panels`], which keep
+/// a panel of Phi in L1 for a whole block of columns.
+const CACHED_ENTRIES: usize = 16384;
+
 /// Y = Phi X for a column-major Phi of `rows` rows (rows x inner) and
-/// column-major X (inner x w), Y (rows x w): register tiles of four rows by
-/// two columns (eight accumulators, six loads per eight multiply-adds)
-/// without packing, for targets where matrixmultiply has only its scalar
-/// fallback (wasm).
+/// column-major X (inner x w), Y (rows x w), for targets where
+/// matrixmultiply has only its scalar fallback (wasm): register tiles over
+/// Phi in place where it stays in cache, packed panels where it does not
+/// (a loop's eigenvectors, d up to 4040: 130 MB, once per block of samples
+/// instead of once per two samples).
 pub fn block_product(phi: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
     if rows == 0 {
         return;
@@ -40,6 +46,74 @@ pub fn block_product(phi: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
         y.fill(0.0);
         return;
     }
+    if phi.len() <= CACHED_ENTRIES {
+        register_tiles(phi, rows, inner, x, y);
+    } else {
+        packed_panels(phi, rows, inner, x, y);
+    }
+}
+
+/// Rows of a packed panel, columns of X per register tile, and the depth of
+/// a panel (PANEL_ROWS x PANEL_DEPTH doubles: 8 KiB).
+const PANEL_ROWS: usize = 4;
+const PANEL_COLUMNS: usize = 4;
+const PANEL_DEPTH: usize = 256;
+
+/// Y = Phi X by panels: Phi's rows i..i+4 over inner columns k..k+256
+/// copied contiguous (8 KiB, in L1), then swept against every column of X
+/// in tiles of four (sixteen accumulators, two vector loads of Phi and four
+/// of X per sixteen multiply-adds); Y accumulates over the depth.
+fn packed_panels(phi: &[f64], rows: usize, inner: usize, x: &[f64], y: &mut [f64]) {
+    let width = x.len() / inner;
+    y[..rows * width].fill(0.0);
+    let mut panel = [0.0f64; PANEL_ROWS * PANEL_DEPTH];
+    for k0 in (0..inner).step_by(PANEL_DEPTH) {
+        let depth = PANEL_DEPTH.min(inner - k0);
+        for i0 in (0..rows).step_by(PANEL_ROWS) {
+            let height = PANEL_ROWS.min(rows - i0);
+            for (kk, packed) in panel.chunks_exact_mut(PANEL_ROWS).take(depth).enumerate() {
+                let column = &phi[(k0 + kk) * rows + i0..][..height];
+                packed[..height].copy_from_slice(column);
+                packed[height..].fill(0.0);
+            }
+            let a = &panel[..depth * PANEL_ROWS];
+            let segment = |j: usize| &x[j * inner + k0..][..depth];
+            let mut j = 0;
+            while j + PANEL_COLUMNS <= width {
+                let mut acc = [[0.0f64; PANEL_ROWS]; PANEL_COLUMNS];
+                for ((((a4, &b0), &b1), &b2), &b3) in a.chunks_exact(PANEL_ROWS).zip(segment(j)).zip(segment(j + 1)).zip(segment(j + 2)).zip(segment(j + 3)) {
+                    for r in 0..PANEL_ROWS {
+                        acc[0][r] += a4[r] * b0;
+                        acc[1][r] += a4[r] * b1;
+                        acc[2][r] += a4[r] * b2;
+                        acc[3][r] += a4[r] * b3;
+                    }
+                }
+                for (c, sums) in acc.iter().enumerate() {
+                    for (yi, s) in y[(j + c) * rows + i0..][..height].iter_mut().zip(sums) {
+                        *yi += s;
+                    }
+                }
+                j += PANEL_COLUMNS;
+            }
+            for j in j..width {
+                let mut sums = [0.0f64; PANEL_ROWS];
+                for (a4, &b) in a.chunks_exact(PANEL_ROWS).zip(segment(j)) {
+                    for r in 0..PANEL_ROWS {
+                        sums[r] += a4[r] * b;
+                    }
+                }
+                for (yi, s) in y[j * rows + i0..][..height].iter_mut().zip(&sums) {
+                    *yi += s;
+                }
+            }
+        }
+    }
+}
+
+/// Y = Phi X with Phi in place: register tiles of four rows by two columns
+/// (eight accumulators, six loads per eight multiply-adds) without packing.
+fn register_tiles(phi: &[f64], rows: usize, inner: usize, x: &[f64], y: &mut [f64]) {
     let tile_rows = rows - rows % 4;
     let mut columns_x = x.chunks_exact(inner);
     let mut columns_y = y.chunks_exact_mut(rows);
@@ -106,3 +180,40 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
 
 /// Outputs up to this length accumulate on the stack in [`apply`].
 const SMALL_DIMENSION: usize = 16;
+
+#[cfg(test)]
+mod tests {
+    use super::block_product;
+
+    /// A fixed pseudo-random stream in [-1, 1).
+    fn stream(seed: u64, count: usize) -> Vec<f64> {
+        let mut state = seed;
+        (0..count)
+            .map(|_| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// Both kernels (in place and packed) against the triple loop, on shapes
+    /// with every remainder of the tiles and depths beyond one panel.
+    #[test]
+    fn block_product_is_the_matrix_product() {
+        for (case, &(rows, inner, width)) in
+            [(1, 1, 1), (3, 5, 7), (8, 8, 2), (13, 9, 3), (130, 130, 9), (131, 257, 6), (300, 600, 5), (7, 3000, 4), (4040, 5, 3)].iter().enumerate()
+        {
+            let phi = stream(case as u64, rows * inner);
+            let x = stream(100 + case as u64, inner * width);
+            let mut y = vec![f64::NAN; rows * width];
+            block_product(&phi, rows, &x, &mut y);
+            for j in 0..width {
+                for i in 0..rows {
+                    let exact: f64 = (0..inner).map(|k| phi[k * rows + i] * x[j * inner + k]).sum();
+                    let size: f64 = (0..inner).map(|k| (phi[k * rows + i] * x[j * inner + k]).abs()).sum();
+                    assert!((y[j * rows + i] - exact).abs() <= 1e-14 * size, "{rows} x {inner} x {width} at ({i}, {j})");
+                }
+            }
+        }
+    }
+}

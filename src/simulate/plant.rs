@@ -10,9 +10,11 @@ use crate::simulate::propagate::propagate;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
-/// Plant modes propagated together (sharing the exosystem): enough for the
-/// blocked products to pay, few enough that the block-diagonal work stays small.
-const PLANT_GROUP: usize = 8;
+/// Plant modes propagated together (sharing the exosystem): one, so that
+/// each sample costs (2 + exo)^2 per mode, not (2 g + exo)^2 per g modes
+/// (measured in wasm: the paper preset and N = 20 over 20001 samples a few
+/// per cent faster than groups of 8, BENCHMARKS.md).
+const PLANT_GROUP: usize = 1;
 /// The plant's modal coordinates q_j(t_k), p_j(t_k): independent of the
 /// sensors and the observer, so a change of gains reuses them (shared, not
 /// copied, with the simulations that report them).
@@ -51,13 +53,19 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         rotations.extend(exo.rotations_at(g));
         let scale = balanced::scale(&plant.lambda[group.clone()], exo.dimension);
         let states = crate::progress::part(first / PLANT_GROUP, groups, || propagate(&mg, &scale, &rotations, &x0, h, samples, &exo.onsets_at(g), None, None));
-        for r in 0..group.len() {
-            // times 1/scale as the error's series are read (ErrorSeries), so
-            // that equal q and Delta give q_hat = 0 exactly
-            let inverse_omega = 1.0 / scale[2 * r];
-            q.push(states.row(2 * r).iter().map(|x| x * inverse_omega).collect::<Vec<f64>>());
-            p.push(states.row(2 * r + 1).iter().copied().collect::<Vec<f64>>());
+        // times 1/scale as the error's series are read (ErrorSeries), so
+        // that equal q and Delta give q_hat = 0 exactly; read column by
+        // column (the states are column-major)
+        let inverse_omega: Vec<f64> = (0..group.len()).map(|r| 1.0 / scale[2 * r]).collect();
+        let (mut gq, mut gp): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (0..group.len()).map(|_| (Vec::with_capacity(samples), Vec::with_capacity(samples))).unzip();
+        for column in states.as_slice().chunks_exact(d) {
+            for (r, ((qr, pr), w)) in gq.iter_mut().zip(&mut gp).zip(&inverse_omega).enumerate() {
+                qr.push(column[2 * r] * w);
+                pr.push(column[2 * r + 1]);
+            }
         }
+        q.extend(gq);
+        p.extend(gp);
     }
 
     PlantResponse { q: Arc::new(q), p: Arc::new(p) }

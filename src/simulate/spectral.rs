@@ -182,7 +182,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
         let real = lambda.im == 0.0;
         if real {
             for x in [&mut v, &mut w] {
-                let largest = x.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
+                let largest = x.iter().copied().max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))?;
                 let phase = largest.conj() / largest.norm();
                 x.iter_mut().for_each(|z| *z = C64::new((*z * phase).re, 0.0));
             }
@@ -196,7 +196,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
         for (coefficient, jump) in jump_coefficients.iter_mut().zip(&jumps) {
             coefficient.push(dot(&w, &jump.2) / norm);
         }
-        let largest = v.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let largest = v.iter().map(|z| z.norm_sqr()).fold(0.0, f64::max).sqrt();
         amplification += (if real { 1.0 } else { 2.0 }) * c.norm() * largest;
         coefficients.push(c);
         if real {

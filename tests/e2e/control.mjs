@@ -5,7 +5,7 @@
 
 import assert from "node:assert/strict";
 
-export async function controlTests({ test, newPage, ready, artifacts, fill }) {
+export async function controlTests({ test, newPage, ready, artifacts, fill, base }) {
   const figure = (page, role) => page.locator(`[data-role="${role}"] .bo-plot`).first();
   const verdict = (page) => page.textContent('[data-role="control-verdict"]');
   const analysis = (page, pick) => page.evaluate(pick, null);
@@ -125,6 +125,27 @@ export async function controlTests({ test, newPage, ready, artifacts, fill }) {
     const reshaped = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.getScenario().control.K);
     assert.deepEqual(reshaped.map((r) => r.length), [8]);
     assert.deepEqual(reshaped[0], given[0].slice(0, 8));
+    await page.close();
+  });
+
+  await test("a plant of 1200 modes with feedback: hundreds of spillover modes summarised, the worst named, the figure thinned", async () => {
+    const scenario = {
+      modes: 2, actuators: [{ kind: "piezo_patch", from: 0.2, to: 0.9 }], input: { torques: [{ kind: "zero" }] }, observer: { gamma: [3e5] },
+      control: { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 }, simulation: { plant_modes: 1200, horizon: 0.01, samples: 101 },
+    };
+    const page = await newPage(`${base}#scenario=${encodeURIComponent(JSON.stringify(scenario))}`);
+    const c = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control);
+    assert.equal(c.closed_loop_eigenvalues.length, 2 * 1200 + 4);
+    assert.ok(c.spillover_modes.length > 100, `${c.spillover_modes.length} spillover modes`);
+    const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
+    const text = await verdict(page);
+    assert.ok(text.includes(`Spillover destabilises ${c.spillover_modes.length} plant modes (`), text);
+    assert.ok(text.includes(`those that moved furthest numbered in the figure; the worst, mode ${worst.mode},`), text);
+    const upper = c.closed_loop_eigenvalues.filter(([, im]) => im >= 0).length;
+    const drawn = Number(/The figure draws (\d+) of the (\d+) eigenvalues/.exec(text)?.[1]);
+    assert.ok(drawn >= c.spillover_modes.length && drawn < upper, `${drawn} of ${upper} drawn`);
+    assert.equal(await figure(page, "closed-loop").getAttribute("data-state"), "drawn");
+    await page.locator('[data-role="closed-loop"]').screenshot({ path: `${artifacts}control-1200-modes.png` });
     await page.close();
   });
 

@@ -250,7 +250,7 @@ await test("two widgets embed on one page", async () => {
 });
 
 await truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas });
-await controlTests({ test, newPage, ready, artifacts, fill });
+await controlTests({ test, newPage, ready, artifacts, fill, base });
 await frequencyTests({ test, newPage, ready, artifacts, fill });
 await storyTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
 await pathTests({ test, newPage, ready, base, artifacts, fill, browser, suite });
