@@ -46,6 +46,25 @@ impl Shifted {
         split_product(y, |part| &self.q * part)
     }
 
+    /// The dimension of M.
+    pub fn dimension(&self) -> usize {
+        self.n
+    }
+
+    /// H y for y in the Hessenberg coordinates.
+    pub fn times(&self, y: &[C64]) -> Vec<C64> {
+        let n = self.n;
+        let mut out = vec![C64::new(0.0, 0.0); n];
+        let mut from = 0;
+        for (i, o) in out.iter_mut().enumerate() {
+            let first = i.saturating_sub(1);
+            let row = &self.rows[from..from + n - first];
+            *o = -row.iter().zip(&y[first..]).map(|(&h, v)| v * h).sum::<C64>();
+            from += n - first;
+        }
+        out
+    }
+
     /// Y = (sI - H)^-1 R for R in the Hessenberg coordinates ([`reduce`]);
     /// None when sI - H is singular to working precision. The elimination
     /// runs on rows held contiguous, pivots compared by |re| + |im| (as

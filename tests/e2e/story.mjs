@@ -158,7 +158,8 @@ export async function pathTests({ test, newPage, ready, base, artifacts, browser
     assert.deepEqual(spill, [4, 8, 10]);
     assert.match(await say(page), /pushes plant modes 4, 8, 10 right of the axis \(✕, numbered\): the loop grows at 0\.178/);
     const tags = await w(page, () => document.querySelector(".bo-widget").beamObserver.figure("closed-loop").plot.data.series.find((s) => s.tags).tags);
-    assert.deepEqual(tags, ["4", "8", "10"], "the crosses carry their mode numbers");
+    // (furthest right first: where tags would overlap, theirs are drawn)
+    assert.deepEqual([...tags].sort((a, b) => a - b), ["4", "8", "10"], "the crosses carry their mode numbers");
     await page.screenshot({ path: `${artifacts}guide-spillover.png` });
 
     // the user goes on: with feedback on, fewer observer modes keep the plant's 12
