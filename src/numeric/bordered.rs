@@ -206,8 +206,9 @@ impl At<'_> {
 /// The eigenvector of L at its eigenvalue `lambda` (known to rounding), by
 /// inverse iteration from a fixed start a few roundings off it: the
 /// vector, normalised to unit 2-norm, and its residual |L v - lambda v|;
-/// None where every shift tried is singular.
-pub fn eigenvector(system: &Bordered, lambda: C64, scale: f64) -> Option<(Vec<C64>, f64)> {
+/// None where every shift tried is singular. The rows `fixed` are held at
+/// 0 (the iteration runs in that invariant subspace, where L has one).
+pub fn eigenvector(system: &Bordered, lambda: C64, fixed: std::ops::Range<usize>) -> Option<(Vec<C64>, f64)> {
     let d = system.dimension();
     // a start with no structure the loop could share (a fixed sequence)
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -215,23 +216,26 @@ pub fn eigenvector(system: &Bordered, lambda: C64, scale: f64) -> Option<(Vec<C6
         seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
         ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
     };
-    let start: Vec<C64> = (0..d).map(|_| C64::new(next(), next())).collect();
-    let unit = |v: Vec<C64>| -> Option<Vec<C64>> {
+    let mut start: Vec<C64> = (0..d).map(|_| C64::new(next(), next())).collect();
+    start[fixed.clone()].fill(C64::new(0.0, 0.0));
+    let unit = |mut v: Vec<C64>| -> Option<Vec<C64>> {
+        v[fixed.clone()].fill(C64::new(0.0, 0.0));
         let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         (norm.is_finite() && norm > 0.0).then(|| v.into_iter().map(|z| z / norm).collect())
     };
     let residual = |v: &[C64]| -> f64 { system.apply(v).iter().zip(v).map(|(lv, x)| (lv - lambda * x).norm_sqr()).sum::<f64>().sqrt() };
+    // the shift a few roundings off lambda where the solve sees it: the
+    // core's entries or lambda's own size, not the loop's largest
+    // eigenvalue (`scale`, 5e7 at 2000 plant modes), so that a neighbour a
+    // small gap away (a slow observer's error eigenvalue beside its plant
+    // mode's) is damped by gap / delta per step; two steps (a small
+    // residual after one does not say the neighbour is gone)
+    let local = lambda.norm() + system.core.amax();
     for offset in [1e2, 1e4, 1e6] {
-        let delta = offset * f64::EPSILON * (lambda.norm() + scale);
+        let delta = offset * f64::EPSILON * local;
         let shift = lambda + C64::new(delta, delta);
         let Some(at) = system.at(shift) else { continue };
         let Some(first) = at.solve(&start).and_then(unit) else { continue };
-        // one step amplifies the eigenvector over the rest by about
-        // 1/delta: mostly enough; a second where it is not
-        let r = residual(&first);
-        if r <= 64.0 * f64::EPSILON * (lambda.norm() + scale) {
-            return Some((first, r));
-        }
         let Some(second) = at.solve(&first).and_then(unit) else { continue };
         let r = residual(&second);
         return Some((second, r));
@@ -295,7 +299,7 @@ mod tests {
                 assert!((back[i] - x[i]).norm() < 1e-12, "solve {i}: {} vs {}", back[i], x[i]);
             }
             for lambda in matrix.complex_eigenvalues().iter() {
-                let (v, r) = eigenvector(&system, *lambda, matrix.amax()).expect("eigenvector");
+                let (v, r) = eigenvector(&system, *lambda, 0..0).expect("eigenvector");
                 assert!(r < 1e-12, "{lambda}: residual {r}");
                 assert!((v.iter().map(|z| z.norm_sqr()).sum::<f64>() - 1.0).abs() < 1e-12);
             }

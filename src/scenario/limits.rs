@@ -307,15 +307,32 @@ impl Demand {
         let k = sim.samples as f64;
         let exo = 2.0 * self.sines as f64 + self.steps as f64;
         let onsets = self.steps as f64;
-        // the plant in groups of 8 modes sharing the exosystem
-        let groups = (p / 8.0).ceil();
-        let dg = 2.0 * p.min(8.0) + exo;
+        // the plant mode by mode, each with the exosystem
+        let groups = p;
+        let dg = 2.0 + exo;
         let plant = groups * (expm(dg) + k * dg * dg);
-        // the error: [e] alone, or [e; z_rest; exosystem] with 2N rows
-        // propagated; with feedback the loop's propagation replaces it
-        // (the control share)
-        let d = if sim.plant_modes > self.modes { 2.0 * p + exo } else { 2.0 * n };
-        let error = if self.control { 0.0 } else { expm(d) + k * 2.0 * n * d };
+        // the error: [e] alone, or with spillover by the loop's eigenvectors
+        // at K = 0 (as the control share's: per eigenvalue, right and left,
+        // solves of the 4N core and the residual blocks' sums; then 2N rows
+        // of V per sample), and where they are not trusted [e; z_rest;
+        // exosystem] with 2N rows propagated (only where its exponential
+        // fits); with feedback the loop's propagation replaces it (the
+        // control share)
+        let spillover = sim.plant_modes > self.modes;
+        let d = if spillover { 2.0 * p + exo } else { 2.0 * n };
+        let error = if self.control {
+            0.0
+        } else if spillover {
+            let (core, inputs, rest) = (4.0 * n, 1.0 + self.actuators as f64, p - n);
+            let dl = 2.0 * p + 2.0 * n;
+            let eigenvectors = dl * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
+            let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
+            let products = k * (2.0 * 2.0 * n * (dl + exo) + 12.0 * dl);
+            let fallback = if dense_loop_fits(d as usize) { expm(d) + k * 2.0 * n * d } else { 0.0 };
+            10.0 * core.powi(3) + eigenvectors + particular + products + fallback
+        } else {
+            expm(d) + k * 2.0 * n * d
+        };
         let series = k * (12.0 * n + 2.0 * s * (p + n));
         let modal = if sim.modal_series { 2.0 * p + 2.0 * n } else { 0.0 };
         let kept = k * (5.0 + n + modal + 2.0 * s);

@@ -284,8 +284,7 @@ impl Scenario {
         let actuators = read_actuators(field("actuators"), &beam)?;
         let gamma = read_gamma(field("observer"), sensors.len())?;
         let input = read_input(field("input"), actuators.len())?;
-        let feedback = field("control").is_some_and(|(_, v)| !matches!(v, Json::Null));
-        let simulation = read_simulation(field("simulation"), modes, feedback)?;
+        let simulation = read_simulation(field("simulation"), modes)?;
         if let Some(spec) = &simulation {
             resolvable_phases(&beam, spec, &input)?;
         }

@@ -437,11 +437,11 @@ pub(super) fn read_initial(value: Option<(&str, &Json)>, modes: usize, plant_mod
     Ok(initial)
 }
 
-/// The simulation; `feedback` when the scenario has `control`: a loop with
-/// spillover is simulated by its eigenvectors (simulate/spectral.rs) and
-/// takes plants up to MAX_MODES, within the work model; any other
-/// simulation at most MAX_SIMULATED_MODES.
-pub(super) fn read_simulation(value: Option<(&str, &Json)>, modes: usize, feedback: bool) -> Result<Option<SimulationSpec>, InputError> {
+/// The simulation: a plant with modes beyond the observer's (spillover, with
+/// feedback or without) is simulated by the loop's eigenvectors
+/// (simulate/spectral.rs) and takes plants up to MAX_MODES, within the work
+/// model; any other simulation at most MAX_SIMULATED_MODES.
+pub(super) fn read_simulation(value: Option<(&str, &Json)>, modes: usize) -> Result<Option<SimulationSpec>, InputError> {
     let mut spec = SimulationSpec { horizon: 20.0, samples: 2001, plant_modes: modes, field: None };
     let path = "simulation";
     let entries = match value {
@@ -465,14 +465,14 @@ pub(super) fn read_simulation(value: Option<(&str, &Json)>, modes: usize, feedba
         let p = join(path, "plant_modes");
         spec.plant_modes = Field { path: &p, value: v }.integer(modes, MAX_MODES)?;
     }
-    let by_eigenvectors = feedback && spec.plant_modes > modes && modes <= MAX_SIMULATED_MODES;
+    let by_eigenvectors = spec.plant_modes > modes && modes <= MAX_SIMULATED_MODES;
     if spec.plant_modes > MAX_SIMULATED_MODES && !by_eigenvectors {
         return Err(InputError::new(
             join(path, "plant_modes"),
             format!(
                 "a simulation propagates at most {MAX_SIMULATED_MODES} modes (got {}); \
                  use \"simulation\": false to analyse more modes without simulating \
-                 (with feedback, a plant of up to {MAX_MODES} modes beyond the observer's is simulated by the loop's eigenvectors)",
+                 (a plant of up to {MAX_MODES} modes beyond an observer of at most {MAX_SIMULATED_MODES} is simulated by the loop's eigenvectors)",
                 spec.plant_modes
             ),
         ));

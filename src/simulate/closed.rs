@@ -27,7 +27,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
     let (t, h) = time_grid(spec);
     let exo = Exosystem::new(run.input);
     let nh = 2 * n;
-    let modal = if total > n { spectral::simulate(lp, run, gain) } else { None };
+    let modal = if total > n { spectral::simulate(lp, run, gain, spectral::Wanted::All) } else { None };
     let propagation = if modal.is_some() { "eigenvectors" } else { "exponential" };
     let states = match modal {
         Some(states) => states,

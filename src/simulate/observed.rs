@@ -1,9 +1,13 @@
 //! Theorem 1's observer against the plant without feedback: the error
 //! e = z_N - z_hat obeys e' = (A - FC) e - F C_rest z_rest, where z_rest are
 //! the plant modes beyond the observer's N (spillover). Without spillover
-//! e_{k+1} = exp((A - FC) h) e_k in closed form; with it, [e; z_rest;
-//! exosystem] is one autonomous linear system whose lower part is the
-//! plant's own (known) response.
+//! e_{k+1} = exp((A - FC) h) e_k in closed form; with it the error is read
+//! off the loop's eigenvectors at K = 0 (simulate/spectral.rs: its
+//! eigenvalues are the plant's poles and the error's, known; 2N rows of V
+//! per sample), or where they are not a trusted basis, [e; z_rest;
+//! exosystem] is propagated as one autonomous linear system whose lower
+//! part is the plant's own (known) response (the dense exponential, within
+//! the work model).
 
 use crate::error::InputError;
 use crate::estimate::modal::Modal;
@@ -15,7 +19,7 @@ use crate::simulate::exosystem::Exosystem;
 use crate::simulate::plant::PlantResponse;
 use crate::simulate::propagate::propagate;
 use crate::simulate::series::{Simulation, assemble, initial_error, lyapunov_holds, time_grid};
-use crate::simulate::{Loop, Run};
+use crate::simulate::{Loop, Run, spectral};
 use nalgebra::{DMatrix, DVector};
 
 /// Theorem 1's observer of the first N modes against the plant without
@@ -42,9 +46,21 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
     // the balanced states and their scale, the error's 2n first
-    let (errors, scale) = if rest == 0 {
-        (error_response(observer_model, observer, &e0, h, samples), balanced::scale(&plant.lambda[..n], 0))
+    let by_eigenvectors = if rest == 0 { None } else { error_by_eigenvectors(lp, run) };
+    let (errors, rows, scale) = if rest == 0 {
+        let errors = error_response(observer_model, observer, &e0, h, samples);
+        let rows = errors.nrows();
+        (errors.as_slice().to_vec(), rows, balanced::scale(&plant.lambda[..n], 0))
+    } else if let Some(errors) = by_eigenvectors {
+        (errors, ne, balanced::scale(&plant.lambda[..n], 0))
     } else {
+        let dimension = ne + nr + exo.dimension;
+        if !crate::scenario::limits::dense_loop_fits(dimension) {
+            return Err(InputError::new(
+                "simulation.plant_modes",
+                format!("the plant's and the error's eigenvectors are not a trusted basis for this simulation (near-parallel eigenvectors, or rounding amplified beyond 1e6), and a dense exponential of its {dimension} states is beyond one analysis's work: lower simulation.plant_modes"),
+            ));
+        }
         let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
         mx.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(observer_model, f));
@@ -66,12 +82,26 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        (propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None), scale)
+        let errors = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
+        let rows = errors.nrows();
+        (errors.as_slice().to_vec(), rows, scale)
     };
 
-    let simulation = assemble(lp, spec, t, errors.as_slice(), errors.nrows(), &scale, q, p);
+    let simulation = assemble(lp, spec, t, &errors, rows, &scale, q, p);
     verify(&simulation, plant, observer, input, initial, n)?;
     Ok(simulation)
+}
+
+/// The error e(t_k) with spillover (2N balanced states per sample) from
+/// the loop's eigenvectors at K = 0, or None where they are not trusted.
+fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<Vec<f64>> {
+    let plant = lp.plant;
+    let zero = DMatrix::zeros(plant.inputs(), 2 * lp.n());
+    let poles = balanced::Balanced::of(plant);
+    // the residual modes' poles and the error's (z_N stays out: Wanted::Error)
+    let eigenvalues: Vec<_> = (lp.n()..plant.modes()).flat_map(|j| poles.poles(j)).chain(lp.observer.error_eigenvalues.iter().copied()).collect();
+    let open = Loop { gain: Some(&zero), eigenvalues: &eigenvalues, ..*lp };
+    spectral::simulate(&open, run, &zero, spectral::Wanted::Error).map(|states| states.errors)
 }
 
 /// e(t_k) of the error e' = (A - FC) e without spillover, balanced (omega_j

@@ -99,9 +99,25 @@ fn bordered(lp: &Loop, gain: &DMatrix<f64>, rest: &balanced::Balanced) -> (Borde
     (Bordered::new(core, p, q, blocks, c, b, [1.0, 0.0], [0.0, 1.0]), drives)
 }
 
+/// What a simulation by eigenvectors computes at each sample.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Wanted {
+    /// every plant mode and the error (the loop with feedback)
+    All,
+    /// the error alone, without feedback (K = 0): the plant's first N modes
+    /// then move on their own (z_N = 0 is invariant under the loop and its
+    /// transpose), so the expansion runs in that subspace, over the error's
+    /// and the residual modes' eigenvalues only (`Loop::eigenvalues` lists
+    /// just those), and reads 2N rows of V per sample instead of d. A
+    /// plant mode barely seen has an error eigenvalue next to its own: kept
+    /// out, they cannot mix.
+    Error,
+}
+
 /// The loop simulated by its eigenvectors (module doc), or None where they
-/// are not a trusted basis.
-pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
+/// are not a trusted basis. With [`Wanted::Error`] the states' q and p are
+/// empty.
+pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Option<States> {
     let (plant, n) = (lp.plant, lp.n());
     let total = plant.modes();
     let samples = run.spec.samples;
@@ -112,21 +128,27 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
     let d = system.dimension();
     let transposed = system.transpose();
     let scale = eigenvalues.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    // the rows held at 0: z_N's without feedback (Wanted::Error)
+    let fixed = if wanted == Wanted::Error { 0..2 * n } else { 0..0 };
+    let skipped = fixed.len();
     // the particular solutions: one or two columns per input signal, in
     // the exosystem's state order
     let exo = Exosystem::new(run.input);
     let mut particular: Vec<Vec<f64>> = Vec::with_capacity(exo.dimension);
     for (i, signal) in run.input.signals().enumerate() {
-        let f: Vec<C64> = drives[i].iter().map(|&v| C64::new(v, 0.0)).collect();
+        let mut f: Vec<C64> = drives[i].iter().map(|&v| C64::new(v, 0.0)).collect();
+        f[fixed.clone()].fill(C64::new(0.0, 0.0));
         match *signal {
             Signal::Zero => {}
             Signal::Sine { omega, .. } => {
-                let x = system.at(C64::new(0.0, omega))?.solve(&f)?;
+                let mut x = system.at(C64::new(0.0, omega))?.solve(&f)?;
+                x[fixed.clone()].fill(C64::new(0.0, 0.0));
                 particular.push(x.iter().map(|z| z.re).collect());
                 particular.push(x.iter().map(|z| z.im).collect());
             }
             Signal::Step { .. } => {
-                let x = system.at(C64::new(0.0, 0.0))?.solve(&f)?;
+                let mut x = system.at(C64::new(0.0, 0.0))?.solve(&f)?;
+                x[fixed.clone()].fill(C64::new(0.0, 0.0));
                 particular.push(x.iter().map(|z| z.re).collect());
             }
         }
@@ -141,6 +163,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
     for (r, e) in initial_error(run.initial, n).into_iter().enumerate() {
         x0[2 * n + r] = bal.scale[r] * e;
     }
+    x0[fixed.clone()].fill(0.0);
     // the homogeneous part's initial state, and its jumps at the onsets
     let mut homogeneous = x0.clone();
     for (column, &value) in particular.iter().zip(&exo.initial) {
@@ -160,10 +183,11 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
     // the eigenvectors: the upper half plane's and the real ones
     let chosen: Vec<C64> = eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect();
     let columns: usize = chosen.iter().map(|z| if z.im > 0.0 { 2 } else { 1 }).sum();
-    if columns != d {
+    if columns + skipped != d {
         return None;
     }
-    let width = d + particular.len();
+    let basis = d - skipped;
+    let width = basis + particular.len();
     let mut v_real = DMatrix::<f64>::zeros(d, width);
     let mut coefficients: Vec<C64> = Vec::with_capacity(chosen.len());
     let mut jump_coefficients: Vec<Vec<C64>> = vec![Vec::with_capacity(chosen.len()); jumps.len()];
@@ -173,8 +197,8 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
         if k % 64 == 0 {
             crate::progress::report(0.5 * k as f64 / chosen.len() as f64);
         }
-        let (mut v, rv) = eigenvector(&system, lambda, scale)?;
-        let (mut w, rw) = eigenvector(&transposed, lambda, scale)?;
+        let (mut v, rv) = eigenvector(&system, lambda, fixed.clone())?;
+        let (mut w, rw) = eigenvector(&transposed, lambda, fixed.clone())?;
         let tolerance = 1e-8 * (lambda.norm() + scale);
         if !(rv <= tolerance && rw <= tolerance) {
             return None;
@@ -214,7 +238,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
     }
     for (k, p) in particular.iter().enumerate() {
         for (r, &x) in p.iter().enumerate() {
-            v_real[(r, d + k)] = x;
+            v_real[(r, basis + k)] = x;
         }
     }
     // the basis trusted: x(0) rebuilt, rounding not amplified
@@ -250,15 +274,24 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
             return None;
         }
     }
-    // the samples, BLOCK at a time
+    // the samples, BLOCK at a time; the rows of V that are read
+    let all = wanted == Wanted::All;
+    let v_error;
+    let (v_read, rows) = if all {
+        (&v_real, d)
+    } else {
+        v_error = v_real.rows(2 * n, 2 * n).clone_owned();
+        (&v_error, 2 * n)
+    };
     let exo_states = exo.states(h, samples);
     let growth: Vec<C64> = chosen.iter().map(|l| (l * h).exp()).collect();
     let mut z = coefficients;
-    let mut q = vec![vec![0.0; samples]; total];
-    let mut p = vec![vec![0.0; samples]; total];
+    let stored = if all { total } else { 0 };
+    let mut q = vec![vec![0.0; samples]; stored];
+    let mut p = vec![vec![0.0; samples]; stored];
     let mut errors = vec![0.0; 2 * n * samples];
     let mut block = vec![0.0; width * BLOCK];
-    let mut states = vec![0.0; d * BLOCK];
+    let mut states = vec![0.0; rows * BLOCK];
     let inverse_omega: Vec<f64> = bal.omega.iter().map(|w| 1.0 / w).collect();
     let mut start = 0;
     while start < samples {
@@ -280,15 +313,19 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>) -> Option<States> {
                 }
             }
             let column = &mut block[b * width..(b + 1) * width];
-            coordinates(&z, &mut column[..d]);
-            for (e, state) in column[d..].iter_mut().zip(&exo_states) {
+            coordinates(&z, &mut column[..basis]);
+            for (e, state) in column[basis..].iter_mut().zip(&exo_states) {
                 *e = state[k];
             }
         }
-        multiply_columns(&v_real, &block[..width * count], &mut states[..d * count]);
+        multiply_columns(v_read, &block[..width * count], &mut states[..rows * count]);
         for b in 0..count {
             let k = start + b;
-            let x = &states[b * d..(b + 1) * d];
+            let x = &states[b * rows..(b + 1) * rows];
+            if !all {
+                errors[k * 2 * n..(k + 1) * 2 * n].copy_from_slice(x);
+                continue;
+            }
             for j in 0..total {
                 let row = if j < n { 2 * j } else { 4 * n + 2 * (j - n) };
                 q[j][k] = x[row] * inverse_omega[j];

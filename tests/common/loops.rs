@@ -13,7 +13,7 @@ pub fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
 }
 
 /// The plant of `plant_modes` modes (damped as the scenario says), the
-/// observer's F and the gain K of a scenario.
+/// observer's F and the gain K of a scenario (0 without feedback).
 pub struct Loop {
     pub plant: Galerkin,
     pub n: usize,
@@ -27,8 +27,9 @@ impl Loop {
         let plant_modes = s.simulation.as_ref().map_or(s.modes, |sim| sim.plant_modes);
         let model = Model::new(&s.beam, plant_modes);
         let plant = Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators).damped(&s.beam.damping);
-        let control = analysis.control.as_ref().expect("control");
-        Loop { plant, n: s.modes, f: matrix(&analysis.observer.F), k: matrix(&control.K) }
+        // without feedback, K = 0
+        let k = analysis.control.as_ref().map_or_else(|| DMatrix::zeros(plant.inputs(), 2 * s.modes), |control| matrix(&control.K));
+        Loop { plant, n: s.modes, f: matrix(&analysis.observer.F), k }
     }
 
     pub fn omega(&self) -> Vec<f64> {
