@@ -6,7 +6,9 @@
 // in the same process (variants compared in one run).
 // Then whole analyses with a simulation: plant 400 over 2001 samples, plants
 // of 1000 and 2000 modes over 401 (the loop by its eigenvectors, or the
-// dense exponential of the baseline where it is not refused).
+// dense exponential of the baseline where it is not refused), and a plant
+// of 2000 modes without feedback over 2001 samples (the error by the
+// eigenvectors at K = 0).
 // Usage: node benches/loop.mjs   (after scripts/build.sh)
 import { readFileSync } from "node:fs";
 import os from "node:os";
@@ -50,15 +52,17 @@ for (const [label, dir] of builds) {
     const method = analyze(s).control.loop_method || "dense";
     median(`${label}: N = ${n}, plant ${plant}, 2 samples (loop_method ${method})`, () => analyze(s), plant >= 400 && label === "baseline" ? 8 : 3);
   }
-  for (const [n, plant, samples] of [[20, 400, 2001], [20, 1000, 401], [20, 2000, 401]]) {
+  for (const [n, plant, samples, feedback] of [[20, 400, 2001, true], [20, 1000, 401, true], [20, 2000, 401, true], [20, 2000, 2001, false]]) {
     const sim = loop(n, plant, samples);
+    if (!feedback) delete sim.control;
     let outcome;
     try {
-      outcome = analyze(sim).simulation.propagation;
+      const simulated = analyze(sim).simulation;
+      outcome = feedback ? simulated.propagation : "no feedback";
     } catch (e) {
       console.log(`${label}: N = ${n}, plant ${plant}, ${samples} samples: refused (${String(e.message || e).slice(0, 90)})`);
       continue;
     }
-    median(`${label}: N = ${n}, plant ${plant}, ${samples} samples (propagation ${outcome || "exponential"})`, () => analyze(sim), 8);
+    median(`${label}: N = ${n}, plant ${plant}, ${samples} samples (${feedback ? `propagation ${outcome || "exponential"}` : outcome})`, () => analyze(sim), 8);
   }
 }
