@@ -14,7 +14,9 @@ const NO_CORE =
   "this browser cannot run the computation core (it needs WebAssembly with SIMD: Chrome or Edge 91+, Firefox 89+, Safari 16.4+)";
 
 export class Computer {
-  constructor() {
+  /** `platform`: where workers and the core come from (platform.js; a test's fakes). */
+  constructor(platform = { createWorker, wasmModule }) {
+    this.platform = platform;
     this.nextId = 1;
     this.running = null; // { id, resolve, started, scenario, onProgress }
     this.waiting = null;
@@ -26,7 +28,7 @@ export class Computer {
   spawn() {
     let worker;
     try {
-      worker = createWorker();
+      worker = this.platform.createWorker();
     } catch (e) {
       this.worker = null;
       this.ready = Promise.reject(new Error(`cannot start a Web Worker here (${e.message})`));
@@ -39,7 +41,7 @@ export class Computer {
       event.preventDefault();
       this.finish({ id: this.running && this.running.id, ok: false, message: `the computation failed: ${event.message || "worker error"}` });
     };
-    this.ready = wasmModule().then(
+    this.ready = this.platform.wasmModule().then(
       (module) => worker.postMessage({ module }),
       (e) => {
         throw new Error(`${NO_CORE}: ${e instanceof Error ? e.message : e}`);
