@@ -37,6 +37,7 @@
 use crate::model::balanced::Balanced;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::hessenberg::Shifted;
+use crate::numeric::poles::{POLE_SUM_CANCELLATION, PoleSum};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -147,128 +148,6 @@ impl<'a> Evaluator<'a> {
         let h = self.h(s)?;
         let m = Self::coupling(&self.g(s, None), &h);
         Some(sigma * m.lu().determinant())
-    }
-}
-
-/// The pole sum is used at s only where cond(W) sum_k |a_k| |b_k| / |s - mu_k|
-/// stays within this factor of |H(s)|: its rounding is then about this
-/// many eps of H (the Hessenberg solve's is a few eps of the core).
-const POLE_SUM_CANCELLATION: f64 = 1e4;
-
-/// The core's eigenvectors are a basis the pole sum may use up to this
-/// condition number |W|_F |W^-1|_F / n.
-const POLE_SUM_CONDITION: f64 = 1e6;
-
-/// H(s) = Q (sI - L_core)^-1 P = sum_k a_k b_k^T / (s - mu_k) over the
-/// core's eigenvalues mu_k (L_core = W diag(mu) W^-1, a_k = Q w_k, b_k^T
-/// the k-th row of W^-1 P): O(4N I S) per s instead of a Hessenberg solve's
-/// O((4N)^2 S). Built only where every eigenvector's residual is at
-/// rounding and W is well conditioned; [`Evaluator::h`] checks its rounding
-/// at each s.
-struct PoleSum {
-    mu: Vec<C64>,
-    a: Vec<Vec<C64>>,
-    b: Vec<Vec<C64>>,
-    /// |a_k| |b_k|
-    size: Vec<f64>,
-    condition: f64,
-}
-
-impl PoleSum {
-    /// The eigenvectors of the Hessenberg H at `mu` (all its eigenvalues)
-    /// by inverse iteration; None where one is not found to rounding or W
-    /// is ill-conditioned.
-    fn new(shifted: &Shifted, mu: &[C64], p_reduced: &DMatrix<C64>, q_reduced: &DMatrix<C64>, scale: f64) -> Option<PoleSum> {
-        let n = shifted.dimension();
-        if n == 0 || mu.len() != n {
-            return None;
-        }
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
-        let start = DMatrix::from_fn(n, 1, |_, _| C64::new(next(), next()));
-        let unit = |v: DMatrix<C64>| -> Option<DMatrix<C64>> {
-            let norm = v.norm();
-            (norm.is_finite() && norm > 0.0).then(|| v / C64::new(norm, 0.0))
-        };
-        let residual = |v: &DMatrix<C64>, m: C64| -> f64 { shifted.times(v.as_slice()).iter().zip(v.iter()).map(|(hv, x)| (hv - m * x).norm_sqr()).sum::<f64>().sqrt() };
-        let mut w = DMatrix::<C64>::zeros(n, n);
-        for (k, &m) in mu.iter().enumerate() {
-            // a pair's lower eigenvector is the conjugate of its upper one
-            if let Some(j) = (m.im < 0.0).then(|| mu[..k].iter().position(|&x| x == m.conj())).flatten() {
-                let upper = w.column(j).map(|z| z.conj());
-                w.set_column(k, &upper);
-                continue;
-            }
-            let bound = |factor: f64| factor * f64::EPSILON * (m.norm() + scale);
-            let delta = bound(1e2);
-            let shift = m + C64::new(delta, delta);
-            let mut v = unit(shifted.solve(shift, start.clone())?)?;
-            if residual(&v, m) > bound(64.0) {
-                v = unit(shifted.solve(shift, v)?)?;
-                if residual(&v, m) > bound(1e3) {
-                    return None;
-                }
-            }
-            w.column_mut(k).copy_from(&v);
-        }
-        let inverse = w.clone().try_inverse()?;
-        let condition = w.norm() * inverse.norm() / n as f64;
-        if !(condition <= POLE_SUM_CONDITION) {
-            return None;
-        }
-        // each pole where the core has it to its own rounding: mu + z_k (H
-        // w_k - mu w_k) (z_k the k-th row of W^-1, z_k w_k = 1), a first-order
-        // correction of the anchor by the core itself, as a Hessenberg
-        // solve holds its pole (the anchors may be a few roundings off it)
-        let mut poles: Vec<C64> = mu.to_vec();
-        for (k, &m) in mu.iter().enumerate() {
-            if let Some(j) = (m.im < 0.0).then(|| mu[..k].iter().position(|&x| x == m.conj())).flatten() {
-                poles[k] = poles[j].conj();
-                continue;
-            }
-            let v: Vec<C64> = w.column(k).iter().copied().collect();
-            let correction: C64 = shifted.times(&v).iter().zip(&v).zip(inverse.row(k).iter()).map(|((hv, x), z)| z * (hv - m * x)).sum();
-            poles[k] = m + if m.im == 0.0 { C64::new(correction.re, 0.0) } else { correction };
-        }
-        let qw = q_reduced * &w;
-        let zp = inverse * p_reduced;
-        let a: Vec<Vec<C64>> = (0..n).map(|k| qw.column(k).iter().copied().collect()).collect();
-        let b: Vec<Vec<C64>> = (0..n).map(|k| zp.row(k).iter().copied().collect()).collect();
-        let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        let size = a.iter().zip(&b).map(|(x, y)| norm(x) * norm(y)).collect();
-        Some(PoleSum { mu: poles, a, b, size, condition })
-    }
-
-    /// H(s) and sum_k |a_k| |b_k| / |s - mu_k|; None within rounding of a
-    /// pole (where sI - L_core is singular to working precision).
-    fn at(&self, s: C64, scale: f64) -> Option<(DMatrix<C64>, f64)> {
-        let (inputs, sensors) = (self.a[0].len(), self.b[0].len());
-        let mut h = DMatrix::<C64>::zeros(inputs, sensors);
-        let mut magnitude = 0.0;
-        let singular = f64::EPSILON * (scale + s.norm());
-        for (k, &m) in self.mu.iter().enumerate() {
-            let d = s - m;
-            if d.re.abs() + d.im.abs() <= singular {
-                return None;
-            }
-            let inverse = d.inv();
-            for (i, &ai) in self.a[k].iter().enumerate() {
-                let ai = ai * inverse;
-                for (j, &bj) in self.b[k].iter().enumerate() {
-                    h[(i, j)] += ai * bj;
-                }
-            }
-            magnitude += self.size[k] * inverse.norm();
-        }
-        // the core is real: H is real on the real axis (the sum's rounding
-        // leaves an imaginary part there, which a real root cannot cancel)
-        if s.im == 0.0 {
-            h.iter_mut().for_each(|z| z.im = 0.0);
-        }
-        Some((h, magnitude))
     }
 }
 
@@ -422,54 +301,4 @@ fn checked(roots: Vec<C64>, kept: &[bool], total: usize, trace: f64, size: f64) 
         }
     }
     Some(roots)
-}
-
-
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The pole sum against the dense solve Q (sI - M)^-1 P on random
-    /// cores (real, 4 to 24 states, 1 to 3 inputs and sensors), at points
-    /// 1e-3 of |mu| + 1 off each pole and far from them (nearer a pole both
-    /// hold |H| to about eps |M| / |s - mu|: the pole's own rounding); and
-    /// refused for a defective core.
-    #[test]
-    fn the_pole_sum_is_the_resolvent() {
-        let mut seed = 17u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
-        for case in 0..24 {
-            let n = 4 + case % 21;
-            let (inputs, sensors) = (1 + case % 3, 1 + (case / 3) % 3);
-            let m = DMatrix::from_fn(n, n, |_, _| 10.0 * next());
-            let p = DMatrix::from_fn(n, sensors, |_, _| next());
-            let q = DMatrix::from_fn(inputs, n, |_, _| next());
-            let shifted = Shifted::new(m.clone());
-            let mu: Vec<C64> = m.complex_eigenvalues().iter().copied().collect();
-            let p_reduced = shifted.reduce(&p).map(|v| C64::new(v, 0.0));
-            let q_reduced = shifted.expand_left(&q);
-            let sum = PoleSum::new(&shifted, &mu, &p_reduced, &q_reduced, m.amax()).expect("a diagonalisable core");
-            let points = mu.iter().map(|&z| z + C64::new(1e-3, 3e-4) * (1.0 + z.norm())).chain([C64::new(0.3, 2.0), C64::new(-40.0, 100.0)]);
-            for s in points {
-                let (h, magnitude) = sum.at(s, m.amax()).expect("off the poles");
-                let dense = DMatrix::<C64>::identity(n, n) * s - m.map(|v| C64::new(v, 0.0));
-                let exact = q.map(|v| C64::new(v, 0.0)) * dense.lu().solve(&p.map(|v| C64::new(v, 0.0))).expect("regular");
-                let error = (&h - &exact).norm();
-                // to first order: the eigenvalues' rounding (condition x eps |M|) over the distance to the nearest
-                let distance = mu.iter().map(|&z| (s - z).norm()).fold(f64::INFINITY, f64::min);
-                let bound = 1e2 * f64::EPSILON * sum.condition * (exact.norm() + magnitude) * (1.0 + m.norm() / distance);
-                assert!(error <= bound, "case {case} at {s}: {error:e} (|H| {:e}, sum of sizes {magnitude:e}, bound {bound:e})", exact.norm());
-            }
-        }
-        // a Jordan block: no basis of eigenvectors
-        let jordan = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 1.0]);
-        let shifted = Shifted::new(jordan.clone());
-        let p = shifted.reduce(&DMatrix::from_element(2, 1, 1.0)).map(|v| C64::new(v, 0.0));
-        let q = shifted.expand_left(&DMatrix::from_element(1, 2, 1.0));
-        assert!(PoleSum::new(&shifted, &[C64::new(1.0, 0.0); 2], &p, &q, 1.0).is_none());
-    }
 }

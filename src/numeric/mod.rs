@@ -2,8 +2,9 @@
 //! dense kernels of the propagation, the matrix exponential, dense
 //! eigenvalues, Aberth's simultaneous iteration, the secular equation of a
 //! skew matrix minus a low-rank update (the observer's error spectrum), the
-//! Riccati equations of undamped modal systems, and shifted Hessenberg
-//! solves (the loop's frequency response).
+//! Riccati equations of undamped modal systems, shifted Hessenberg solves
+//! (the loop's frequency response), and transfer functions as sums over
+//! their poles.
 
 pub mod aberth;
 pub mod bordered;
@@ -11,5 +12,6 @@ pub mod eigen;
 pub mod expm;
 pub mod hessenberg;
 pub mod kernel;
+pub mod poles;
 pub mod riccati;
 pub mod secular;
