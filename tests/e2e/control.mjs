@@ -149,6 +149,38 @@ export async function controlTests({ test, newPage, ready, artifacts, fill, base
     await page.close();
   });
 
+  await test("a plant of 2000 modes with feedback in the page: progress while it computes, then the verdict and the thinned figure", async () => {
+    const scenario = {
+      modes: 6, actuators: [{ kind: "piezo_patch", from: 0.2, to: 0.9 }], input: { torques: [{ kind: "zero" }] }, observer: { gamma: [3e5] },
+      control: { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 }, simulation: { plant_modes: 2000, horizon: 0.01, samples: 201 },
+    };
+    const page = await newPage();
+    // the status line while it computes: a percentage once it has run 100 ms
+    const seen = page.evaluate(() => new Promise((resolve) => {
+      const texts = new Set();
+      let computing = false;
+      const timer = setInterval(() => {
+        const state = document.querySelector(".bo-widget").dataset.state;
+        texts.add(document.querySelector('[data-role="status"]').textContent);
+        if (state === "computing") computing = true;
+        if (computing && state === "ready") {
+          clearInterval(timer);
+          resolve([...texts]);
+        }
+      }, 20);
+    }));
+    await page.evaluate((s) => (location.hash = `#scenario=${encodeURIComponent(JSON.stringify(s))}`), scenario);
+    const texts = await seen;
+    assert.ok(texts.some((t) => /computing… \d+ %/.test(t)), `progress shown: ${texts.slice(0, 6).join(" | ")}`);
+    await ready(page);
+    const c = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control);
+    assert.equal(c.closed_loop_eigenvalues.length, 2 * 2000 + 12);
+    assert.match(await verdict(page), /^(Stable|Unstable|Not asymptotically stable)/);
+    assert.match(await verdict(page), /The figure draws \d+ of the \d+ eigenvalues/);
+    assert.equal(await figure(page, "closed-loop").getAttribute("data-state"), "drawn");
+    await page.close();
+  });
+
   await test("a loop too large for double precision is refused at the field the user edited, the figures kept and marked old", async () => {
     const page = await newPage();
     await preset(page, "spillover_stable");
