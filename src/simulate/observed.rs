@@ -46,13 +46,11 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
     // the balanced states and their scale, the error's 2n first
-    let by_eigenvectors = if rest == 0 { None } else { error_by_eigenvectors(lp, run) };
-    let (errors, rows, scale) = if rest == 0 {
+    let (rows, errors, scale): (usize, Vec<f64>, Vec<f64>) = if rest == 0 {
         let errors = error_response(observer_model, observer, &e0, h, samples);
-        let rows = errors.nrows();
-        (errors.as_slice().to_vec(), rows, balanced::scale(&plant.lambda[..n], 0))
-    } else if let Some(errors) = by_eigenvectors {
-        (errors, ne, balanced::scale(&plant.lambda[..n], 0))
+        (errors.nrows(), errors.data.into(), balanced::scale(&plant.lambda[..n], 0))
+    } else if let Some(errors) = error_by_eigenvectors(lp, run) {
+        (ne, errors, balanced::scale(&plant.lambda[..n], 0))
     } else {
         let dimension = ne + nr + exo.dimension;
         if !crate::scenario::limits::dense_loop_fits(dimension) {
@@ -61,7 +59,6 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
                 format!("the plant's and the error's eigenvectors are not a trusted basis for this simulation (near-parallel eigenvectors, or rounding amplified beyond 1e6), and a dense exponential of its {dimension} states is beyond one analysis's work: lower simulation.plant_modes"),
             ));
         }
-        let dimension = ne + nr + exo.dimension;
         let mut mx = DMatrix::zeros(dimension, dimension);
         mx.view_mut((0, 0), (ne, ne)).copy_from(&error_matrix(observer_model, f));
         // -F C_rest: q_i rows of e, q_j columns of z_rest
@@ -83,8 +80,7 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
         let errors = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
-        let rows = errors.nrows();
-        (errors.as_slice().to_vec(), rows, scale)
+        (errors.nrows(), errors.data.into(), scale)
     };
 
     let simulation = assemble(lp, spec, t, &errors, rows, &scale, q, p);
