@@ -139,6 +139,20 @@ fn schur(n: f64) -> f64 {
     12.0 * n * n * n
 }
 
+/// A loop of dimension d (a 4N core and `rest` residual modes) simulated
+/// by its eigenvectors (simulate/spectral.rs): the core reduced once, per
+/// eigenvalue, right and left, (S + 3) complex solves of the core in
+/// Hessenberg form and two products with the loop, the residual blocks'
+/// sums for each, the inputs' particular solutions alike; then per sample
+/// one real product of `rows` rows of V (d + exosystem columns).
+#[allow(clippy::too_many_arguments)]
+fn by_eigenvectors(core: f64, d: f64, rows: f64, rest: f64, s: f64, inputs: f64, exo: f64, samples: f64) -> f64 {
+    let eigenvectors = d * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
+    let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
+    let products = samples * (2.0 * rows * (d + exo) + 12.0 * d);
+    10.0 * core.powi(3) + eigenvectors + particular + products
+}
+
 /// Whether a dense Schur decomposition of a d x d feedback loop (the
 /// structured spectrum's fallback) fits in one analysis's budget.
 pub fn dense_loop_fits(d: usize) -> bool {
@@ -280,17 +294,11 @@ impl Demand {
             if rest == 0.0 {
                 return dense;
             }
-            // by the loop's eigenvectors (simulate/spectral.rs): per
-            // eigenvalue, right and left, (S + 3) complex solves of the core
-            // in Hessenberg form and two products with the loop, the
-            // residual blocks' sums for each; then one real product of V
-            // (d x (d + exosystem)) per sample; where the basis is not
-            // trusted, the dense exponential (only where it fits)
-            let eigenvectors = d * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
-            let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
-            let products = samples * (2.0 * d * (d + exo) + 12.0 * d);
+            // by the loop's eigenvectors, all d rows of V read per sample;
+            // where the basis is not trusted, the dense exponential (only
+            // where it fits)
             let fallback = if dense_loop_fits((d + exo) as usize) { dense } else { 0.0 };
-            10.0 * core.powi(3) + eigenvectors + particular + products + fallback
+            by_eigenvectors(core, d, d, rest, s, inputs, exo, samples) + fallback
         });
         let samples = self.simulation.as_ref().map_or(0.0, |sim| sim.samples as f64);
         Share {
@@ -324,12 +332,8 @@ impl Demand {
             0.0
         } else if spillover {
             let (core, inputs, rest) = (4.0 * n, 1.0 + self.actuators as f64, p - n);
-            let dl = 2.0 * p + 2.0 * n;
-            let eigenvectors = dl * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
-            let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
-            let products = k * (2.0 * 2.0 * n * (dl + exo) + 12.0 * dl);
             let fallback = if dense_loop_fits(d as usize) { expm(d) + k * 2.0 * n * d } else { 0.0 };
-            10.0 * core.powi(3) + eigenvectors + particular + products + fallback
+            by_eigenvectors(core, 2.0 * p + 2.0 * n, 2.0 * n, rest, s, inputs, exo, k) + fallback
         } else {
             expm(d) + k * 2.0 * n * d
         };
