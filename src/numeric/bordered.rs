@@ -211,11 +211,7 @@ impl At<'_> {
 pub fn eigenvector(system: &Bordered, lambda: C64, fixed: std::ops::Range<usize>) -> Option<(Vec<C64>, f64)> {
     let d = system.dimension();
     // a start with no structure the loop could share (a fixed sequence)
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = || {
-        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-    };
+    let mut next = crate::numeric::stream::centred(0x9e37_79b9_7f4a_7c15);
     let mut start: Vec<C64> = (0..d).map(|_| C64::new(next(), next())).collect();
     start[fixed.clone()].fill(C64::new(0.0, 0.0));
     let unit = |mut v: Vec<C64>| -> Option<Vec<C64>> {
@@ -251,11 +247,7 @@ mod tests {
     /// transpose the dense transpose, its eigenvectors those of the dense matrix.
     #[test]
     fn bordered_solves_and_eigenvectors_are_the_dense_ones() {
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = crate::numeric::stream::centred(7);
         let (nc, nb, sensors, inputs) = (4, 3, 2, 1);
         let core = DMatrix::from_fn(nc, nc, |_, _| next());
         let p = DMatrix::from_fn(nc, sensors, |_, _| next());

@@ -130,11 +130,8 @@ mod tests {
 
     /// Deterministic entries in [-1, 1).
     fn matrix(d: usize, seed: u64, norm: f64) -> DMatrix<f64> {
-        let mut state = seed;
-        let a = DMatrix::from_fn(d, d, |_, _| {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        });
+        let mut next = crate::numeric::stream::centred(seed);
+        let a = DMatrix::from_fn(d, d, |_, _| 2.0 * next());
         let one_norm = a.column_iter().map(|c| c.abs().sum()).fold(0.0, f64::max);
         a * (norm / one_norm)
     }

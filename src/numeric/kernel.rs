@@ -187,13 +187,8 @@ mod tests {
 
     /// A fixed pseudo-random stream in [-1, 1).
     fn stream(seed: u64, count: usize) -> Vec<f64> {
-        let mut state = seed;
-        (0..count)
-            .map(|_| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-            })
-            .collect()
+        let mut next = crate::numeric::stream::centred(seed);
+        (0..count).map(|_| 2.0 * next()).collect()
     }
 
     /// Both kernels (in place and packed) against the triple loop, on shapes

@@ -4,7 +4,7 @@
 //! skew matrix minus a low-rank update (the observer's error spectrum), the
 //! Riccati equations of undamped modal systems, shifted Hessenberg solves
 //! (the loop's frequency response), and transfer functions as sums over
-//! their poles.
+//! their poles; a fixed pseudo-random stream for iterations' starts.
 
 pub mod aberth;
 pub mod bordered;
@@ -15,3 +15,4 @@ pub mod kernel;
 pub mod poles;
 pub mod riccati;
 pub mod secular;
+pub mod stream;

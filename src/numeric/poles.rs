@@ -42,11 +42,7 @@ impl PoleSum {
         if n == 0 || mu.len() != n {
             return None;
         }
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = crate::numeric::stream::centred(0x2545_f491_4f6c_dd1d);
         let start = DMatrix::from_fn(n, 1, |_, _| C64::new(next(), next()));
         let unit = |v: DMatrix<C64>| -> Option<DMatrix<C64>> {
             let norm = v.norm();
@@ -142,11 +138,7 @@ mod tests {
     /// refused for a defective core.
     #[test]
     fn the_pole_sum_is_the_resolvent() {
-        let mut seed = 17u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = crate::numeric::stream::centred(17);
         for case in 0..24 {
             let n = 4 + case % 21;
             let (inputs, sensors) = (1 + case % 3, 1 + (case / 3) % 3);
