@@ -10,6 +10,7 @@ mod common;
 use beam_observer::analyze;
 use beam_observer::report::Analysis;
 use common::loops::Loop;
+use common::generator::Rng;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 
@@ -55,40 +56,26 @@ fn exact(o: &Ode, x0: &DVector<f64>, t: f64, force: &serde_json::Value) -> DVect
     (&o.m * t).exp() * x0
 }
 
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log(&mut self, a: f64, b: f64) -> f64 {
-        (a.ln() + (b.ln() - a.ln()) * self.uniform()).exp()
-    }
-    fn pick(&mut self, n: usize) -> usize {
-        (self.uniform() * n as f64) as usize % n
-    }
-}
-
 #[test]
 fn the_loop_by_its_eigenvectors_is_the_dense_exponential() {
-    let mut rng = Lcg(20261215);
+    let mut rng = Rng::new(20261215);
     let (mut by_eigenvectors, mut refused) = (0, 0);
     let cases = 150;
     for case in 0..cases {
-        let n = 1 + rng.pick(4);
-        let plant = n + 1 + rng.pick(10);
-        let sensors: Vec<String> = (0..1 + rng.pick(3))
-            .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.uniform()) })
+        let n = 1 + rng.int(0, 3);
+        let plant = n + 1 + rng.int(0, 9);
+        let sensors: Vec<String> = (0..1 + rng.int(0, 2))
+            .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.unit()) })
             .collect();
-        let from = 0.05 + 1.2 * rng.uniform();
-        let actuators = if rng.uniform() < 0.7 { format!(r#"[{{"kind": "piezo_patch", "from": {from}, "to": {}}}]"#, from + 0.1 + 0.5 * rng.uniform()) } else { "[]".into() };
+        let from = 0.05 + 1.2 * rng.unit();
+        let actuators = if rng.unit() < 0.7 { format!(r#"[{{"kind": "piezo_patch", "from": {from}, "to": {}}}]"#, from + 0.1 + 0.5 * rng.unit()) } else { "[]".into() };
         let torques = if actuators == "[]" { "[]" } else { r#"[{"kind": "zero"}]"# };
-        let damping = if rng.uniform() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
-        let horizon = 0.5 + 2.5 * rng.uniform();
-        let force = if rng.uniform() < 0.6 {
-            serde_json::json!({"kind": "sine", "amplitude": rng.log(0.1, 3.0), "omega": rng.log(1.0, 60.0), "phase": 6.0 * rng.uniform()})
+        let damping = if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
+        let horizon = 0.5 + 2.5 * rng.unit();
+        let force = if rng.unit() < 0.6 {
+            serde_json::json!({"kind": "sine", "amplitude": rng.log(0.1, 3.0), "omega": rng.log(1.0, 60.0), "phase": 6.0 * rng.unit()})
         } else {
-            serde_json::json!({"kind": "step", "amplitude": rng.log(0.1, 3.0), "at": if rng.uniform() < 0.3 { 0.0 } else { horizon * rng.uniform() }})
+            serde_json::json!({"kind": "step", "amplitude": rng.log(0.1, 3.0), "at": if rng.unit() < 0.3 { 0.0 } else { horizon * rng.unit() }})
         };
         let json = format!(
             r#"{{"beam": {{"l0": {l0}{damping}}}, "modes": {n}, "sensors": [{sensors}], "actuators": {actuators},
@@ -96,11 +83,11 @@ fn the_loop_by_its_eigenvectors_is_the_dense_exponential() {
                 "initial": {{"q": {q}, "p": {p}, "q_hat": 0, "p_hat": 0}},
                 "control": {{"kind": "lqr", "state_weight": {qw}, "input_weight": {rw}}},
                 "simulation": {{"horizon": {horizon}, "samples": 101, "plant_modes": {plant}}}}}"#,
-            l0 = 0.3 + 1.3 * rng.uniform(),
+            l0 = 0.3 + 1.3 * rng.unit(),
             sensors = sensors.join(", "),
             gamma = rng.log(1.0, 1e4),
-            q = 0.2 * rng.uniform() - 0.1,
-            p = 0.2 * rng.uniform() - 0.1,
+            q = 0.2 * rng.unit() - 0.1,
+            p = 0.2 * rng.unit() - 0.1,
             qw = rng.log(1.0, 1e4),
             rw = rng.log(1e-4, 1.0),
         );

@@ -15,6 +15,7 @@
 mod common;
 use beam_observer::analyze;
 use common::loops::Loop;
+use common::generator::Rng;
 use common::*;
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -85,43 +86,29 @@ fn check(json: &str, label: &str) -> Option<()> {
     Some(())
 }
 
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log(&mut self, a: f64, b: f64) -> f64 {
-        (a.ln() + (b.ln() - a.ln()) * self.uniform()).exp()
-    }
-    fn pick(&mut self, n: usize) -> usize {
-        (self.uniform() * n as f64) as usize % n
-    }
-}
-
 #[test]
 fn the_error_with_spillover_is_its_closed_form() {
-    let mut rng = Lcg(1215);
+    let mut rng = Rng::new(1215);
     let cases = 80;
     let mut refused = 0;
     for case in 0..cases {
-        let n = 1 + rng.pick(4);
-        let plant = n + 1 + rng.pick(12);
-        let sensors: Vec<String> = (0..1 + rng.pick(3))
-            .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.uniform()) })
+        let n = 1 + rng.int(0, 3);
+        let plant = n + 1 + rng.int(0, 11);
+        let sensors: Vec<String> = (0..1 + rng.int(0, 2))
+            .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.unit()) })
             .collect();
-        let damping = if rng.uniform() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
+        let damping = if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
         let json = format!(
             r#"{{"beam": {{"l0": {l0}{damping}}}, "modes": {n}, "sensors": [{sensors}], "actuators": [],
                 "observer": {{"gamma": {gamma}}}, "input": {{"force": {{"kind": "zero"}}, "torques": []}},
                 "initial": {{"q": {q}, "p": {p}, "q_hat": 0, "p_hat": 0}},
                 "simulation": {{"horizon": {horizon}, "samples": 101, "plant_modes": {plant}}}}}"#,
-            l0 = 0.3 + 1.3 * rng.uniform(),
+            l0 = 0.3 + 1.3 * rng.unit(),
             sensors = sensors.join(", "),
             gamma = rng.log(1.0, 1e5),
-            q = 0.2 * rng.uniform() - 0.1,
-            p = 0.2 * rng.uniform() - 0.1,
-            horizon = 0.5 + 2.5 * rng.uniform(),
+            q = 0.2 * rng.unit() - 0.1,
+            p = 0.2 * rng.unit() - 0.1,
+            horizon = 0.5 + 2.5 * rng.unit(),
         );
         if check(&json, &format!("case {case}")).is_none() {
             refused += 1;
