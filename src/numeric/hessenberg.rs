@@ -13,8 +13,7 @@ type C64 = Complex<f64>;
 pub struct Shifted {
     q: DMatrix<f64>,
     n: usize,
-    /// -H row by row from the subdiagonal on (row i holds columns
-    /// i - 1.. n, row 0 columns 0..n): what each solve copies
+    /// -H row-major: what each solve copies (from the subdiagonal on)
     rows: Vec<f64>,
 }
 
@@ -22,7 +21,7 @@ impl Shifted {
     pub fn new(m: DMatrix<f64>) -> Self {
         let (q, h) = m.hessenberg().unpack();
         let n = h.nrows();
-        let rows = (0..n).flat_map(|i| (i.saturating_sub(1)..n).map(|j| -h[(i, j)]).collect::<Vec<_>>()).collect();
+        let rows = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| -h[(i, j)]).collect();
         Shifted { q, n, rows }
     }
 
@@ -55,12 +54,9 @@ impl Shifted {
     pub fn times(&self, y: &[C64]) -> Vec<C64> {
         let n = self.n;
         let mut out = vec![C64::new(0.0, 0.0); n];
-        let mut from = 0;
         for (i, o) in out.iter_mut().enumerate() {
             let first = i.saturating_sub(1);
-            let row = &self.rows[from..from + n - first];
-            *o = -row.iter().zip(&y[first..]).map(|(&h, v)| v * h).sum::<C64>();
-            from += n - first;
+            *o = -self.rows[i * n + first..(i + 1) * n].iter().zip(&y[first..]).map(|(&h, v)| v * h).sum::<C64>();
         }
         out
     }
@@ -74,15 +70,12 @@ impl Shifted {
         let cabs1 = |z: C64| z.re.abs() + z.im.abs();
         // sI - H, row-major (below the subdiagonal never read)
         let mut a: Vec<C64> = vec![C64::new(0.0, 0.0); n * n];
-        let mut from = 0;
         for i in 0..n {
-            let first = i.saturating_sub(1);
-            let row = &self.rows[from..from + n - first];
-            for (x, &v) in a[i * n + first..(i + 1) * n].iter_mut().zip(row) {
+            let span = i * n + i.saturating_sub(1)..(i + 1) * n;
+            for (x, &v) in a[span.clone()].iter_mut().zip(&self.rows[span]) {
                 *x = C64::new(v, 0.0);
             }
             a[i * n + i] += s;
-            from += n - first;
         }
         let mut r = r;
         let scale = a.iter().fold(0.0f64, |m, &z| if cabs1(z) > m { cabs1(z) } else { m });
@@ -140,11 +133,7 @@ mod tests {
     #[test]
     fn a_shifted_solve_is_the_dense_one() {
         // a fixed pseudo-random M, shifts on and off the imaginary axis
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::numeric::stream::centred(12345);
         let n = 9;
         let m = DMatrix::from_fn(n, n, |_, _| next());
         let r = DMatrix::from_fn(n, 2, |_, _| next());
