@@ -114,10 +114,23 @@ impl Model {
     /// The full analysis of `scenario` on this model (a model that does not
     /// cover the scenario is solved afresh): the Galerkin model of the plant
     /// and of the observer's N modes, the designs (Lemma 3, Theorem 1, the
-    /// feedback), the simulation of the loop they make, the design aids.
+    /// feedback), the design aids, the simulation of the loop they make.
     pub fn analyze(&self, scenario: &Scenario) -> Result<Analysis, InputError> {
+        self.analyze_with(scenario, None)
+    }
+
+    /// [`Model::analyze`], with the loop's verdict heard first: where the
+    /// loop has spillover (`control` with `simulation.plant_modes` above
+    /// `modes`), its simulation by the loop's eigenvectors is the long
+    /// stage (seconds at 2000 plant modes) while its spectrum, and so the
+    /// answer to "does the controller destabilise a plant mode", is known
+    /// after a fraction of that. There `early` hears the analysis without
+    /// the simulation and the Kalman comparison (which simulates too)
+    /// before the simulation starts; elsewhere it hears nothing. A refusal
+    /// by the simulation still refuses the whole analysis.
+    pub fn analyze_with(&self, scenario: &Scenario, early: Option<&mut dyn FnMut(Analysis)>) -> Result<Analysis, InputError> {
         if !self.covers(scenario) {
-            return Model::new(&scenario.beam, Model::modes_needed(scenario)).analyze(scenario);
+            return Model::new(&scenario.beam, Model::modes_needed(scenario)).analyze_with(scenario, early);
         }
         // the scenario's beam: the model's but for its damping, which the modes do not depend on
         let (n, beam) = (scenario.modes, &scenario.beam);
@@ -128,37 +141,26 @@ impl Model {
         let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
         let observability = estimate::observability::observability(&galerkin, observed, &scenario.sensors, amplitude);
         let observer = estimate::observer::observer(&galerkin, &scenario.gamma)?;
+        // the shares of the progress: the loop's spectrum (the longest stage
+        // but the simulation's with spillover), the gain sweep, the plant's
+        // response, the loop's simulation
+        let controlled = scenario.control.is_some();
+        let (tuned, simulated) = if controlled { (0.3, 0.35) } else { (0.0, 0.05) };
         let feedback = match &scenario.control {
             Some(control) => {
-                // the loop's Schur decomposition is the longest stage with spillover
-                progress::stage(0.0, 0.3);
+                progress::stage(0.0, tuned);
                 Some(control::feedback::feedback(&plant, n, &observer, control)?)
             }
             None => None,
         };
-        let simulation = match scenario.simulation.as_ref() {
-            Some(spec) => {
-                if let Some(f) = &feedback {
-                    f.simulable(spec.horizon)?;
-                }
-                let (start, middle) = if feedback.is_some() { (0.3, 0.45) } else { (0.05, 0.6) };
-                progress::stage(start, middle);
-                let response = self.plant_response(&plant, scenario, spec);
-                progress::stage(middle, 0.9);
-                let eigenvalues: Vec<nalgebra::Complex<f64>> = feedback.as_ref().map_or_else(Vec::new, |f| f.report.closed_loop_eigenvalues.iter().map(|z| nalgebra::Complex::new(z[0], z[1])).collect());
-                let lp = Loop { plant: &plant, modes: all, observer: &observer, gain: feedback.as_ref().map(|f| &f.gain), eigenvalues: &eigenvalues, kappa: beam.kappa, m: beam.m };
-                let run = Run { input: &scenario.input, initial: &scenario.initial, spec };
-                Some(simulate::simulate(&lp, &run, &response)?)
-            }
-            None => None,
-        };
-        let kalman = match &scenario.design.kalman {
-            Some(spec) => Some(design::kalman(&galerkin, &observer.f, scenario, spec)?),
-            None => None,
-        };
+        if let Some(f) = &feedback
+            && let Some(spec) = &scenario.simulation
+        {
+            f.simulable(spec.horizon)?;
+        }
         let tuning = match &scenario.design.tuning {
             Some(spec) => {
-                progress::stage(0.9, 1.0);
+                progress::stage(tuned, simulated);
                 let key = TuningKey { modes: n, sensors: scenario.sensors.clone(), gamma: scenario.gamma.clone(), damping: beam.damping, spec: spec.clone() };
                 Some(self.tuning_cache.get(key, || design::tune(&galerkin, observed, &scenario.sensors, &scenario.gamma, amplitude, spec))?)
             }
@@ -170,6 +172,42 @@ impl Model {
                 let parts = feedback.as_ref().map(|f| frequency::LoopParts { plant: &plant, observer: &observer, gain: &f.gain });
                 Some(frequency::response(self.continuum_response(scenario, spec)?, &galerkin, parts)?)
             }
+            None => None,
+        };
+        if let Some(early) = early
+            && controlled
+            && scenario.simulation.is_some()
+            && plant.modes() > n
+        {
+            early(report::analysis(Parts {
+                scenario,
+                modes: observed,
+                galerkin: &galerkin,
+                observability: observability.clone(),
+                observer: &observer,
+                feedback: feedback.clone(),
+                simulation: None,
+                kalman: None,
+                tuning: tuning.clone(),
+                placement: placement.clone(),
+                frequency: frequency.clone(),
+            }));
+        }
+        let simulation = match scenario.simulation.as_ref() {
+            Some(spec) => {
+                let middle = simulated + if controlled { 0.1 } else { 0.55 };
+                progress::stage(simulated, middle);
+                let response = self.plant_response(&plant, scenario, spec);
+                progress::stage(middle, 1.0);
+                let eigenvalues: Vec<nalgebra::Complex<f64>> = feedback.as_ref().map_or_else(Vec::new, |f| f.report.closed_loop_eigenvalues.iter().map(|z| nalgebra::Complex::new(z[0], z[1])).collect());
+                let lp = Loop { plant: &plant, modes: all, observer: &observer, gain: feedback.as_ref().map(|f| &f.gain), eigenvalues: &eigenvalues, kappa: beam.kappa, m: beam.m };
+                let run = Run { input: &scenario.input, initial: &scenario.initial, spec };
+                Some(simulate::simulate(&lp, &run, &response)?)
+            }
+            None => None,
+        };
+        let kalman = match &scenario.design.kalman {
+            Some(spec) => Some(design::kalman(&galerkin, &observer.f, scenario, spec)?),
             None => None,
         };
         Ok(report::analysis(Parts { scenario, modes: observed, galerkin: &galerkin, observability, observer: &observer, feedback, simulation, kalman, tuning, placement, frequency }))

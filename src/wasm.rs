@@ -274,16 +274,19 @@ impl Analyzer {
 
     /// The analysis of `scenario`, re-solving the spectrum only when the beam
     /// or the number of modes needs it; `progress`, when given, hears how far
-    /// it is (a number from 0 to 1, at most once per percent).
+    /// it is (a number from 0 to 1, at most once per percent); `early`, when
+    /// given, hears the analysis without its simulation before a loop with
+    /// spillover is simulated (`Model::analyze_with`).
     #[wasm_bindgen(unchecked_return_type = "Analysis")]
     pub fn analyze(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Scenario")] scenario: JsValue,
         progress: Option<js_sys::Function>,
+        early: Option<js_sys::Function>,
     ) -> Result<JsValue, JsError> {
         match progress {
-            Some(callback) => crate::progress::with_hook(move |x| drop(callback.call1(&JsValue::NULL, &JsValue::from_f64(x))), || self.analyze_now(scenario)),
-            None => self.analyze_now(scenario),
+            Some(callback) => crate::progress::with_hook(move |x| drop(callback.call1(&JsValue::NULL, &JsValue::from_f64(x))), || self.analyze_now(scenario, early)),
+            None => self.analyze_now(scenario, early),
         }
     }
 
@@ -295,7 +298,7 @@ impl Analyzer {
 }
 
 impl Analyzer {
-    fn analyze_now(&mut self, scenario: JsValue) -> Result<JsValue, JsError> {
+    fn analyze_now(&mut self, scenario: JsValue, early: Option<js_sys::Function>) -> Result<JsValue, JsError> {
         let scenario = read_scenario(scenario)?;
         let model = match self.model.take() {
             Some(model) if model.covers(&scenario) => model,
@@ -304,7 +307,14 @@ impl Analyzer {
                 Model::new(&scenario.beam, Model::modes_needed(&scenario))
             }
         };
-        let result = model.analyze(&scenario);
+        // the early analysis goes to JS as it comes (a conversion that
+        // fails is not the analysis's failure: it is dropped)
+        let mut hear = |analysis| {
+            if let (Some(callback), Ok(value)) = (&early, to_js(analysis)) {
+                drop(callback.call1(&JsValue::NULL, &value));
+            }
+        };
+        let result = model.analyze_with(&scenario, if early.is_some() { Some(&mut hear) } else { None });
         self.model = Some(model);
         to_js(result.map_err(input_error)?)
     }

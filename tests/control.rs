@@ -540,3 +540,52 @@ fn the_loops_spectrum_by_its_structure_matches_a_60_digit_eigendecomposition() {
         }
     }
 }
+
+/// The loop's verdict first (`Model::analyze_with`): with spillover the
+/// early analysis is the final one without its simulation (the control
+/// report, the frequency response, the design aids all the same), heard
+/// once and before the simulation's progress; without spillover, feedback
+/// or a simulation nothing is heard early.
+#[test]
+fn a_loop_with_spillover_is_heard_first_without_its_simulation() {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    let with_aids = format!(
+        r#"{{"modes": 6, "actuators": {PATCH}, "observer": {{"gamma": 3e5}}, "frequency": {{"points": 40}},
+            "design": {{"tuning": {{"points": 5}}, "placement": {{"points": 9}}}},
+            "control": {{"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}}, "simulation": {{"plant_modes": 40, "samples": 201, "horizon": 0.5}}}}"#
+    );
+    let no_simulation = r#"{"modes": 6, "control": {"kind": "lqr"}, "simulation": false}"#.to_string();
+    let no_feedback = r#"{"modes": 6, "simulation": {"plant_modes": 12}}"#.to_string();
+    for (json, heard) in [(with_aids, true), (spillover(6), true), (feedback(), false), (no_simulation, false), (no_feedback, false)] {
+        let s = scenario(&json);
+        let model = beam_observer::Model::new(&s.beam, beam_observer::Model::modes_needed(&s));
+        // the order of what is heard: progress fractions and the early analysis
+        let events: Rc<RefCell<Vec<Option<f64>>>> = Rc::default();
+        let mut early: Vec<Analysis> = Vec::new();
+        let progress_events = events.clone();
+        let full = beam_observer::progress::with_hook(
+            move |x| progress_events.borrow_mut().push(Some(x)),
+            || {
+                model.analyze_with(
+                    &s,
+                    Some(&mut |a| {
+                        events.borrow_mut().push(None);
+                        early.push(a);
+                    }),
+                )
+            },
+        )
+        .expect("analysis");
+        assert_eq!(early.len(), usize::from(heard), "{json}");
+        let Some(first) = early.pop() else { continue };
+        let order = events.borrow();
+        let at = order.iter().position(Option::is_none).expect("heard");
+        assert!(order[at + 1..].iter().any(|x| x.is_some_and(|x| x > 0.5)), "the simulation's progress comes after the early analysis: {json}");
+        assert!(first.simulation.is_none() && full.simulation.is_some(), "{json}");
+        let mut rest = full.clone();
+        rest.simulation = None;
+        assert_eq!(first, rest, "the early analysis is the final one without its simulation: {json}");
+        assert!(first.control.as_ref().is_some_and(|c| !c.spillover_modes.is_empty() || c.closed_loop_eigenvalues.len() > 12));
+    }
+}

@@ -90,18 +90,39 @@ fn analyzer_keeps_the_spectrum_while_only_gains_change() {
     let mut analyzer = Analyzer::new();
     for gamma in [3.0, 10.0, 100.0] {
         let scenario = js(&format!(r#"{{"observer": {{"gamma": {gamma}}}}}"#));
-        let analysis = analyzer.analyze(scenario, None).map_err(JsValue::from).expect("analysis");
+        let analysis = analyzer.analyze(scenario, None, None).map_err(JsValue::from).expect("analysis");
         let f = Array::from(&Array::from(&get(&analysis, "observer.F")).get(0)).get(0).as_f64().expect("F");
         let c = numbers(&get(&Array::from(&get(&analysis, "modes")).get(0), "c"))[0];
         assert!(relative(f, gamma * c / paper_eigenvalues()[0]) < 1e-12);
     }
     assert_eq!(analyzer.solves(), 1);
-    analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#), None).map_err(JsValue::from).expect("analysis");
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}}"#), None, None).map_err(JsValue::from).expect("analysis");
     assert_eq!(analyzer.solves(), 2);
     // a bad scenario leaves the analyser usable
-    assert!(analyzer.analyze(js(r#"{"modes": 0}"#), None).is_err());
-    analyzer.analyze(js(r#"{"beam": {"m": 0.05}, "modes": 4}"#), None).map_err(JsValue::from).expect("analysis");
+    assert!(analyzer.analyze(js(r#"{"modes": 0}"#), None, None).is_err());
+    analyzer.analyze(js(r#"{"beam": {"m": 0.05}, "modes": 4}"#), None, None).map_err(JsValue::from).expect("analysis");
     assert_eq!(analyzer.solves(), 2);
+}
+
+/// A loop with spillover hands its analysis without the simulation to the
+/// `early` callback, once, with the loop's spectrum the final analysis
+/// reports; a loop without spillover hands nothing.
+#[wasm_bindgen_test]
+fn a_loop_with_spillover_is_heard_first_in_wasm() {
+    let mut analyzer = Analyzer::new();
+    let heard = Array::new();
+    let push = js_sys::Function::new_with_args("a", "this.push(a)").bind(&heard);
+    let spillover = r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5},
+        "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 10, "samples": 101, "horizon": 0.1}}"#;
+    let analysis = analyzer.analyze(js(spillover), None, Some(push.clone())).map_err(JsValue::from).expect("analysis");
+    assert_eq!(heard.length(), 1);
+    let early = heard.get(0);
+    assert!(get(&early, "simulation").is_undefined() && !get(&analysis, "simulation").is_undefined());
+    let spectrum = |a: &JsValue| -> Vec<f64> { Array::from(&get(a, "control.closed_loop_eigenvalues")).iter().flat_map(|z| numbers(&z)).collect() };
+    assert_eq!(spectrum(&early), spectrum(&analysis));
+    assert_eq!(spectrum(&analysis).len(), 2 * (2 * 10 + 2 * 4));
+    analyzer.analyze(js(r#"{"control": {"kind": "lqr"}}"#), None, Some(push)).map_err(JsValue::from).expect("analysis");
+    assert_eq!(heard.length(), 1, "no spillover: nothing heard early");
 }
 
 /// Every number of the wasm analysis equals the native one to 1e-12 of its

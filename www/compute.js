@@ -2,7 +2,8 @@
 // newer request replaces any waiting one, and the running one, once it has
 // run 40 ms, is ended (the worker restarted) so that the newest starts at
 // once instead of waiting for superseded work. The running analysis
-// reports its progress. Validations (a scenario's refusal message
+// reports its progress, and a loop with spillover its analysis without the
+// simulation first (the verdict, in a fraction of the whole time). Validations (a scenario's refusal message
 // without computing) go beside the queue. The wasm core is compiled once
 // per page (platform.js) and handed to each worker.
 
@@ -18,7 +19,7 @@ export class Computer {
   constructor(platform = { createWorker, wasmModule }) {
     this.platform = platform;
     this.nextId = 1;
-    this.running = null; // { id, resolve, started, scenario, onProgress }
+    this.running = null; // { id, resolve, started, scenario, onProgress, onPartial }
     this.waiting = null;
     this.validations = new Map();
     this.destroyed = false;
@@ -55,6 +56,10 @@ export class Computer {
       if (this.running && message.id === this.running.id && this.running.onProgress) this.running.onProgress(message.progress);
       return;
     }
+    if (message.partial !== undefined) {
+      if (this.running && message.id === this.running.id && this.running.onPartial) this.running.onPartial({ analysis: message.partial, ms: message.ms });
+      return;
+    }
     const validation = this.validations.get(message.id);
     if (validation) {
       this.validations.delete(message.id);
@@ -66,11 +71,14 @@ export class Computer {
 
   /**
    * Resolves with {ok, analysis, ms} or {ok: false, message}, or {stale:
-   * true} if overtaken; `onProgress(fraction)` hears how far it is.
+   * true} if overtaken; `onProgress(fraction)` hears how far it is,
+   * `onPartial({analysis, ms})` the analysis without its simulation where
+   * the core sends one first (never after the result, never for a request
+   * overtaken).
    */
-  request(scenario, onProgress) {
+  request(scenario, onProgress, onPartial) {
     return new Promise((resolve) => {
-      const job = { id: this.nextId++, resolve, scenario, onProgress };
+      const job = { id: this.nextId++, resolve, scenario, onProgress, onPartial };
       if (this.destroyed) return resolve({ stale: true });
       if (!this.running) return this.start(job);
       if (this.waiting) this.waiting.resolve({ stale: true });

@@ -1,9 +1,10 @@
 // The widget's figures in one registry, in the order the page shows them:
 // each has an id (its panel's data-role), what it makes in its panel, how
-// it draws an analysis, and whether it shows only when the scenario asks
-// for it (the feedback's, the Kalman comparison). The widget builds and
-// draws from this list, the exports walk it, the tests address figures by
-// its ids.
+// it draws an analysis, whether it shows only when the scenario asks for
+// it (the feedback's, the Kalman comparison), and whether it reads the
+// simulation (those wait for it where the loop's verdict comes first). The
+// widget builds and draws from this list, the exports walk it, the tests
+// address figures by its ids.
 
 import { DESIGN_AIDS_MODES } from "./scenario.js";
 import { PlacementMap, TuningPlot } from "./design-figures.js";
@@ -39,17 +40,17 @@ class ErrorFigure {
 }
 
 export const FIGURES = [
-  { id: "schematic", make: (panel, actions) => new Schematic(panel, actions.move, actions.save), draw: (f, a, s) => f.show(a, s) },
+  { id: "schematic", simulated: true, make: (panel, actions) => new Schematic(panel, actions.move, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "table", make: (panel, actions) => new ModeTable(panel, actions.highlightMode), draw: (f, a, s) => f.show(a, s) },
-  { id: "error", make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a, s) => f.show(a, s) },
+  { id: "error", simulated: true, make: (panel, actions) => new ErrorFigure(panel, actions), draw: (f, a, s) => f.show(a, s) },
   { id: "bode", make: (panel, actions) => new BodeFigure(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "closed-loop", make: (panel, actions) => new ClosedLoopPlot(panel, actions.save), draw: (f, a) => f.show(a) },
-  { id: "control-energy", make: (panel, actions) => new ControlEnergyPlot(panel, actions.save, actions.setHorizon), draw: (f, a, s) => f.show(a, s) },
-  { id: "mode-error", make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "control-energy", simulated: true, make: (panel, actions) => new ControlEnergyPlot(panel, actions.save, actions.setHorizon), draw: (f, a, s) => f.show(a, s) },
+  { id: "mode-error", simulated: true, make: (panel, actions) => new ModeErrorPlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "eigenvalues", make: (panel, actions) => new EigenvaluePlot(panel, actions.save), draw: (f, a) => f.show(a) },
   { id: "shapes", make: (panel, actions) => new ShapePlot(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
-  { id: "beam", make: (panel, actions) => new BeamAnimation(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
+  { id: "beam", simulated: true, make: (panel, actions) => new BeamAnimation(panel, actions.save), draw: (f, a, s) => f.show(a, s) },
   { id: "tuning", make: (panel, actions) => new TuningPlot(panel, actions.save), draw: (f, a) => f.show(a, DESIGN_AIDS_MODES) },
   { id: "placement", make: (panel, actions) => new PlacementMap(panel, actions.addSensor, actions.save), draw: (f, a) => f.show(a, DESIGN_AIDS_MODES) },
-  { id: "kalman", optional: true, make: (panel, actions) => new KalmanPlot(panel, actions.save), draw: (f, a) => f.show(a) },
+  { id: "kalman", optional: true, simulated: true, make: (panel, actions) => new KalmanPlot(panel, actions.save), draw: (f, a) => f.show(a) },
 ];

@@ -42,6 +42,12 @@ const DRAW_SLICE_MS = 8;
 /** Above this many modes the drawing waits for a task of its own. */
 const LARGE_MODES = 200;
 
+/** The loop's verdict in words: "stable, slowest decay 0.5 1/s". */
+function loopWords(control) {
+  const rate = control.slowest_decay_rate;
+  return `${control.stable ? "stable" : "not stable"}, ${rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(rate))} 1/s`;
+}
+
 export class Widget {
   /**
    * @param {HTMLElement} root
@@ -357,19 +363,38 @@ export class Widget {
     this.root.dataset.state = "computing";
     clearInterval(this.timer);
     this.progress = null;
+    // the loop's verdict, where the core sends it before the simulation
+    let partial = null;
     this.timer = setInterval(() => {
       const percent = this.progress === null ? "" : ` ${Math.round(100 * this.progress)} %`;
-      this.status.textContent = `computing…${percent} ${((performance.now() - started) / 1000).toFixed(1)} s`;
+      const seconds = `${((performance.now() - started) / 1000).toFixed(1)} s`;
+      this.status.textContent = partial
+        ? `the loop computed in ${(partial.ms / 1000).toFixed(2)} s; simulating…${percent} ${seconds}`
+        : `computing…${percent} ${seconds}`;
       this.status.classList.add("bo-busy");
     }, 100);
-    const result = await this.computer.request(requestFor(scenario), (fraction) => {
-      if (serial === this.serial) this.progress = fraction;
-    });
+    const result = await this.computer.request(
+      requestFor(scenario),
+      (fraction) => {
+        if (serial === this.serial) this.progress = fraction;
+      },
+      (early) => {
+        if (serial !== this.serial || this.destroyed) return;
+        partial = early;
+        this.showPartial(early.analysis, scenario, serial);
+      },
+    );
     // a result for an older edit never overwrites a newer state
     if (result.stale || this.destroyed || serial !== this.serial) return;
     clearInterval(this.timer);
     this.status.classList.remove("bo-busy");
     this.controls.clearErrors();
+    if (!result.ok && partial && this.analysis) {
+      // the loop drawn from a scenario that is then refused: its figures
+      // go back to the last valid analysis, as every other figure is
+      await this.drawFigures(this.analysis, this.analysed, serial, (f) => !f.simulated);
+      if (this.destroyed || serial !== this.serial) return;
+    }
     if (!result.ok) {
       const path = fieldOfError(result.message, this.controls.errorPaths);
       const placed = Boolean(path && this.controls.showError(path, result.message, this.lastEdited));
@@ -393,44 +418,72 @@ export class Widget {
     this.analysis = result.analysis;
     this.analysed = scenario;
     this.controls.showZeta();
-    // the figures in slices of about half a frame, so that no task keeps
-    // the page busy and the first ones show at once; a newer result stops
-    // an older drawing
     // a large analysis took its own task to arrive (its message is
     // deserialised on this thread): the drawing starts in a task of its own
     if (result.analysis.modes.length > LARGE_MODES) {
       await new Promise((r) => setTimeout(r, 0));
       if (this.destroyed || serial !== this.serial) return;
     }
-    // each figure's last drawing time tells whether it still fits in this
-    // task: a task holds at most about one figure's drawing past the slice
+    // where the loop's figures are drawn already (from its partial
+    // analysis: the same numbers), the simulation's alone
+    const which = this.partialDrawn === serial ? (f) => f.simulated : undefined;
+    if (!(await this.drawFigures(result.analysis, scenario, serial, which))) return;
+    this.markCurrent(true);
+    if (this.highlighted && this.highlighted <= result.analysis.modes.length) this.highlightMode(this.highlighted);
+    this.guide.shown(result.analysis, scenario);
+    const a = result.analysis;
+    this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${a.modes.length} modes, error spectrum by ${a.observer.method} solver)`;
+    const loop = a.control ? ` Feedback: ${loopWords(a.control)}.` : "";
+    this.announce(`Computed: ${a.modes.length} modes, ${a.observability.observable ? "observable" : "not observable"}, slowest error decay ${formatValue(a.observer.slowest_decay_rate)} 1/s.${loop}`);
+    this.root.dataset.state = "ready";
+    this.root.dispatchEvent(new CustomEvent("analysis", { detail: this.analysis }));
+    this.report(summaryOf(result.analysis, result.ms));
+  }
+
+  /**
+   * Draws the figures of `analysis` (those `which` picks) in slices of about
+   * half a frame, so that no task keeps the page busy and the first ones
+   * show at once; each figure's last drawing time tells whether it still
+   * fits in this task (a task holds at most about one figure's drawing past
+   * the slice). A newer edit or a newer drawing stops it: false then.
+   */
+  async drawFigures(analysis, scenario, serial, which = () => true) {
+    const token = (this.drawToken = (this.drawToken || 0) + 1);
+    const stopped = () => this.destroyed || serial !== this.serial || token !== this.drawToken;
     let slice = performance.now();
     let worked = false;
     const pause = async () => {
       await new Promise((r) => setTimeout(r, 0));
       slice = performance.now();
       worked = false;
-      return this.destroyed || serial !== this.serial;
+      return stopped();
     };
-    for (const [id, step] of this.drawing()) {
+    for (const [id, step] of this.drawing(analysis, scenario, which)) {
       const expected = this.drawTimes.get(id) || 0;
-      if (worked && performance.now() - slice + expected > 3 * DRAW_SLICE_MS && (await pause())) return;
+      if (worked && performance.now() - slice + expected > 3 * DRAW_SLICE_MS && (await pause())) return false;
       const started = performance.now();
       step();
       worked = true;
       this.drawTimes.set(id, performance.now() - started);
-      if (performance.now() - slice >= DRAW_SLICE_MS && (await pause())) return;
+      if (performance.now() - slice >= DRAW_SLICE_MS && (await pause())) return false;
     }
-    this.markCurrent(true);
-    if (this.highlighted && this.highlighted <= result.analysis.modes.length) this.highlightMode(this.highlighted);
-    this.guide.shown(result.analysis, scenario);
-    const a = result.analysis;
-    this.status.textContent = `computed in ${result.ms.toFixed(1)} ms (${a.modes.length} modes, error spectrum by ${a.observer.method} solver)`;
-    const loop = a.control ? ` Feedback: ${a.control.stable ? "stable" : "not stable"}, ${a.control.slowest_decay_rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(a.control.slowest_decay_rate))} 1/s.` : "";
-    this.announce(`Computed: ${a.modes.length} modes, ${a.observability.observable ? "observable" : "not observable"}, slowest error decay ${formatValue(a.observer.slowest_decay_rate)} 1/s.${loop}`);
-    this.root.dataset.state = "ready";
-    this.root.dispatchEvent(new CustomEvent("analysis", { detail: this.analysis }));
-    this.report(summaryOf(result.analysis, result.ms));
+    return !stopped();
+  }
+
+  /**
+   * The analysis of a loop with spillover without its simulation, which is
+   * still being computed: the figures that do not read the simulation show
+   * it (the verdict among them), the simulation's keep the last ones and
+   * the note says so.
+   */
+  async showPartial(analysis, scenario, serial) {
+    if (!(await this.drawFigures(analysis, scenario, serial, (f) => !f.simulated))) return;
+    this.partialDrawn = serial;
+    this.root.dataset.state = "simulating";
+    this.staleNote.hidden = false;
+    this.staleNote.textContent = "The loop's figures show this scenario; the simulation's are still being computed and show the last one.";
+    const c = analysis.control;
+    if (c) this.announce(`The loop computed: ${loopWords(c)}; simulating.`);
   }
 
   /** Keeps the summary a host reads back and announces it ("summary" on the root). */
@@ -440,9 +493,8 @@ export class Widget {
   }
 
   /** The figures' drawing, one step per figure, in the registry's order (the key ones first). */
-  drawing() {
-    const [a, s] = [this.analysis, this.analysed];
-    return FIGURES.map((f) => [f.id, () => f.draw(this.figures.get(f.id), a, s)]);
+  drawing(a = this.analysis, s = this.analysed, which = () => true) {
+    return FIGURES.filter(which).map((f) => [f.id, () => f.draw(this.figures.get(f.id), a, s)]);
   }
 
   /** Draws every plot again as it is (a theme change: nothing recomputed). */

@@ -2,7 +2,9 @@
 // of modes, 10^5 samples) never block the page. The page compiles the core
 // once and sends it as the first message ({module}); one Analyzer per
 // worker keeps the spectrum while only gains, inputs or the horizon change.
-// An analysis reports its progress ({id, progress}) as it goes; a
+// An analysis reports its progress ({id, progress}) as it goes, and a loop
+// with spillover its analysis without the simulation ({id, partial}: the
+// loop's verdict) before the simulation, the long stage, starts; a
 // validation ({id, validate}) answers with the refusal message, if any. The
 // same source runs as a module worker on the page and, bundled, as a
 // classic worker inside dist/beam-observer.js.
@@ -50,7 +52,11 @@ self.onmessage = (event) => {
   try {
     analyzer = analyzer || new Analyzer();
     const start = performance.now();
-    const analysis = analyzer.analyze(scenario, (progress) => self.postMessage({ id, progress }));
+    const analysis = analyzer.analyze(
+      scenario,
+      (progress) => self.postMessage({ id, progress }),
+      (partial) => self.postMessage({ id, partial, ms: performance.now() - start }, [...buffers([partial.shapes, partial.frequency])]),
+    );
     const ms = performance.now() - start;
     self.postMessage({ id, ok: true, analysis, ms }, [...buffers([analysis.simulation, analysis.shapes, analysis.frequency])]);
   } catch (e) {

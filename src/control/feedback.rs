@@ -91,6 +91,7 @@ pub struct SpilloverMode {
 }
 
 /// The feedback of a scenario, designed and analysed.
+#[derive(Clone)]
 pub struct Feedback {
     /// K in the model's coordinates (inputs x 2N)
     pub gain: DMatrix<f64>,

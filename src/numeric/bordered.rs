@@ -48,6 +48,8 @@ pub struct Bordered {
     b: DMatrix<f64>,
     read: [f64; 2],
     drive: [f64; 2],
+    /// the inverse iteration's start (a fixed sequence, made once)
+    start: Vec<C64>,
 }
 
 /// (sI - A)^-1 of a 2 x 2 block, or None where s is its eigenvalue.
@@ -85,7 +87,10 @@ impl Bordered {
         let shifted = Shifted::new(core.clone());
         let p_reduced = shifted.reduce(&p).map(|v| C64::new(v, 0.0));
         let q_expanded = shifted.expand_left(&q);
-        Bordered { core, shifted, p, q, p_reduced, q_expanded, blocks, c, b, read, drive }
+        // a start with no structure the loop could share (a fixed sequence)
+        let mut next = crate::numeric::stream::centred(0x9e37_79b9_7f4a_7c15);
+        let start = (0..core.nrows() + 2 * blocks.len()).map(|_| C64::new(next(), next())).collect();
+        Bordered { core, shifted, p, q, p_reduced, q_expanded, blocks, c, b, read, drive, start }
     }
 
     /// L^T in the same shape (module doc).
@@ -103,8 +108,8 @@ impl Bordered {
         self.core.nrows() + 2 * self.blocks.len()
     }
 
-    /// L x (x = [core; blocks]).
-    pub fn apply(&self, x: &[C64]) -> Vec<C64> {
+    /// (L - lambda I) x, one row at a time to `row(i, value)` (x = [core; blocks]).
+    fn shifted_apply(&self, x: &[C64], lambda: C64, mut row: impl FnMut(usize, C64)) {
         let nc = self.core.nrows();
         let (sensors, inputs) = (self.c.ncols(), self.b.ncols());
         let (w, r) = x.split_at(nc);
@@ -115,24 +120,37 @@ impl Bordered {
                 *ya += read * self.c[(j, a)];
             }
         }
-        let mut out = vec![C64::new(0.0, 0.0); x.len()];
         for i in 0..nc {
-            let mut v = C64::new(0.0, 0.0);
-            for k in 0..nc {
-                v += w[k] * self.core[(i, k)];
+            let mut v = -lambda * w[i];
+            for (k, wk) in w.iter().enumerate() {
+                v += wk * self.core[(i, k)];
             }
             for (a, ya) in y.iter().enumerate() {
                 v += ya * self.p[(i, a)];
             }
-            out[i] = v;
+            row(i, v);
         }
         let qw: Vec<C64> = (0..inputs).map(|i| (0..nc).map(|k| w[k] * self.q[(i, k)]).sum()).collect();
-        for (j, (rj, oj)) in r.chunks_exact(2).zip(out[nc..].chunks_exact_mut(2)).enumerate() {
+        for (j, rj) in r.chunks_exact(2).enumerate() {
             let a = &self.blocks[j];
             let drive: C64 = (0..inputs).map(|i| qw[i] * self.b[(j, i)]).sum();
-            oj[0] = rj[0] * a[0][0] + rj[1] * a[0][1] - drive * self.drive[0];
-            oj[1] = rj[0] * a[1][0] + rj[1] * a[1][1] - drive * self.drive[1];
+            row(nc + 2 * j, rj[0] * a[0][0] + rj[1] * a[0][1] - drive * self.drive[0] - lambda * rj[0]);
+            row(nc + 2 * j + 1, rj[0] * a[1][0] + rj[1] * a[1][1] - drive * self.drive[1] - lambda * rj[1]);
         }
+    }
+
+    /// |L x - lambda x|, without forming L x.
+    pub fn residual(&self, x: &[C64], lambda: C64) -> f64 {
+        let mut sum = 0.0;
+        self.shifted_apply(x, lambda, |_, v| sum += v.norm_sqr());
+        sum.sqrt()
+    }
+
+    /// L x (x = [core; blocks]).
+    #[cfg(test)]
+    fn apply(&self, x: &[C64]) -> Vec<C64> {
+        let mut out = vec![C64::new(0.0, 0.0); x.len()];
+        self.shifted_apply(x, C64::new(0.0, 0.0), |i, v| out[i] = v);
         out
     }
 
@@ -209,17 +227,23 @@ impl At<'_> {
 /// None where every shift tried is singular. The rows `fixed` are held at
 /// 0 (the iteration runs in that invariant subspace, where L has one).
 pub fn eigenvector(system: &Bordered, lambda: C64, fixed: std::ops::Range<usize>) -> Option<(Vec<C64>, f64)> {
-    let d = system.dimension();
-    // a start with no structure the loop could share (a fixed sequence)
-    let mut next = crate::numeric::stream::centred(0x9e37_79b9_7f4a_7c15);
-    let mut start: Vec<C64> = (0..d).map(|_| C64::new(next(), next())).collect();
-    start[fixed.clone()].fill(C64::new(0.0, 0.0));
+    let start: std::borrow::Cow<[C64]> = if fixed.is_empty() {
+        (&system.start[..]).into()
+    } else {
+        let mut s = system.start.clone();
+        s[fixed.clone()].fill(C64::new(0.0, 0.0));
+        s.into()
+    };
     let unit = |mut v: Vec<C64>| -> Option<Vec<C64>> {
         v[fixed.clone()].fill(C64::new(0.0, 0.0));
         let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        (norm.is_finite() && norm > 0.0).then(|| v.into_iter().map(|z| z / norm).collect())
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        let inverse = 1.0 / norm;
+        v.iter_mut().for_each(|z| *z *= inverse);
+        Some(v)
     };
-    let residual = |v: &[C64]| -> f64 { system.apply(v).iter().zip(v).map(|(lv, x)| (lv - lambda * x).norm_sqr()).sum::<f64>().sqrt() };
     // the shift a few roundings off lambda where the solve sees it: the
     // core's entries or lambda's own size, not the loop's largest
     // eigenvalue (`scale`, 5e7 at 2000 plant modes), so that a neighbour a
@@ -233,7 +257,7 @@ pub fn eigenvector(system: &Bordered, lambda: C64, fixed: std::ops::Range<usize>
         let Some(at) = system.at(shift) else { continue };
         let Some(first) = at.solve(&start).and_then(unit) else { continue };
         let Some(second) = at.solve(&first).and_then(unit) else { continue };
-        let r = residual(&second);
+        let r = system.residual(&second, lambda);
         return Some((second, r));
     }
     None
@@ -283,6 +307,9 @@ mod tests {
             for i in 0..d {
                 assert!((lx[i] - want[i]).norm() < 1e-13, "apply {i}");
             }
+            let mu = C64::new(-0.4, 2.2);
+            let dense_residual = want.iter().zip(&x).map(|(lx, x)| (lx - mu * x).norm_sqr()).sum::<f64>().sqrt();
+            assert!((system.residual(&x, mu) - dense_residual).abs() < 1e-12 * dense_residual, "residual");
             let s = C64::new(0.3, 1.7);
             let solved = system.at(s).expect("regular").solve(&x).expect("solve");
             let shifted = DMatrix::<C64>::identity(d, d) * s - &complex;

@@ -149,29 +149,44 @@ export async function controlTests({ test, newPage, ready, artifacts, fill, base
     await page.close();
   });
 
-  await test("a plant of 2000 modes with feedback in the page: progress while it computes, then the verdict and the thinned figure", async () => {
+  await test("a plant of 2000 modes with feedback in the page: progress, the loop's verdict while the simulation still runs, then everything", async () => {
     const scenario = {
       modes: 6, actuators: [{ kind: "piezo_patch", from: 0.2, to: 0.9 }], input: { torques: [{ kind: "zero" }] }, observer: { gamma: [3e5] },
       control: { kind: "lqr", state_weight: 1e4, input_weight: 1e-4 }, simulation: { plant_modes: 2000, horizon: 0.01, samples: 201 },
     };
     const page = await newPage();
-    // the status line while it computes: a percentage once it has run 100 ms
+    // the status line while it computes (a percentage once it has run 100
+    // ms), and what the page shows while the loop is simulated: the loop's
+    // verdict for this scenario, the simulation's figures said to be old
     const seen = page.evaluate(() => new Promise((resolve) => {
       const texts = new Set();
+      const simulating = [];
       let computing = false;
       const timer = setInterval(() => {
         const state = document.querySelector(".bo-widget").dataset.state;
         texts.add(document.querySelector('[data-role="status"]').textContent);
         if (state === "computing") computing = true;
+        if (state === "simulating") {
+          const stale = document.querySelector('[data-role="stale"]');
+          simulating.push({ verdict: document.querySelector('[data-role="control-verdict"]').textContent, note: stale.hidden ? "" : stale.textContent });
+        }
         if (computing && state === "ready") {
           clearInterval(timer);
-          resolve([...texts]);
+          resolve({ texts: [...texts], simulating });
         }
       }, 20);
     }));
     await page.evaluate((s) => (location.hash = `#scenario=${encodeURIComponent(JSON.stringify(s))}`), scenario);
-    const texts = await seen;
+    await page.waitForFunction(() => document.querySelector(".bo-widget").dataset.state !== "computing");
+    if ((await page.evaluate(() => document.querySelector(".bo-widget").dataset.state)) === "simulating") {
+      await page.screenshot({ path: `${artifacts}control-2000-modes-simulating.png` });
+    }
+    const { texts, simulating } = await seen;
     assert.ok(texts.some((t) => /computing… \d+ %/.test(t)), `progress shown: ${texts.slice(0, 6).join(" | ")}`);
+    assert.ok(simulating.length > 0, "the loop's figures shown before the simulation ended");
+    assert.match(simulating[0].verdict, /The figure draws \d+ of the 20\d\d eigenvalues/, "the verdict of this loop (2000 plant modes), not the last one");
+    assert.match(simulating[0].note, /simulation's are still being computed/);
+    assert.ok(texts.some((t) => /^the loop computed in \d+\.\d+ s; simulating…/.test(t)), `the status says so: ${texts.join(" | ")}`);
     await ready(page);
     const c = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control);
     assert.equal(c.closed_loop_eigenvalues.length, 2 * 2000 + 12);

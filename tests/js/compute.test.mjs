@@ -23,6 +23,15 @@ function fakeComputer(durations) {
       if (message.scenario === undefined) return;
       const { id, scenario } = message;
       log.events.push(`start ${scenario}`);
+      // a scenario named "loop ..." sends its analysis without the
+      // simulation half way (the core does so for a loop with spillover)
+      if (scenario.startsWith("loop")) {
+        this.timers.push(setTimeout(() => {
+          if (this.terminated) return;
+          log.events.push(`partial ${scenario}`);
+          this.onmessage({ data: { id, partial: `${scenario} without simulation`, ms: durations[scenario] / 2 } });
+        }, durations[scenario] / 2));
+      }
       this.timers.push(setTimeout(() => {
         if (this.terminated) return;
         log.events.push(`done ${scenario}`);
@@ -88,5 +97,27 @@ test("a newer request replaces a waiting one, which resolves as stale", async ()
   assert.deepEqual(await second, { stale: true });
   assert.equal((await first).analysis, "first");
   assert.equal((await third).analysis, "third");
+  computer.destroy();
+});
+
+test("a loop's analysis without its simulation reaches the request that asked, before its result", async () => {
+  const { computer, log } = fakeComputer({ "loop a": 20 });
+  const heard = [];
+  const result = await computer.request("loop a", undefined, (partial) => heard.push(partial));
+  assert.deepEqual(heard, [{ analysis: "loop a without simulation", ms: 10 }]);
+  assert.equal(result.analysis, "loop a");
+  assert.deepEqual(log.events, ["start loop a", "partial loop a", "done loop a"]);
+  computer.destroy();
+});
+
+test("a superseded loop's partial analysis is never heard, the newest's is", async () => {
+  const { computer } = fakeComputer({ "loop old": 60000, "loop new": 20 });
+  const heard = [];
+  const old = computer.request("loop old", undefined, (p) => heard.push(p.analysis));
+  await sleep(60);
+  const next = computer.request("loop new", undefined, (p) => heard.push(p.analysis));
+  assert.deepEqual(await old, { stale: true });
+  await next;
+  assert.deepEqual(heard, ["loop new without simulation"]);
   computer.destroy();
 });
