@@ -4,7 +4,8 @@
 //! skew matrix minus a low-rank update (the observer's error spectrum), the
 //! Riccati equations of undamped modal systems, shifted Hessenberg solves
 //! (the loop's frequency response), and transfer functions as sums over
-//! their poles; a fixed pseudo-random stream for iterations' starts.
+//! their poles; the nearest of many points; a fixed pseudo-random stream
+//! for iterations' starts.
 
 pub mod aberth;
 pub mod bordered;
@@ -12,6 +13,7 @@ pub mod eigen;
 pub mod expm;
 pub mod hessenberg;
 pub mod kernel;
+pub mod nearest;
 pub mod poles;
 pub mod riccati;
 pub mod secular;
