@@ -15,23 +15,13 @@
 //! (structured.rs: the core of the first N plant modes and the observer,
 //! the residual modes through the inputs and sensors), at a cost linear in
 //! the plant's modes per eigenvalue. Where those roots fail their checks,
-//! the loop is taken whole (the fallback, within the work budget):
-//! a dense Schur decomposition locates its roots, and each plant mode l
-//! beyond N, whose open-loop eigenvalue i omega_l the feedback moves, is
-//! refined on its own: with T(s) = sum_j c_j b_j^T / (s^2 + lambda_j) the
-//! plant's transfer function and A_hat = J_N - B_N K_x - F_x C_N,
-//!
-//! ```text
-//! det(sI - loop) = prod_j (s^2 + lambda_j) det(sI - A_hat + F_x T(s) K_x),
-//! ```
-//!
-//! and the determinant lemma takes mode l's pole out: its root solves
-//! tau (2 i omega_l + tau) + b_l^T K_x N_l(s)^-1 F_x c_l = 0, s = i omega_l +
-//! tau, N_l = sI - A_hat + F_x T_(j != l)(s) K_x, by Newton's iteration in
-//! tau, carried on its own: the spillover's shift of Re s keeps its digits
-//! and its sign however small. The loop is simulated by the one simulator
+//! the loop is taken whole (dense.rs: the fallback, within the work
+//! budget). The loop's blocks are formed once (blocks.rs). The loop is
+//! simulated by the one simulator (`simulate`), given K.
 //! (`simulate`), given K.
 
+use crate::control::blocks::{balanced_loop, resolvable, resolvable_size, unsolved, Blocks};
+use crate::control::dense;
 use crate::control::lqr;
 use crate::control::structured;
 use crate::error::InputError;
@@ -39,8 +29,9 @@ use crate::estimate::observer::Observer;
 use crate::model::balanced::Balanced;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::eigen::{dense_eigenvalues, slowest_decay_rate};
+use crate::numeric::nearest::Nearest;
 use crate::scenario::Control;
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 type C64 = Complex<f64>;
@@ -131,10 +122,11 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     let eigenvalues = in_order(eigenvalues);
     let slowest = slowest_decay_rate(&eigenvalues);
     let balanced = Balanced::of(plant);
+    let nearest = Nearest::new(&eigenvalues);
     let spillover_modes = (n..plant.modes())
         .filter_map(|l| {
             let [open, _] = balanced.poles(l);
-            let root = nearest(&eigenvalues, open);
+            let root = eigenvalues[nearest.index(open).expect("a spectrum")];
             (root.re > 0.0).then(|| SpilloverMode { mode: l + 1, open_loop: [open.re, open.im], closed_loop: [root.re, root.im], shift: root.re - open.re })
         })
         .collect();
@@ -182,85 +174,6 @@ impl Feedback {
     }
 }
 
-fn nearest(values: &[C64], target: C64) -> C64 {
-    *values.iter().min_by(|a, b| (*a - target).norm_sqr().total_cmp(&(*b - target).norm_sqr())).expect("a spectrum")
-}
-
-/// The loop's blocks in balanced coordinates, each product formed once.
-struct Blocks {
-    /// K_x = K D_N^-1 (inputs x 2N)
-    k: DMatrix<f64>,
-    /// F_x = D_N F (2N x S)
-    f: DMatrix<f64>,
-    /// b_j . K_x, row j for every plant mode (plant_modes x 2N): the p row
-    /// of mode j in B K_x
-    bk: DMatrix<f64>,
-    /// F_x c_j / omega_j, column j for every plant mode (2N x plant_modes,
-    /// zero in the p rows): the x column of mode j in F_x C
-    fc: DMatrix<f64>,
-    /// A - BK = J_N - B_N K_x (2N x 2N)
-    a_bk: DMatrix<f64>,
-    /// A_hat = J_N - B_N K_x - F_x C_N (2N x 2N)
-    a_hat: DMatrix<f64>,
-}
-
-impl Blocks {
-    fn new(plant: &Galerkin, n: usize, observer: &Observer, gain: &DMatrix<f64>) -> Blocks {
-        let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
-        let (inputs, sensors) = (plant.inputs(), plant.sensors());
-        let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
-        let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[(r / 2, s)] } else { 0.0 });
-        let bk = DMatrix::from_fn(plant.modes(), 2 * n, |j, c| (0..inputs).map(|i| plant.b[(j, i)] * k[(i, c)]).sum::<f64>());
-        let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[(j, s)] / omega[j]).sum::<f64>() } else { 0.0 });
-        // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
-        let mut a_bk = Balanced::of(&plant.truncated(n)).a();
-        for j in 0..n {
-            for c in 0..2 * n {
-                a_bk[(2 * j + 1, c)] -= bk[(j, c)];
-            }
-        }
-        let a_hat = DMatrix::from_fn(2 * n, 2 * n, |r, c| if c % 2 == 0 { a_bk[(r, c)] - fc[(r, c / 2)] } else { a_bk[(r, c)] });
-        Blocks { k, f, bk, fc, a_bk, a_hat }
-    }
-}
-
-/// Refuses a loop matrix `m` (balanced coordinates) whose eigenvalues a
-/// dense Schur decomposition cannot tell from rounding: it is backward
-/// stable, exact for a matrix within about eps ||m||_F, and that must stay
-/// below [`crate::scenario::limits::LOOP_RESOLUTION`] of the plant's lowest
-/// frequency. The field named is the larger part of ||m||: the gain's
-/// (B K, `control`) or the observer's (F C, `observer.gamma`).
-fn resolvable(m: &DMatrix<f64>, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<(), InputError> {
-    resolvable_size(m.norm(), plant, n, blocks, given, m.nrows() > 2 * n)
-}
-
-/// [`resolvable`] for a loop of Frobenius norm `size` (`whole`: the loop
-/// with the plant's modes, which holds F C_P; A - BK alone holds none).
-fn resolvable_size(size: f64, plant: &Galerkin, n: usize, blocks: &Blocks, given: bool, whole: bool) -> Result<(), InputError> {
-    let omega_1 = plant.lambda[0].sqrt();
-    let allowed = crate::scenario::limits::LOOP_RESOLUTION * omega_1 / f64::EPSILON;
-    if size <= allowed {
-        return Ok(());
-    }
-    let gain_part = blocks.bk.rows(0, n).norm();
-    let observer_part = if whole { blocks.fc.norm() } else { 0.0 };
-    let reason = format!(
-        "its matrix (norm {size:.2e} in the balanced coordinates (omega q, p)) exceeds {allowed:.1e}, beyond which double precision no longer resolves the plant's slowest mode ({omega_1:.4} rad/s) and the eigenvalues would be rounding"
-    );
-    Err(if gain_part >= observer_part {
-        if given {
-            InputError::new("control.K", format!("is too large for the loop's eigenvalues to be computed: {reason}; lower K"))
-        } else {
-            InputError::new("control", format!("the LQR gain of these weights is too large for the loop's eigenvalues to be computed: {reason}; lower control.state_weight or raise control.input_weight"))
-        }
-    } else {
-        InputError::new(
-            "observer.gamma",
-            format!("is too large for the feedback loop with unmodelled plant modes, which is solved whole: {reason}; lower observer.gamma, or set simulation.plant_modes = modes (the loop then separates and is exact)"),
-        )
-    })
-}
-
 /// eig(A - BK) of the observer's model from K itself (dense Schur), in
 /// balanced coordinates.
 fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
@@ -272,10 +185,6 @@ fn regulated_spectrum(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) 
         z.re = 0.0;
     }
     Ok(values)
-}
-
-fn unsolved() -> InputError {
-    InputError::new("control", "the closed loop's eigenvalues could not be computed for this gain; lower the weights or the gain")
 }
 
 /// Refuses an LQR gain that is only near the optimum (its Riccati residual
@@ -334,109 +243,8 @@ fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Block
     if let Some(roots) = structured::loop_roots(&structure) {
         return Ok((roots, "structure"));
     }
-    // the fallback, within the budget
-    let dimension = 2 * total + 2 * n;
-    if !crate::scenario::limits::dense_loop_fits(dimension) {
-        return Err(InputError::new(
-            "simulation.plant_modes",
-            format!("the loop's eigenvalues could not be found by its structure (a cluster of eigenvalues or one the iteration does not settle on), and a dense decomposition of its {dimension} x {dimension} matrix is beyond one analysis's work: lower simulation.plant_modes"),
-        ));
-    }
-    let whole = balanced_loop(plant, n, blocks);
-    resolvable(&whole, plant, n, blocks, given)?;
-    let size = whole.norm();
-    let trace = whole.trace();
-    let located = dense_eigenvalues(whole, 100 * dimension.max(10)).ok_or_else(unsolved)?;
-    crate::progress::report(0.8);
-    let eigenvalues = refined(plant, n, blocks, located, size);
-    // the roots' sum is the loop's trace: a root counted twice, or lost,
-    // shows here (they are located by one decomposition and refined each
-    // from its own place, so this is a check, not a repair)
-    let sum: f64 = eigenvalues.iter().map(|z| z.re).sum();
-    if !((sum - trace).abs() <= 1e-8 * (size * dimension as f64).max(trace.abs())) {
-        return Err(unsolved());
-    }
-    Ok((eigenvalues, "dense"))
-}
-
-/// The loop's eigenvalues from the Schur values `located` (exact for a
-/// matrix within about eps ||M||_F = eps `size` of the loop's): each one
-/// near the imaginary axis, within half a gap of a plant pole i omega_l,
-/// is refined where it was located, by Newton's iteration anchored at that
-/// pole ([`refine_at`]: its offset from the pole carried on its own, so a
-/// spillover shift of Re s keeps its digits and its sign however small),
-/// and kept only where the iteration settles within the Schur value's own
-/// uncertainty and on a root no other value settled on; the others, far
-/// from every plant pole (damped by the feedback, or moved far), keep their
-/// Schur values, whose real parts are then far above rounding (a real part
-/// within 64 eps ||M||_F of zero is rounding: it is reported as 0). No root
-/// is ever assigned to two places: each refinement starts from its own
-/// located value, never from the open-loop pole (from i omega_l a strongly
-/// coupled mode's Newton iteration could settle on another mode's root).
-fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, size: f64) -> Vec<C64> {
-    let balanced = Balanced::of(plant);
-    // the plant's poles in the upper half plane (i omega_l undamped); an
-    // overdamped mode's are real and anchor nothing here
-    let upper_poles: Vec<C64> = (0..plant.modes()).map(|l| balanced.poles(l)[0]).collect();
-    let anchors: Vec<usize> = (0..upper_poles.len()).filter(|&l| upper_poles[l].im > 0.0).collect();
-    let heights: Vec<f64> = anchors.iter().map(|&l| upper_poles[l].im).collect();
-    let noise = 64.0 * f64::EPSILON * size;
-    // the upper values, each with its conjugate's index (Schur gives exact pairs)
-    let mut partner = vec![usize::MAX; located.len()];
-    for i in 0..located.len() {
-        if located[i].im > 0.0 && partner[i] == usize::MAX {
-            let target = located[i].conj();
-            let j = (0..located.len())
-                .filter(|&j| located[j].im < 0.0 && partner[j] == usize::MAX)
-                .min_by(|&a, &b| (located[a] - target).norm().total_cmp(&(located[b] - target).norm()));
-            if let Some(j) = j {
-                partner[i] = j;
-                partner[j] = i;
-            }
-        }
-    }
-    let upper: Vec<usize> = (0..located.len()).filter(|&i| located[i].im > 0.0 && partner[i] != usize::MAX).collect();
-    let mut roots: Vec<(usize, C64)> = Vec::new();
-    for (count, &i) in upper.iter().enumerate() {
-        crate::progress::report(0.8 + 0.2 * count as f64 / upper.len() as f64);
-        let z = located[i];
-        // the nearest plant pole, and half the gap to its neighbours
-        let Some(k) = (0..anchors.len()).min_by(|&a, &b| (z.im - heights[a]).abs().total_cmp(&(z.im - heights[b]).abs())) else { continue };
-        let l = anchors[k];
-        let gap = crate::numeric::aberth::anchor_gap(&heights, k, 2.0 * heights[k]);
-        let start = z - upper_poles[l];
-        if start.norm() >= 0.5 * gap {
-            continue;
-        }
-        let Some(root) = refine_at(plant, n, blocks, l, start) else { continue };
-        // settled where it started, to the Schur value's accuracy
-        if (root - z).norm() <= 1e4 * noise + 1e-8 * z.norm() {
-            roots.push((i, root));
-        }
-    }
-    // two values that settled on one root: neither is trusted
-    let mut keep = vec![true; roots.len()];
-    for a in 0..roots.len() {
-        for b in a + 1..roots.len() {
-            if (roots[a].1 - roots[b].1).norm() <= 1e-12 * roots[a].1.norm() {
-                keep[a] = false;
-                keep[b] = false;
-            }
-        }
-    }
-    let mut exact = vec![false; located.len()];
-    for ((i, root), _) in roots.into_iter().zip(keep).filter(|(_, k)| *k) {
-        located[i] = root;
-        located[partner[i]] = root.conj();
-        exact[i] = true;
-        exact[partner[i]] = true;
-    }
-    for (z, _) in located.iter_mut().zip(exact).filter(|(_, e)| !e) {
-        if z.re.abs() <= noise {
-            z.re = 0.0;
-        }
-    }
-    located
+    // the fallback, within the budget (dense.rs)
+    Ok((dense::loop_roots(plant, n, blocks, given)?, "dense"))
 }
 
 /// The loop's structure (structured.rs): the core loop of the plant's
@@ -465,91 +273,6 @@ fn structure<'a>(plant: &'a Galerkin, n: usize, observer: &Observer, blocks: &Bl
     }
 }
 
-/// The whole loop in balanced coordinates (module doc).
-fn balanced_loop(plant: &Galerkin, n: usize, blocks: &Blocks) -> DMatrix<f64> {
-    let total = plant.modes();
-    let d = 2 * total + 2 * n;
-    let mut m = DMatrix::zeros(d, d);
-    m.view_mut((0, 0), (2 * total, 2 * total)).copy_from(&Balanced::of(plant).a());
-    for j in 0..total {
-        for c in 0..2 * n {
-            m[(2 * j + 1, 2 * total + c)] = -blocks.bk[(j, c)];
-        }
-    }
-    for r in (0..2 * n).step_by(2) {
-        for j in 0..total {
-            m[(2 * total + r, 2 * j)] = blocks.fc[(r, j)];
-        }
-    }
-    m.view_mut((2 * total, 2 * total), (2 * n, 2 * n)).copy_from(&blocks.a_hat);
-    m
-}
-
-/// The root s = i omega_l + tau of the loop's characteristic equation next
-/// to plant mode l's pole (module doc), by Newton's iteration on h(tau)
-/// from `start`; the identity holds for every plant mode (those of the
-/// observer's model too). None where it does not settle.
-fn refine_at(plant: &Galerkin, n: usize, blocks: &Blocks, l: usize, start: C64) -> Option<C64> {
-    // the mode's pole in the upper half plane (i omega_l undamped)
-    let pole = Balanced::of(plant).poles(l)[0];
-    let (inputs, sensors) = (plant.inputs(), plant.sensors());
-    let dimension = 2 * n;
-    let bk = DVector::from_fn(dimension, |c, _| C64::new(blocks.bk[(l, c)], 0.0)).transpose();
-    let fc = DVector::from_fn(dimension, |r, _| C64::new((0..sensors).map(|s| blocks.f[(r, s)] * plant.c[(l, s)]).sum::<f64>(), 0.0));
-    if bk.iter().all(|z| z.norm() == 0.0) || fc.iter().all(|z| z.norm() == 0.0) {
-        // neither moved nor seen: the feedback leaves it where it was
-        return Some(pole);
-    }
-    let f = blocks.f.map(|x| C64::new(x, 0.0));
-    let k = blocks.k.map(|x| C64::new(x, 0.0));
-    let a_hat = blocks.a_hat.map(|x| C64::new(x, 0.0));
-    // k_l(s) and its derivative
-    let drive = |s: C64| -> Option<(C64, C64)> {
-        let mut t = DMatrix::<C64>::zeros(sensors, inputs);
-        let mut t_prime = DMatrix::<C64>::zeros(sensors, inputs);
-        for j in (0..plant.modes()).filter(|&j| j != l) {
-            let d = plant.damping[j];
-            let inverse = (s * s + d * s + plant.lambda[j]).inv();
-            for a in 0..sensors {
-                for b in 0..inputs {
-                    let cb = plant.c[(j, a)] * plant.b[(j, b)];
-                    t[(a, b)] += cb * inverse;
-                    t_prime[(a, b)] -= cb * (2.0 * s + d) * inverse * inverse;
-                }
-            }
-        }
-        let mut nl = &f * &t * &k - &a_hat;
-        for i in 0..dimension {
-            nl[(i, i)] += s;
-        }
-        let mut nl_prime = &f * &t_prime * &k;
-        for i in 0..dimension {
-            nl_prime[(i, i)] += C64::new(1.0, 0.0);
-        }
-        let lu = nl.lu();
-        let x = lu.solve(&fc)?;
-        let value = (&bk * &x)[(0, 0)];
-        let y = lu.solve(&(&nl_prime * &x))?;
-        Some((value, -(&bk * &y)[(0, 0)]))
-    };
-    // (s - pole)(s - conj(pole)) = tau (tau + pole - conj(pole)): 2 i omega_l undamped
-    let (i_omega, span) = (pole, pole - pole.conj());
-    let mut tau = start;
-    for _ in 0..crate::scenario::limits::REST_MODE_ITERATIONS {
-        let (value, slope) = drive(i_omega + tau)?;
-        let h = tau * (span + tau) + value;
-        let h_prime = span + 2.0 * tau + slope;
-        let step = h / h_prime;
-        if !(step.re.is_finite() && step.im.is_finite()) {
-            return None;
-        }
-        tau -= step;
-        if step.norm() <= 4.0 * f64::EPSILON * tau.norm().max(f64::MIN_POSITIVE) {
-            return Some(i_omega + tau);
-        }
-    }
-    None
-}
 
 #[cfg(test)]
 mod tests {

@@ -78,6 +78,10 @@ struct Evaluator<'a> {
     /// H(s) as a sum over the core's eigenvalues, where its eigenvectors
     /// are a well-conditioned basis
     poles: Option<PoleSum>,
+    /// the residual modes' c_j (sensors each) and b_j (inputs each), row
+    /// after row, for G_R's sum without the matrices' index arithmetic
+    c_rows: Vec<f64>,
+    b_rows: Vec<f64>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -88,7 +92,10 @@ impl<'a> Evaluator<'a> {
         let q_reduced = shifted.expand_left(&s.q);
         let scale = s.core.amax();
         let poles = PoleSum::new(&shifted, &s.core_eigenvalues, &p_reduced, &q_reduced, scale);
-        Evaluator { plant: s.plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles }
+        let plant = s.plant;
+        let c_rows = (s.n..plant.modes()).flat_map(|j| (0..plant.sensors()).map(move |a| plant.c[(j, a)])).collect();
+        let b_rows = (s.n..plant.modes()).flat_map(|j| (0..plant.inputs()).map(move |b| plant.b[(j, b)])).collect();
+        Evaluator { plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles, c_rows, b_rows }
     }
 
     /// H(s) = Q (sI - L_core)^-1 P (inputs x sensors); None where sI - L_core is singular.
@@ -108,17 +115,23 @@ impl<'a> Evaluator<'a> {
     /// G_R(s) over the residual modes (sensors x inputs), mode `skip` left out.
     fn g(&self, s: C64, skip: Option<usize>) -> DMatrix<C64> {
         let (sensors, inputs) = (self.plant.sensors(), self.plant.inputs());
-        let mut g = DMatrix::<C64>::zeros(sensors, inputs);
-        for j in (self.n..self.plant.modes()).filter(|&j| Some(j) != skip) {
-            let inverse = (s * s + s * self.plant.damping[j] + self.plant.lambda[j]).inv();
-            for a in 0..sensors {
-                let ca = self.plant.c[(j, a)] * inverse;
-                for b in 0..inputs {
-                    g[(a, b)] += ca * self.plant.b[(j, b)];
+        // column-major, as the matrix it becomes
+        let mut g = vec![C64::new(0.0, 0.0); sensors * inputs];
+        let (damping, lambda) = (&self.plant.damping, &self.plant.lambda);
+        for (r, j) in (self.n..self.plant.modes()).enumerate() {
+            if Some(j) == skip {
+                continue;
+            }
+            let inverse = (s * s + s * damping[j] + lambda[j]).inv();
+            let (c, b) = (&self.c_rows[r * sensors..(r + 1) * sensors], &self.b_rows[r * inputs..(r + 1) * inputs]);
+            for (a, &c) in c.iter().enumerate() {
+                let ca = c * inverse;
+                for (k, &b) in b.iter().enumerate() {
+                    g[a + k * sensors] += ca * b;
                 }
             }
         }
-        g
+        DMatrix::from_vec(sensors, inputs, g)
     }
 
     /// I_S + G H.

@@ -11,9 +11,13 @@ use limits::{DENSE_GALERKIN_MODES, MAX_MODES};
 use serde::Serialize;
 
 pub mod json;
+mod costs;
 pub mod limits;
 mod read;
+mod read_run;
+pub mod work;
 use read::*;
+use read_run::*;
 
 /// An input signal u_i(t).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -300,9 +304,9 @@ impl Scenario {
     }
 
     /// The sizes of what this scenario asks for, for the work model.
-    pub fn demand(&self) -> limits::Demand {
+    pub fn demand(&self) -> work::Demand {
         let signals = || self.input.signals();
-        limits::Demand {
+        work::Demand {
             modes: self.modes,
             sensors: self.sensors.len(),
             actuators: self.actuators.len(),
@@ -310,7 +314,7 @@ impl Scenario {
             steps: signals().filter(|s| matches!(s, Signal::Step { .. })).count(),
             galerkin: self.output.galerkin,
             shapes: self.output.shapes,
-            simulation: self.simulation.as_ref().map(|sim| limits::SimulationDemand {
+            simulation: self.simulation.as_ref().map(|sim| work::SimulationDemand {
                 plant_modes: sim.plant_modes,
                 samples: sim.samples,
                 modal_series: self.output.modal_series,

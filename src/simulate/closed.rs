@@ -77,7 +77,7 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
     let (inputs, sensors) = (plant.inputs(), plant.sensors());
     let (np, nh) = (2 * total, 2 * n);
     let d = np + nh + exo.dimension;
-    if total > n && !crate::scenario::limits::dense_loop_fits(d) {
+    if total > n && !crate::scenario::work::dense_loop_fits(d) {
         return Err(InputError::new(
             "simulation.plant_modes",
             format!("the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"),

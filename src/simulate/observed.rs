@@ -53,7 +53,7 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         (ne, errors, balanced::scale(&plant.lambda[..n], 0))
     } else {
         let dimension = ne + nr + exo.dimension;
-        if !crate::scenario::limits::dense_loop_fits(dimension) {
+        if !crate::scenario::work::dense_loop_fits(dimension) {
             return Err(InputError::new(
                 "simulation.plant_modes",
                 format!("the plant's and the error's eigenvectors are not a trusted basis for this simulation (near-parallel eigenvectors, or rounding amplified beyond 1e6), and a dense exponential of its {dimension} states is beyond one analysis's work: lower simulation.plant_modes"),
