@@ -14,13 +14,12 @@
 //   (remove an unknown field, reset) and does not overwrite the link.
 
 import { Computer } from "./compute.js";
-import { eigenvalueColumns, modeColumns } from "./csv.js";
 import { element } from "./dom.js";
 import { addSensor, withNumber, withSimulation } from "./edits.js";
 import { fieldOfError, unknownFieldOf } from "./field-values.js";
 import { Fields } from "./fields.js";
 import { Guide } from "./guide.js";
-import { FIGURES } from "./figures.js";
+import { Panels } from "./panels.js";
 import { decodeHash, encodeHash } from "./hash.js";
 import { clone, withoutPath } from "./paths.js";
 import { styleNode } from "./platform.js";
@@ -29,6 +28,8 @@ import { formatValue } from "./scale.js";
 import { completeScenario as complete, requestFor, unrenderable } from "./scenario.js";
 import { summaryOf } from "./summary.js";
 import { watchTheme } from "./theme.js";
+import { loopWords } from "./words.js";
+import { toolbar } from "./toolbar.js";
 
 /** Undo keeps this many earlier scenarios. */
 const HISTORY = 50;
@@ -37,16 +38,8 @@ const COALESCE_MS = 1500;
 
 let widgets = 0;
 
-/** The figures are drawn in tasks of about this long (half a frame at 60 Hz). */
-const DRAW_SLICE_MS = 8;
 /** Above this many modes the drawing waits for a task of its own. */
 const LARGE_MODES = 200;
-
-/** The loop's verdict in words: "stable, slowest decay 0.5 1/s". */
-function loopWords(control) {
-  const rate = control.slowest_decay_rate;
-  return `${control.stable ? "stable" : "not stable"}, ${rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(rate))} 1/s`;
-}
 
 export class Widget {
   /**
@@ -71,8 +64,6 @@ export class Widget {
     this.cleanups = [];
     this.history = [];
     this.serial = 0;
-    // how long each figure took to draw last time (ms), to slice the drawing
-    this.drawTimes = new Map();
     this.build();
     this.cleanups.push(watchTheme(root, options.theme, () => this.redraw()));
     let initial = scenario;
@@ -117,17 +108,7 @@ export class Widget {
     const figures = element("div", { class: "bo-figures", "data-role": "figures" });
     const file = element("input", { type: "file", accept: "application/json,.json", hidden: "", "aria-label": "scenario file to import" });
     file.addEventListener("change", () => this.importFile(file));
-    const tools = element("div", { class: "bo-tools", role: "toolbar", "aria-label": "scenario and exports" },
-      this.tool("Undo", "undo the last change", () => this.undo(), "undo"),
-      this.tool("Reset", "reset to the starting scenario", () => this.reset(), "reset"),
-      this.tool("Export JSON", "export the scenario as JSON", () => this.exportScenario(), "export-json"),
-      this.tool("Import JSON…", "import a scenario from a JSON file", () => file.click(), "import-json"),
-      this.tool("Series CSV", "export the simulated series as CSV", () => this.exportCsv(), "export-csv"),
-      this.tool("Modes CSV", "export the mode table as CSV", () => this.exportTable("modes", modeColumns), "export-modes"),
-      this.tool("Eigenvalues CSV", "export every eigenvalue (model, observer error, loop) as CSV", () => this.exportTable("eigenvalues", eigenvalueColumns), "export-eigenvalues"),
-      this.tool("Figures PNG", "export every figure shown on one sheet, as PNG", () => this.exportSheet(), "export-png"),
-      exports.scaleChoice(this.root),
-      file);
+    const tools = toolbar(this, file);
     // the guided path and the controls first (the tab order, and narrow
     // screens), the figures after; a skip link past the controls
     const side = element("div", { class: "bo-side" });
@@ -185,15 +166,8 @@ export class Widget {
       },
     };
     // the figures of the registry, each in its panel
-    this.figures = new Map();
-    for (const f of FIGURES) {
-      const panel = element("section", { class: "bo-panel", "data-role": f.id });
-      figures.append(panel);
-      this.figures.set(f.id, f.make(panel, actions));
-    }
-    this.plots = [...this.figures.values()].flatMap((f) => f.plots || (f.plot ? [f.plot] : []));
-    // the configuration's beam bends with the animation's frame
-    this.figure("beam").onFrame = (k) => this.figure("schematic").frame(k);
+    this.panels = new Panels(figures, actions);
+    this.plots = this.panels.plots;
   }
 
   /**
@@ -220,16 +194,8 @@ export class Widget {
 
   /** The figure of the registry with this id (figures.js). */
   figure(id) {
-    return this.figures.get(id);
+    return this.panels.get(id);
   }
-
-  /** A toolbar button: its visible text is its name, `description` its tooltip. */
-  tool(text, description, onClick, role) {
-    const b = element("button", { type: "button", text, "data-role": role, title: description });
-    b.addEventListener("click", onClick);
-    return b;
-  }
-
 
   /** The banner: a message, with buttons for the ways out. */
   banner(text, actions = []) {
@@ -441,33 +407,11 @@ export class Widget {
   }
 
   /**
-   * Draws the figures of `analysis` (those `which` picks) in slices of about
-   * half a frame, so that no task keeps the page busy and the first ones
-   * show at once; each figure's last drawing time tells whether it still
-   * fits in this task (a task holds at most about one figure's drawing past
-   * the slice). A newer edit or a newer drawing stops it: false then.
+   * Draws the figures of `analysis` (those `which` picks) in slices
+   * (panels.js); a newer edit or a newer drawing stops it: false then.
    */
-  async drawFigures(analysis, scenario, serial, which = () => true) {
-    const token = (this.drawToken = (this.drawToken || 0) + 1);
-    const stopped = () => this.destroyed || serial !== this.serial || token !== this.drawToken;
-    let slice = performance.now();
-    let worked = false;
-    const pause = async () => {
-      await new Promise((r) => setTimeout(r, 0));
-      slice = performance.now();
-      worked = false;
-      return stopped();
-    };
-    for (const [id, step] of this.drawing(analysis, scenario, which)) {
-      const expected = this.drawTimes.get(id) || 0;
-      if (worked && performance.now() - slice + expected > 3 * DRAW_SLICE_MS && (await pause())) return false;
-      const started = performance.now();
-      step();
-      worked = true;
-      this.drawTimes.set(id, performance.now() - started);
-      if (performance.now() - slice >= DRAW_SLICE_MS && (await pause())) return false;
-    }
-    return !stopped();
+  drawFigures(analysis, scenario, serial, which = () => true) {
+    return this.panels.draw(analysis, scenario, which, () => this.destroyed || serial !== this.serial);
   }
 
   /**
@@ -492,43 +436,14 @@ export class Widget {
     this.root.dispatchEvent(new CustomEvent("summary", { detail: summary }));
   }
 
-  /** The figures' drawing, one step per figure, in the registry's order (the key ones first). */
-  drawing(a = this.analysis, s = this.analysed, which = () => true) {
-    return FIGURES.filter(which).map((f) => [f.id, () => f.draw(this.figures.get(f.id), a, s)]);
-  }
-
-  /** Draws every plot again as it is (a theme change: nothing recomputed). */
+  /** Draws every figure again as it is (a theme change: nothing recomputed). */
   redraw() {
-    for (const plot of this.plots) plot.draw();
-    this.figure("schematic").draw();
-  }
-
-  /** Draws every figure at once. */
-  draw() {
-    for (const [, step] of this.drawing()) step();
+    this.panels.redraw();
   }
 
   /** True when the figures show the scenario the fields hold. */
   get current() {
     return this.root.dataset.current === "true";
-  }
-
-  exportScenario() {
-    exports.scenarioFile(this);
-  }
-
-  exportCsv() {
-    exports.seriesFile(this);
-  }
-
-  /** A table of the figures shown as CSV (the modes, the eigenvalues). */
-  exportTable(name, columnsOf) {
-    exports.tableFile(this, name, columnsOf);
-  }
-
-  /** Every figure shown, on one PNG sheet, drawn for print (light theme, the chosen scale). */
-  exportSheet() {
-    exports.sheetFile(this);
   }
 
   /** A one-line answer in the status line (and to screen readers). */
@@ -562,9 +477,7 @@ export class Widget {
     clearTimeout(this.lookTimer);
     this.computer.destroy();
     for (const cleanup of this.cleanups.splice(0)) cleanup();
-    for (const plot of this.plots) plot.destroy();
-    this.figure("schematic").destroy();
-    this.figure("beam").stop();
+    this.panels.destroy();
     this.root.replaceChildren();
     this.root.classList.remove("bo-widget");
     delete this.root.dataset.state;

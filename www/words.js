@@ -109,3 +109,9 @@ export function formatDuration(seconds) {
   if (seconds >= 3600) return `${plain} (${formatShort(seconds / 3600)} h)`;
   return plain;
 }
+
+/** The loop's verdict in words: "stable, slowest decay 0.5 1/s". */
+export function loopWords(control) {
+  const rate = control.slowest_decay_rate;
+  return `${control.stable ? "stable" : "not stable"}, ${rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(rate))} 1/s`;
+}
