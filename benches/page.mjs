@@ -3,7 +3,10 @@
 // slider moved, timed from the input event to the Bode figure drawn again
 // (its data-version changes when it is given new data) and to the whole
 // widget being ready; and the Bode figure's own drawing (show) alone.
-// Medians of 40 moves. Usage: node benches/page.mjs
+// Medians of 40 moves. Then the longest main-thread task of a page at
+// N = 2000 (the browser suite checks what keeps it short, the table's
+// window of rows and the sliced drawing; the time is measured here).
+// Usage: node benches/page.mjs
 import { launch, port as pickPort, serve } from "../tests/browser.mjs";
 import os from "node:os";
 
@@ -52,7 +55,7 @@ const times = await page.evaluate(async () => {
     await new Promise((r) => setTimeout(r, 50));
   }
   // the Bode figure's show() alone, on the analysis shown
-  const figure = w.figures.get("bode");
+  const figure = w.figure("bode");
   const draws = [];
   for (let i = 0; i < 40; i++) {
     const t = performance.now();
@@ -66,5 +69,36 @@ console.log(`chromium (headless), ${os.cpus()[0].model}, ${os.cpus().length} cor
 for (const [name, key] of [["the analysis in the worker (its own clock)", "compute"], ["slider input -> Fig. 1 drawn again", "first"], ["slider input -> Bode figure drawn again", "bode"], ["slider input -> every figure drawn (ready)", "ready"], ["the Bode figure's show() alone", "draw"]]) {
   console.log(`${name.padEnd(48)} median ${median(times[key]).toFixed(1)} ms  (min ${Math.min(...times[key]).toFixed(1)}, max ${Math.max(...times[key]).toFixed(1)})`);
 }
+
+// N = 2000 without simulation: the main thread's long tasks (the Long Tasks
+// API reports every task over 50 ms) while the page computes and draws it
+// and three gains after it, and while the mode table is scrolled; five runs
+const longest = [];
+for (let run = 0; run < 5; run++) {
+  const big = await browser.newPage({ viewport: { width: 1400, height: 1700 } });
+  await big.goto(`http://127.0.0.1:${port}/`);
+  const bigReady = () => big.waitForFunction(() => document.querySelector(".bo-widget")?.dataset.state === "ready", null, { timeout: 60000 });
+  await bigReady();
+  await big.click('[data-role="simulation-toggle"]');
+  await bigReady();
+  await big.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: "longtask", buffered: false });
+  });
+  const fill = (path, value) => big.locator(`[data-path="${path}"]`).fill(String(value));
+  await fill("modes", 2000);
+  await big.waitForFunction(() => document.querySelector('[data-role="summary"]').textContent.includes("of 4000"), null, { timeout: 60000 });
+  await bigReady();
+  for (const gamma of [4, 5, 6]) {
+    await fill("observer.gamma[0]", gamma);
+    await bigReady();
+  }
+  await big.locator(".bo-table-wrap").evaluate((e) => (e.scrollTop = 20000));
+  await big.waitForTimeout(300);
+  const tasks = await big.evaluate(() => window.longTasks);
+  longest.push(tasks.length ? Math.max(...tasks) : 0);
+  await big.close();
+}
+console.log(`${"N = 2000, no simulation: the longest task over 50 ms".padEnd(48)} median ${median(longest).toFixed(0)} ms  (runs: ${longest.map((d) => d.toFixed(0)).join(", ")}; 0 = none over 50 ms)`);
 await browser.close();
 process.exit(0);

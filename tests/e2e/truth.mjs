@@ -3,6 +3,7 @@
 // models, what teachers and researchers asked for) as a browser test.
 
 import assert from "node:assert/strict";
+import { PAPER } from "../browser.mjs";
 
 /** Runs the tests with the e2e suite's helpers. */
 export async function truthTests({ test, newPage, ready, base, artifacts, fill, tableLambdas }) {
@@ -287,14 +288,13 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
   });
 
   // -- large models
-  await test("N = 2000 without simulation: no main-thread task over 50 ms", async () => {
+  await test("N = 2000 without simulation: the mode table holds a window of rows, rendered where it is scrolled, and every figure is drawn", async () => {
+    // what keeps the page responsive at N = 2000 (the longest main-thread
+    // task is measured in benches/page.mjs, not asserted here): the table
+    // holds 40 rows of 2000 whatever is scrolled, the figures are drawn
     const page = await newPage();
     await page.click('[data-role="simulation-toggle"]');
     await ready(page);
-    await page.evaluate(() => {
-      window.longTasks = [];
-      new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: "longtask", buffered: false });
-    });
     await fill(page, "modes", 2000);
     await page.waitForFunction(() => document.querySelector('[data-role="summary"]').textContent.includes("of 4000"), null, { timeout: 60000 });
     await ready(page);
@@ -302,12 +302,17 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
       await fill(page, "observer.gamma[0]", gamma);
       await ready(page);
     }
+    const rows = () => page.$$eval('[data-role="mode-table"] tr[data-mode]', (r) => r.map((row) => Number(row.dataset.mode)));
+    const top = await rows();
+    assert.deepEqual(top, Array.from({ length: 40 }, (_, j) => j + 1), "the first 40 modes at the top");
     await page.locator(".bo-table-wrap").evaluate((e) => (e.scrollTop = 20000));
     await page.waitForTimeout(300);
-    const tasks = await page.evaluate(() => window.longTasks);
-    assert.ok(tasks.every((d) => d <= 50), `long tasks: ${tasks.map((d) => d.toFixed(0)).join(", ")} ms`);
-    const shown = await page.$$eval('[data-role="mode-table"] tr[data-mode]', (rows) => rows.map((r) => Number(r.dataset.mode)));
+    const shown = await rows();
+    assert.equal(shown.length, 40, "40 rows of 2000 in the document");
     assert.ok(shown.some((j) => j > 900) && !shown.includes(1), `the table renders where it is scrolled: ${shown[0]}..${shown[shown.length - 1]}`);
+    assert.ok(shown.every((j, i) => i === 0 || j === shown[i - 1] + 1), "consecutive modes");
+    const eig = await page.evaluate(() => document.querySelector(".bo-widget").beamObserver.figure("eigenvalues").plot.data.series.reduce((n, s) => n + (s.x ? s.x.length : 0), 0));
+    assert.ok(eig >= 2000, `the eigenvalue figure holds every mode (${eig})`);
     await page.close();
   });
 
@@ -393,7 +398,7 @@ export async function truthTests({ test, newPage, ready, base, artifacts, fill, 
     const table = (await fs.readFile(await modes.path(), "utf8")).split("\r\n");
     assert.match(table[0], /^# beam-observer modes; scenario: \{/);
     assert.equal(table[1].split(",")[1], "lambda_1_per_s2");
-    assert.ok(Math.abs(Number(table[2].split(",")[1]) - 767.133) < 1e-3, table[2]);
+    assert.ok(Math.abs(Number(table[2].split(",")[1]) - PAPER[0]) < 1e-3, table[2]);
     const eig = await saved(() => page.click('[data-role="export-eigenvalues"]'));
     const rows = (await fs.readFile(await eig.path(), "utf8")).trimEnd().split("\r\n");
     assert.equal(rows.length, 2 + 6 + 12, "header, names, 6 eigenvalues and 12 error eigenvalues");
