@@ -9,6 +9,8 @@ import json
 import math
 import re
 import subprocess
+import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -266,12 +268,51 @@ def test_numpy_values_are_read_as_numbers():
 def test_progress_is_heard_and_a_kept_model_is_not_solved_again():
     heard = []
     analyze({"modes": 6, "simulation": {"plant_modes": 40}, "design": {"tuning": {"points": 50}}}, progress=heard.append)
-    assert len(heard) >= 5 and heard == sorted(heard) and 0.0 <= heard[0] and heard[-1] <= 1.0
+    assert len(heard) >= 5 and heard == sorted(heard) and 0.0 <= heard[0] and heard[-1] == 1.0
+    assert heard.count(1.0) == 1, "1 once, when the analysis is done"
     analyze({"simulation": False})
     before = _core.solves()
     for gamma in np.logspace(-2, 6, 9):
         analyze({"observer": {"gamma": gamma}, "simulation": False}, progress=False)
     assert _core.solves() == before, "a gain sweep on one beam solves its spectrum once"
+
+
+def test_a_long_analysis_shows_a_tqdm_bar_where_tqdm_is_installed(monkeypatch, capsys):
+    # the bar appears after BAR_AFTER_S (half a second; here at once), runs
+    # to 100 % and is closed: tqdm's own, and one that records its calls
+    monkeypatch.setattr(_core, "BAR_AFTER_S", 0.0)
+    scenario = {"modes": 6, "simulation": {"plant_modes": 40}, "design": {"tuning": {"points": 50}}}
+    a = analyze(scenario)
+    err = capsys.readouterr().err
+    assert "beam-observer" in err and "%" in err, err[-300:]
+
+    class Bar:
+        made = []
+
+        def __init__(self, total, **options):
+            self.total, self.n, self.closed = total, 0, False
+            Bar.made.append(self)
+
+        def update(self, k):
+            assert k >= 0, "a bar only moves on"
+            self.n += k
+
+        def close(self):
+            self.closed = True
+
+    fake = types.ModuleType("tqdm.auto")
+    fake.tqdm = Bar
+    monkeypatch.setitem(sys.modules, "tqdm.auto", fake)
+    analyze(scenario)
+    (bar,) = Bar.made
+    assert bar.total == 100 and bar.n == 100 and bar.closed
+    # no bar where the caller asked for none, or where tqdm is missing
+    analyze(scenario, progress=False)
+    assert len(Bar.made) == 1
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
+    b = analyze(scenario)
+    assert capsys.readouterr().err == ""
+    assert np.array_equal(a["observer"]["error_eigenvalues"], b["observer"]["error_eigenvalues"])
 
 
 def test_a_sweep_in_python_agrees_with_the_cli():

@@ -223,8 +223,10 @@ class _Bar:
         self.auto = progress is None
         self.start = time.perf_counter()
         self.bar = None
+        self.last = None
 
     def __call__(self, fraction):
+        self.last = fraction
         if self.callback is not None:
             self.callback(fraction)
         elif self.auto:
@@ -237,6 +239,11 @@ class _Bar:
                 self.bar = tqdm(total=100, desc="beam-observer", unit="%", leave=False)
             if self.bar is not None:
                 self.bar.update(round(100 * fraction) - self.bar.n)
+
+    def finish(self):
+        """The analysis is done: the callback hears 1 (once), the bar shows 100 %."""
+        if self.last != 1.0:
+            self(1.0)
 
     def close(self):
         if self.bar is not None:
@@ -254,7 +261,8 @@ def analyze(scenario=None, *, progress=None):
 
     progress: ``None`` (a tqdm bar for an analysis that runs longer than
     half a second, where tqdm is installed), ``False`` (none) or a callable
-    that hears the fraction done (0 to 1, at most once per percent).
+    that hears the fraction done (0 to 1, at most once per percent, and 1
+    once the analysis is done).
     """
     text = _text(scenario)
     core = _core()
@@ -263,6 +271,8 @@ def analyze(scenario=None, *, progress=None):
         core.sink = bar if (progress is not False) else None
         try:
             status = core.call("analyze", text, 1 if core.sink else 0)
+            if status == 0 and core.sink is not None:
+                bar.finish()
             out = core.text()
             data = core.data() if status == 0 else None
         finally:
