@@ -84,15 +84,23 @@ export function makeSymlogScale(lo, hi, from, to, c) {
 }
 
 /**
- * Ticks of a signed log axis: 0 and ±10^k from the first power of ten at or
- * above c, thinned to about `count` (the largest decades kept); linear ticks
- * when the range holds fewer than two of them.
+ * The closest a signed log axis's first tick beyond 0 comes to it, in the
+ * axis's own units (decades beyond c): 10^k at c would stand only log10(2)
+ * = 0.3 of a decade from 0, where their labels overlap.
+ */
+const FIRST_TICK_STEP = 0.75;
+
+/**
+ * Ticks of a signed log axis: 0 and ±10^k from the first power of ten at
+ * least FIRST_TICK_STEP of a decade beyond 0 (10^k >= c (10^0.75 - 1)),
+ * thinned to about `count` (the largest decades kept); linear ticks when the
+ * range holds fewer than two of them.
  */
 export function symlogTicks(lo, hi, c, count = 6) {
   if (!(Number.isFinite(lo) && Number.isFinite(hi) && c > 0)) return [];
   if (hi < lo) [lo, hi] = [hi, lo];
   const top = Math.max(Math.abs(lo), Math.abs(hi));
-  const first = Math.ceil(Math.log10(c) - 1e-9);
+  const first = Math.ceil(Math.log10(c * (10 ** FIRST_TICK_STEP - 1)) - 1e-9);
   const last = Math.floor(Math.log10(top) + 1e-9);
   const inside = (v) => v >= lo - 1e-12 * top && v <= hi + 1e-12 * top;
   const exponents = [];

@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { extent, formatSymlogTicks, formatTick, formatTicks, formatValue, linearTicks, logTicks, makeScale, makeSymlogScale, symlogTicks } from "../../www/scale.js";
+import { extent, formatSymlogTicks, formatTick, formatTicks, formatValue, linearTicks, logTicks, makeScale, makeSymlogScale, symlog, symlogTicks } from "../../www/scale.js";
 
 test("linear ticks are nice and cover the range", () => {
   const unit = linearTicks(0, 1, 5);
@@ -79,6 +79,31 @@ test("signed log ticks are 0 and ±powers of ten inside the range, labelled in o
   // a range holding no power of ten beyond c falls back to linear ticks
   assert.deepEqual(symlogTicks(-0.5, 0.5, 1, 6), linearTicks(-0.5, 0.5, 6));
   assert.deepEqual(formatSymlogTicks([-0.4, 0, 0.4]), ["-0.4", "0", "0.4"]);
+});
+
+test("signed log ticks stand at least 0.75 of a decade apart in the axis's units, 0 and the first one included (generated)", () => {
+  // the closed-loop figure at 1200 plant modes: c = 1e-4 put 10^-4 at 0.3 of
+  // a decade from 0, and their labels overlapped
+  const closed = symlogTicks(-3e5, 0.01, 1e-4, 20);
+  assert.ok(closed.includes(0) && !closed.includes(1e-4) && closed.includes(1e-3), String(closed));
+  let seed = 12345;
+  let checked = 0;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  for (let k = 0; k < 2000; k++) {
+    const c = 10 ** (-9 + 12 * random());
+    const lo = -(10 ** (-9 + 16 * random()));
+    const hi = random() < 0.3 ? 0 : 10 ** (-9 + 16 * random());
+    const count = 2 + Math.floor(20 * random());
+    const ticks = symlogTicks(lo, hi, c, count);
+    const linear = linearTicks(lo, hi, count);
+    if (ticks.length === linear.length && ticks.every((t, i) => t === linear[i])) continue; // the linear fallback
+    checked += 1;
+    const { forward } = symlog(c);
+    for (let i = 1; i < ticks.length; i++) {
+      assert.ok(forward(ticks[i]) - forward(ticks[i - 1]) >= 0.75 - 1e-9, `c = ${c}: ${ticks[i - 1]} and ${ticks[i]} in [${lo}, ${hi}]`);
+    }
+  }
+  assert.ok(checked > 1000, `signed-log ticks in ${checked} of 2000 cases`);
 });
 
 test("log ticks over less than two decades: 1-2-5 steps, then every digit, labelled in the axis's notation", () => {
