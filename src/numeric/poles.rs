@@ -101,7 +101,8 @@ impl PoleSum {
     /// pole (where sI - M is singular to working precision).
     pub fn at(&self, s: C64, scale: f64) -> Option<(DMatrix<C64>, f64)> {
         let (inputs, sensors) = (self.a[0].len(), self.b[0].len());
-        let mut h = DMatrix::<C64>::zeros(inputs, sensors);
+        // column-major, as the matrix it becomes
+        let mut h = vec![C64::new(0.0, 0.0); inputs * sensors];
         let mut magnitude = 0.0;
         let singular = f64::EPSILON * (scale + s.norm());
         for (k, &m) in self.mu.iter().enumerate() {
@@ -113,11 +114,12 @@ impl PoleSum {
             for (i, &ai) in self.a[k].iter().enumerate() {
                 let ai = ai * inverse;
                 for (j, &bj) in self.b[k].iter().enumerate() {
-                    h[(i, j)] += ai * bj;
+                    h[i + j * inputs] += ai * bj;
                 }
             }
             magnitude += self.size[k] * inverse.norm();
         }
+        let mut h = DMatrix::from_vec(inputs, sensors, h);
         // M is real: H is real on the real axis (the sum's rounding
         // leaves an imaginary part there, which a real root cannot cancel)
         if s.im == 0.0 {
