@@ -33,12 +33,16 @@ pub(super) fn schur(n: f64) -> f64 {
 /// eigenvalue, right and left, (S + 3) complex solves of the core in
 /// Hessenberg form and two products with the loop, the residual blocks'
 /// sums for each, the inputs' particular solutions alike; then per sample
-/// one real product of `rows` rows of V (d + exosystem columns).
+/// one real product of `rows` rows of V (d + exosystem columns), by the
+/// packed kernel (numeric/kernel.rs), which runs at several times the
+/// budget's rate of operations: measured natively at N = 60 with a
+/// 2000-mode plant (d = 4120), 199 samples more took 0.45 s, half a
+/// budget operation per multiply-add (BENCHMARKS.md, 2026-12-21).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn by_eigenvectors(core: f64, d: f64, rows: f64, rest: f64, s: f64, inputs: f64, exo: f64, samples: f64) -> f64 {
     let eigenvectors = d * (8.0 * core * core * (s + 5.0) + 40.0 * rest * s * inputs);
     let particular = exo * (8.0 * core * core * (s + 1.0) + 40.0 * rest * s * inputs);
-    let products = samples * (2.0 * rows * (d + exo) + 12.0 * d);
+    let products = samples * (0.5 * rows * (d + exo) + 12.0 * d);
     10.0 * core.powi(3) + eigenvectors + particular + products
 }
 

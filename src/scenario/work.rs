@@ -167,10 +167,14 @@ impl Demand {
         // reduced to Hessenberg form once, then per eigenvalue in the upper
         // half plane (one per residual mode, about 2N of the core) each
         // secant step sums the residual modes' transfer function and solves
-        // the core once per sensor
+        // the core once per sensor, at worst by a shifted Hessenberg solve
+        // (where the pole sum cannot stand in for it: measured natively at
+        // N = 60 with a 2000-mode plant with the pole sum switched off,
+        // 1.9 s, about 4 budget operations per entry of the core; 0.35 s
+        // with it)
         let core = 4.0 * n;
         let refinement = if rest > 0.0 {
-            10.0 * core.powi(3) + (rest + 2.0 * n) * STRUCTURED_ITERATIONS * (8.0 * rest * s * inputs + 8.0 * core * core * s + 8.0 * s.powi(3))
+            10.0 * core.powi(3) + (rest + 2.0 * n) * STRUCTURED_ITERATIONS * (8.0 * rest * s * inputs + 4.0 * core * core * s + 8.0 * s.powi(3))
         } else {
             0.0
         };
@@ -439,6 +443,29 @@ mod tests {
         // 400-mode plant is within budget (its dense Schur decomposition of
         // 920 x 920 was not), with few samples
         demand(60, 51, 0).check().expect("the loop's spectrum by its structure");
+    }
+
+    /// Issue 23: an observer of 60 modes with feedback on a 2000-mode plant
+    /// (the shaker and a patch, one sensor) is within budget with a short
+    /// simulation (measured natively: 4.7 s with 2 samples, 4.9 s with
+    /// 101; BENCHMARKS.md), and a long one is refused naming what helps.
+    #[test]
+    fn sixty_observer_modes_with_a_2000_mode_plant_fit_with_a_short_simulation() {
+        let demand = |samples: usize| Demand {
+            modes: 60,
+            sensors: 1,
+            actuators: 1,
+            sines: 1,
+            control: true,
+            simulation: Some(SimulationDemand { plant_modes: 2000, samples, modal_series: true, field: None }),
+            ..Demand::default()
+        };
+        for samples in [2, 51, 101] {
+            demand(samples).check().unwrap_or_else(|e| panic!("{samples} samples: {e}"));
+        }
+        let e = demand(2001).check().expect_err("2001 samples of a 4120-state loop");
+        assert_eq!(e.field, "control", "{e}");
+        assert!(e.message.contains("lower simulation.samples"), "{e}");
     }
 
     #[test]
