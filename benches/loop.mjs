@@ -8,7 +8,9 @@
 // of 1000 and 2000 modes over 401 (the loop by its eigenvectors, or the
 // dense exponential of the baseline where it is not refused), and a plant
 // of 2000 modes without feedback over 2001 samples (the error by the
-// eigenvectors at K = 0).
+// eigenvectors at K = 0). Last the verdict heard first and the whole
+// analysis of the largest loops the work model takes (N = 20 and 60 with a
+// 2000-mode plant).
 // Usage: node benches/loop.mjs   (after scripts/build.sh)
 import { readFileSync } from "node:fs";
 import os from "node:os";
@@ -64,5 +66,34 @@ for (const [label, dir] of builds) {
       continue;
     }
     median(`${label}: N = ${n}, plant ${plant}, ${samples} samples (${feedback ? `propagation ${outcome || "exponential"}` : outcome})`, () => analyze(sim), 8);
+  }
+}
+
+// The loop's verdict first (Analyzer.analyze with its early callback: the
+// analysis without the simulation, heard before the loop is simulated) and
+// the whole analysis, for the largest loops the work model takes: N = 20
+// and N = 60 with a 2000-mode plant; a fresh analyser each run (the beam's
+// spectrum solved in it first, as the page's worker keeps it).
+for (const [label, dir] of builds) {
+  const glue = await load(dir);
+  if (!glue.Analyzer) continue;
+  for (const [n, plant, samples] of [[20, 400, 2001], [20, 2000, 201], [60, 2000, 101]]) {
+    const s = { ...loop(n, plant, samples), simulation: { horizon: 0.01, samples, plant_modes: plant } };
+    const early = [], whole = [];
+    let refused = null;
+    for (let run = 0; run < 5 && !refused; run++) {
+      const analyser = new glue.Analyzer();
+      analyser.analyze({ ...s, simulation: false });
+      const t = performance.now();
+      try {
+        analyser.analyze(s, undefined, () => early.push(performance.now() - t));
+        whole.push(performance.now() - t);
+      } catch (e) {
+        refused = String(e.message || e).slice(0, 90);
+      }
+      analyser.free();
+    }
+    const med = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
+    console.log(refused ? `${label}: N = ${n}, plant ${plant}, ${samples} samples: refused (${refused})` : `${`${label}: N = ${n}, plant ${plant}, ${samples} samples: the verdict`.padEnd(66)} median ${med(early).toFixed(1).padStart(8)} ms; whole ${med(whole).toFixed(0)} ms  (5 runs)`);
   }
 }
