@@ -168,3 +168,18 @@ fn an_overflowing_simulation_is_refused_not_returned_as_nan() {
         assert!(message.starts_with(start), "{json}: {message}");
     }
 }
+
+/// Issue 18: `simulation: true` is the simulation with every default, as
+/// `{}` is (docs/scenario.md), and `simulation.field.every` is bounded by
+/// the samples: beyond them it is refused naming the field.
+#[test]
+fn simulation_true_is_every_default_and_field_every_is_bounded_by_the_samples() {
+    let spec = |json: &str| scenario(json).simulation.map(|s| (s.horizon, s.samples, s.plant_modes));
+    assert_eq!(spec(r#"{"simulation": true}"#), Some((20.0, 2001, 6)));
+    assert_eq!(spec(r#"{"simulation": true}"#), spec(r#"{"simulation": {}}"#));
+    assert_eq!(spec(r#"{"simulation": false}"#), None);
+    let within = scenario(r#"{"simulation": {"samples": 11, "field": {"every": 11}}}"#);
+    assert_eq!(within.simulation.and_then(|s| s.field).map(|f| f.every), Some(11));
+    let e = refused(r#"{"simulation": {"samples": 11, "field": {"every": 12}}}"#);
+    assert!(e.starts_with("simulation.field.every:"), "{e}");
+}
