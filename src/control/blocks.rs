@@ -29,7 +29,8 @@ pub(super) struct Blocks {
 
 impl Blocks {
     pub(super) fn new(plant: &Galerkin, n: usize, observer: &Observer, gain: &DMatrix<f64>) -> Blocks {
-        let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+        let balanced = Balanced::of(plant);
+        let omega = &balanced.omega;
         let (inputs, sensors) = (plant.inputs(), plant.sensors());
         let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
         let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[(r / 2, s)] } else { 0.0 });

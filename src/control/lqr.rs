@@ -134,7 +134,7 @@ pub fn lqr(galerkin: &Galerkin, s: f64, r: &[f64]) -> Result<Regulator, InputErr
 /// the iteration does not converge cleanly.
 fn secular(lambda: &[f64], b: &[Vec<f64>], s: f64, r: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
     let secular = Secular { lambda, vectors: b, weight: Weight::Energy(s), diagonal: r };
-    let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
+    let omega = Balanced::new(lambda).omega;
     // the column scaled by -delta_k / (b_k . u), so that v1_k = [omega_k; mu]
     secular.riccati(|col| {
         let (w, mu, o) = (col.weight, col.mu, omega[col.j]);

@@ -163,7 +163,7 @@ impl Problem {
 fn secular_riccati(lambda: &[f64], c: &[Vec<f64>], process: f64, measurement: &[f64]) -> Option<(DMatrix<f64>, Vec<C64>)> {
     // M is positive definite for real zeta, so no root is real
     let secular = Secular { lambda, vectors: c, weight: Weight::Constant(process), diagonal: measurement };
-    let omega: Vec<f64> = lambda.iter().map(|l| l.sqrt()).collect();
+    let omega = Balanced::new(lambda).omega;
     let q = process;
     // the column scaled by -delta_k / (c_k^T u) so that v1_k = [mu / omega_k; 1]
     secular.riccati(|col| {

@@ -160,7 +160,7 @@ fn verify(s: &Simulation, plant: &Galerkin, observer: &Observer, input: &Input, 
         return lyapunov_holds(s);
     }
     // X in balanced coordinates: -f_i . c_j omega_i / omega_j, q rows of e by q columns of z_rest
-    let omega: Vec<f64> = plant.lambda.iter().map(|l| l.sqrt()).collect();
+    let omega = balanced::Balanced::of(plant).omega;
     let fc = row_products(&observer.f, &plant.c);
     let mut x_norm2 = 0.0;
     for i in 0..n {
