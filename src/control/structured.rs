@@ -37,6 +37,7 @@
 use crate::model::balanced::Balanced;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::hessenberg::Shifted;
+use crate::numeric::kernel::dot;
 use crate::numeric::poles::{POLE_SUM_CANCELLATION, PoleSum};
 use nalgebra::{Complex, DMatrix};
 
@@ -78,10 +79,12 @@ struct Evaluator<'a> {
     /// H(s) as a sum over the core's eigenvalues, where its eigenvectors
     /// are a well-conditioned basis
     poles: Option<PoleSum>,
-    /// the residual modes' c_j (sensors each) and b_j (inputs each), row
-    /// after row, for G_R's sum without the matrices' index arithmetic
-    c_rows: Vec<f64>,
-    b_rows: Vec<f64>,
+    /// the residual modes' products c_ja b_jk, entry (a, k) of G_R after
+    /// entry (column-major), each a row over the residual modes: G_R's
+    /// entries are dot products of these rows with 1 / d_j(s)
+    cb: Vec<f64>,
+    /// 1 / d_j(s) over the residual modes (real parts, then imaginary)
+    scratch: std::cell::RefCell<Vec<f64>>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -93,9 +96,9 @@ impl<'a> Evaluator<'a> {
         let scale = s.core.amax();
         let poles = PoleSum::new(&shifted, &s.core_eigenvalues, &p_reduced, &q_reduced, scale);
         let plant = s.plant;
-        let c_rows = (s.n..plant.modes()).flat_map(|j| (0..plant.sensors()).map(move |a| plant.c[(j, a)])).collect();
-        let b_rows = (s.n..plant.modes()).flat_map(|j| (0..plant.inputs()).map(move |b| plant.b[(j, b)])).collect();
-        Evaluator { plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles, c_rows, b_rows }
+        let (sensors, inputs) = (plant.sensors(), plant.inputs());
+        let cb = (0..inputs).flat_map(|k| (0..sensors).flat_map(move |a| (s.n..plant.modes()).map(move |j| plant.c[(j, a)] * plant.b[(j, k)]))).collect();
+        Evaluator { plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles, cb, scratch: Default::default() }
     }
 
     /// H(s) = Q (sI - L_core)^-1 P (inputs x sensors); None where sI - L_core is singular.
@@ -115,22 +118,30 @@ impl<'a> Evaluator<'a> {
     /// G_R(s) over the residual modes (sensors x inputs), mode `skip` left out.
     fn g(&self, s: C64, skip: Option<usize>) -> DMatrix<C64> {
         let (sensors, inputs) = (self.plant.sensors(), self.plant.inputs());
-        // column-major, as the matrix it becomes
-        let mut g = vec![C64::new(0.0, 0.0); sensors * inputs];
-        let (damping, lambda) = (&self.plant.damping, &self.plant.lambda);
-        for (r, j) in (self.n..self.plant.modes()).enumerate() {
-            if Some(j) == skip {
-                continue;
-            }
-            let inverse = (s * s + s * damping[j] + lambda[j]).inv();
-            let (c, b) = (&self.c_rows[r * sensors..(r + 1) * sensors], &self.b_rows[r * inputs..(r + 1) * inputs]);
-            for (a, &c) in c.iter().enumerate() {
-                let ca = c * inverse;
-                for (k, &b) in b.iter().enumerate() {
-                    g[a + k * sensors] += ca * b;
-                }
-            }
+        let rest = self.n..self.plant.modes();
+        let (damping, lambda) = (&self.plant.damping[rest.clone()], &self.plant.lambda[rest.clone()]);
+        let modes = rest.len();
+        let square = s * s;
+        // 1 / d_j(s) = conj(d_j) / |d_j|^2 for every residual mode (one
+        // division each, in a loop that vectorises) into the scratch rows,
+        // then each entry the dot products of its row of c_ja b_jk with them
+        let mut scratch = self.scratch.borrow_mut();
+        scratch.resize(2 * modes, 0.0);
+        let (re, im) = scratch.split_at_mut(modes);
+        for (((re, im), &d), &l) in re.iter_mut().zip(im.iter_mut()).zip(damping).zip(lambda) {
+            let (z_re, z_im) = (square.re + s.re * d + l, square.im + s.im * d);
+            let scale = 1.0 / (z_re * z_re + z_im * z_im);
+            (*re, *im) = (z_re * scale, -z_im * scale);
         }
+        if let Some(j) = skip.filter(|j| rest.contains(j)) {
+            (re[j - self.n], im[j - self.n]) = (0.0, 0.0);
+        }
+        // column-major, as the matrix it becomes
+        let g: Vec<C64> = if modes == 0 {
+            vec![C64::new(0.0, 0.0); sensors * inputs]
+        } else {
+            self.cb.chunks_exact(modes).map(|row| C64::new(dot(re, row), dot(im, row))).collect()
+        };
         DMatrix::from_vec(sensors, inputs, g)
     }
 

@@ -15,6 +15,9 @@ pub struct Shifted {
     n: usize,
     /// -H row-major: what each solve copies (from the subdiagonal on)
     rows: Vec<f64>,
+    /// the solves' n x n work array, kept between them (only the entries
+    /// from the subdiagonal on are written and read: nothing to clear)
+    work: std::cell::RefCell<Vec<C64>>,
 }
 
 impl Shifted {
@@ -22,7 +25,7 @@ impl Shifted {
         let (q, h) = m.hessenberg().unpack();
         let n = h.nrows();
         let rows = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| -h[(i, j)]).collect();
-        Shifted { q, n, rows }
+        Shifted { q, n, rows, work: Default::default() }
     }
 
     /// Q^T R: a right-hand side in the Hessenberg coordinates, computed once.
@@ -68,17 +71,20 @@ impl Shifted {
     pub fn solve(&self, s: C64, r: DMatrix<C64>) -> Option<DMatrix<C64>> {
         let n = self.n;
         let cabs1 = |z: C64| z.re.abs() + z.im.abs();
-        // sI - H, row-major (below the subdiagonal never read)
-        let mut a: Vec<C64> = vec![C64::new(0.0, 0.0); n * n];
+        // sI - H, row-major (below the subdiagonal never written or read)
+        let mut work = self.work.borrow_mut();
+        work.resize(n * n, C64::new(0.0, 0.0));
+        let a = &mut work[..];
+        let mut scale = 0.0f64;
         for i in 0..n {
             let span = i * n + i.saturating_sub(1)..(i + 1) * n;
-            for (x, &v) in a[span.clone()].iter_mut().zip(&self.rows[span]) {
+            for (x, &v) in a[span.clone()].iter_mut().zip(&self.rows[span.clone()]) {
                 *x = C64::new(v, 0.0);
             }
             a[i * n + i] += s;
+            scale = a[span].iter().fold(scale, |m, &z| if cabs1(z) > m { cabs1(z) } else { m });
         }
         let mut r = r;
-        let scale = a.iter().fold(0.0f64, |m, &z| if cabs1(z) > m { cabs1(z) } else { m });
         // eliminate the subdiagonal, column by column
         for k in 0..n.saturating_sub(1) {
             if cabs1(a[(k + 1) * n + k]) > cabs1(a[k * n + k]) {

@@ -181,15 +181,48 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
 /// Outputs up to this length accumulate on the stack in [`apply`].
 const SMALL_DIMENSION: usize = 16;
 
+/// sum a_i b_i over equal-length slices, in eight independent lanes (the
+/// sum vectorises, and four vector additions are in flight at once): not
+/// the sequential order, so its last bits differ from a plain loop's.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    let mut lanes = [0.0f64; 8];
+    let (chunks_a, chunks_b) = (a.chunks_exact(8), b.chunks_exact(8));
+    let rest: f64 = chunks_a.remainder().iter().zip(chunks_b.remainder()).map(|(x, y)| x * y).sum();
+    for (ca, cb) in chunks_a.zip(chunks_b) {
+        for ((lane, x), y) in lanes.iter_mut().zip(ca).zip(cb) {
+            *lane += x * y;
+        }
+    }
+    lanes.iter().sum::<f64>() + rest
+}
+
 #[cfg(test)]
 mod tests {
-    use super::block_product;
+    use super::{block_product, dot};
 
     /// A fixed pseudo-random stream in [-1, 1).
     fn stream(seed: u64, count: usize) -> Vec<f64> {
         let mut next = crate::numeric::stream::centred(seed);
         (0..count).map(|_| 2.0 * next()).collect()
     }
+
+    /// The lane sum: exact where every product and partial sum is an
+    /// integer (any order gives it), within n eps of the absolute sum
+    /// otherwise (the bound of every summation order).
+    #[test]
+    fn the_lane_dot_is_the_exact_sum_to_rounding() {
+        for n in [0, 1, 7, 8, 9, 100, 1001] {
+            let a: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 - 500.0).collect();
+            let b: Vec<f64> = (0..n).map(|i| ((i * 104729) % 777) as f64 - 300.0).collect();
+            let exact: i64 = a.iter().zip(&b).map(|(x, y)| (*x as i64) * (*y as i64)).sum();
+            assert_eq!(dot(&a, &b), exact as f64, "n {n}: integer products are exact in any order");
+            let c: Vec<f64> = a.iter().map(|x| x / 3.0).collect();
+            let size: f64 = c.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
+            assert!((dot(&c, &b) - exact as f64 / 3.0).abs() <= (n as f64 + 2.0) * f64::EPSILON * size, "n {n}");
+        }
+    }
+
 
     /// Both kernels (in place and packed) against the triple loop, on shapes
     /// with every remainder of the tiles and depths beyond one panel.

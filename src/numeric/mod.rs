@@ -2,7 +2,7 @@
 //! dense kernels of the propagation, the matrix exponential, dense
 //! eigenvalues, Aberth's simultaneous iteration, the secular equation of a
 //! skew matrix minus a low-rank update (the observer's error spectrum), the
-//! Riccati equations of undamped modal systems, shifted Hessenberg solves
+//! Riccati equations of undamped modal systems, dense inverses, shifted Hessenberg solves
 //! (the loop's frequency response), and transfer functions as sums over
 //! their poles; the nearest of many points; a fixed pseudo-random stream
 //! for iterations' starts.
@@ -12,6 +12,7 @@ pub mod bordered;
 pub mod eigen;
 pub mod expm;
 pub mod hessenberg;
+pub mod inverse;
 pub mod kernel;
 pub mod nearest;
 pub mod poles;

@@ -6,6 +6,7 @@
 //! much its sum cancels, so that the caller can check its rounding.
 
 use crate::numeric::hessenberg::Shifted;
+use crate::numeric::kernel::dot;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -26,11 +27,16 @@ const POLE_SUM_CONDITION: f64 = 1e6;
 /// caller checks its rounding at each s with [`POLE_SUM_CANCELLATION`].
 pub struct PoleSum {
     mu: Vec<C64>,
-    a: Vec<Vec<C64>>,
-    b: Vec<Vec<C64>>,
+    /// the residues a_ki b_kj, entry (i, j) of H after entry (column-major),
+    /// each a row over the poles k: real parts, then imaginary
+    residue_re: Vec<f64>,
+    residue_im: Vec<f64>,
+    inputs: usize,
     /// |a_k| |b_k|
     size: Vec<f64>,
     pub condition: f64,
+    /// 1 / (s - mu_k) over the poles (real parts, then imaginary)
+    scratch: std::cell::RefCell<Vec<f64>>,
 }
 
 impl PoleSum {
@@ -69,7 +75,7 @@ impl PoleSum {
             }
             w.column_mut(k).copy_from(&v);
         }
-        let inverse = w.clone().try_inverse()?;
+        let inverse = crate::numeric::inverse::inverse(w.clone())?;
         let condition = w.norm() * inverse.norm() / n as f64;
         if !(condition <= POLE_SUM_CONDITION) {
             return None;
@@ -94,31 +100,51 @@ impl PoleSum {
         let b: Vec<Vec<C64>> = (0..n).map(|k| zp.row(k).iter().copied().collect()).collect();
         let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         let size = a.iter().zip(&b).map(|(x, y)| norm(x) * norm(y)).collect();
-        Some(PoleSum { mu: poles, a, b, size, condition })
+        let (inputs, sensors) = (q_reduced.nrows(), p_reduced.ncols());
+        let residues: Vec<C64> = (0..sensors).flat_map(|j| (0..inputs).map(move |i| (i, j))).flat_map(|(i, j)| (0..n).map(move |k| (i, j, k))).map(|(i, j, k)| a[k][i] * b[k][j]).collect();
+        Some(PoleSum {
+            mu: poles,
+            residue_re: residues.iter().map(|z| z.re).collect(),
+            residue_im: residues.iter().map(|z| z.im).collect(),
+            inputs,
+            size,
+            condition,
+            scratch: Default::default(),
+        })
     }
 
     /// H(s) and sum_k |a_k| |b_k| / |s - mu_k|; None within rounding of a
     /// pole (where sI - M is singular to working precision).
     pub fn at(&self, s: C64, scale: f64) -> Option<(DMatrix<C64>, f64)> {
-        let (inputs, sensors) = (self.a[0].len(), self.b[0].len());
-        // column-major, as the matrix it becomes
-        let mut h = vec![C64::new(0.0, 0.0); inputs * sensors];
-        let mut magnitude = 0.0;
+        let n = self.mu.len();
+        let entries = self.residue_re.len() / n;
+        let (inputs, sensors) = (self.inputs, entries / self.inputs);
         let singular = f64::EPSILON * (scale + s.norm());
-        for (k, &m) in self.mu.iter().enumerate() {
-            let d = s - m;
-            if d.re.abs() + d.im.abs() <= singular {
-                return None;
-            }
-            let inverse = d.inv();
-            for (i, &ai) in self.a[k].iter().enumerate() {
-                let ai = ai * inverse;
-                for (j, &bj) in self.b[k].iter().enumerate() {
-                    h[i + j * inputs] += ai * bj;
-                }
-            }
-            magnitude += self.size[k] * inverse.norm();
+        // 1 / (s - mu_k) = conj(d) / |d|^2 over the poles in a loop that
+        // vectorises, then each entry's four real dot products with the
+        // residues' rows
+        let mut scratch = self.scratch.borrow_mut();
+        scratch.resize(2 * n, 0.0);
+        let (x, y) = scratch.split_at_mut(n);
+        for ((x, y), &m) in x.iter_mut().zip(y.iter_mut()).zip(&self.mu) {
+            let (d_re, d_im) = (s.re - m.re, s.im - m.im);
+            let scale = 1.0 / (d_re * d_re + d_im * d_im);
+            (*x, *y) = (d_re * scale, -d_im * scale);
         }
+        // the nearest pole by |re| + |im| of s - mu_k, and the bound with
+        // |1/d| = sqrt(x^2 + y^2) (hypot is a software routine in wasm, and
+        // the bound needs no last-ulp accuracy)
+        let nearest = self.mu.iter().map(|m| (s.re - m.re).abs() + (s.im - m.im).abs()).fold(f64::INFINITY, f64::min);
+        let magnitude: f64 = self.size.iter().zip(x.iter().zip(y.iter())).map(|(size, (x, y))| size * (x * x + y * y).sqrt()).sum();
+        if nearest <= singular {
+            return None;
+        }
+        let h: Vec<C64> = self
+            .residue_re
+            .chunks_exact(n)
+            .zip(self.residue_im.chunks_exact(n))
+            .map(|(re, im)| C64::new(dot(re, x) - dot(im, y), dot(re, y) + dot(im, x)))
+            .collect();
         let mut h = DMatrix::from_vec(inputs, sensors, h);
         // M is real: H is real on the real axis (the sum's rounding
         // leaves an imaginary part there, which a real root cannot cancel)

@@ -225,7 +225,7 @@ pub fn filter_riccati(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, 
     h.view_mut((n, n), (n, n)).copy_from(&(-a));
     let mut z = h;
     for _ in 0..100 {
-        let inverse = z.clone().try_inverse()?;
+        let inverse = crate::numeric::inverse::inverse(z.clone())?;
         // Frobenius-norm scaling: |c| = sqrt(||Z^-1|| / ||Z||), suited to
         // the beam's eigenvalues spread over decades near the imaginary axis
         let scale = (inverse.norm() / z.norm()).sqrt();
