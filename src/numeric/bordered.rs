@@ -27,7 +27,7 @@
 //! come from the same code. An eigenvector at a known eigenvalue is found by
 //! inverse iteration with these solves, a shift a few roundings off it.
 
-use crate::numeric::hessenberg::Shifted;
+use crate::numeric::hessenberg::{Factored, Shifted};
 use nalgebra::{Complex, DMatrix, DVector};
 
 type C64 = Complex<f64>;
@@ -70,7 +70,8 @@ fn apply2(m: &[[C64; 2]; 2], x: [C64; 2]) -> [C64; 2] {
 /// The solves at one shift s (module doc): T^-1 P, H, G and the LU of I + H G, once.
 pub struct At<'a> {
     system: &'a Bordered,
-    s: C64,
+    /// sI - core eliminated once for every solve at s
+    factored: Factored,
     /// T^-1 P in the Hessenberg coordinates (core x S)
     y: DMatrix<C64>,
     /// (sI - A_j)^-1 per block
@@ -156,7 +157,8 @@ impl Bordered {
 
     /// The solves at s, or None where sI - core, a block or the coupling is singular.
     pub fn at(&self, s: C64) -> Option<At<'_>> {
-        let y = self.shifted.solve(s, self.p_reduced.clone())?;
+        let factored = self.shifted.factor(s)?;
+        let y = factored.solve(self.p_reduced.clone());
         let h = &self.q_expanded * &y;
         let resolvents: Vec<[[C64; 2]; 2]> = self.blocks.iter().map(|a| resolvent(a, s)).collect::<Option<_>>()?;
         let (sensors, inputs) = (self.c.ncols(), self.b.ncols());
@@ -179,7 +181,7 @@ impl Bordered {
         if inputs > 0 && coupling.determinant() == C64::new(0.0, 0.0) {
             return None;
         }
-        Some(At { system: self, s, y, resolvents, g, coupling })
+        Some(At { system: self, factored, y, resolvents, g, coupling })
     }
 }
 
@@ -205,7 +207,7 @@ impl At<'_> {
                 rhs[(i, 0)] += g[a] * sys.p[(i, a)];
             }
         }
-        let t0 = sys.shifted.solve(self.s, sys.shifted.reduce_complex(&rhs))?;
+        let t0 = self.factored.solve(sys.shifted.reduce_complex(&rhs));
         let qt0 = &sys.q_expanded * &t0;
         let qw = self.coupling.solve(&qt0)?;
         let w_reduced = t0 - &self.y * (&self.g * &qw);

@@ -67,14 +67,29 @@ impl Shifted {
     /// Y = (sI - H)^-1 R for R in the Hessenberg coordinates ([`reduce`]);
     /// None when sI - H is singular to working precision. The elimination
     /// runs on rows held contiguous, pivots compared by |re| + |im| (as
-    /// LAPACK's cabs1: no square roots in the sweep).
+    /// LAPACK's cabs1: no square roots in the sweep), in the work array
+    /// kept between solves.
     pub fn solve(&self, s: C64, r: DMatrix<C64>) -> Option<DMatrix<C64>> {
-        let n = self.n;
-        let cabs1 = |z: C64| z.re.abs() + z.im.abs();
-        // sI - H, row-major (below the subdiagonal never written or read)
         let mut work = self.work.borrow_mut();
-        work.resize(n * n, C64::new(0.0, 0.0));
-        let a = &mut work[..];
+        work.resize(self.n * self.n, C64::new(0.0, 0.0));
+        let steps = self.eliminate(s, &mut work)?;
+        Some(substitute(self.n, &work, &steps, r))
+    }
+
+    /// sI - H eliminated once, for solves with several right-hand sides
+    /// one after another (an inverse iteration's steps): the same
+    /// operations as [`Shifted::solve`], so the same numbers.
+    pub fn factor(&self, s: C64) -> Option<Factored> {
+        let mut a = vec![C64::new(0.0, 0.0); self.n * self.n];
+        let steps = self.eliminate(s, &mut a)?;
+        Some(Factored { n: self.n, a, steps })
+    }
+
+    /// sI - H into `a` (row-major, from the subdiagonal on) and its
+    /// elimination: per column k whether rows k and k + 1 were swapped and
+    /// the multiplier of row k taken from row k + 1.
+    fn eliminate(&self, s: C64, a: &mut [C64]) -> Option<Vec<(bool, C64)>> {
+        let n = self.n;
         let mut scale = 0.0f64;
         for i in 0..n {
             let span = i * n + i.saturating_sub(1)..(i + 1) * n;
@@ -84,13 +99,13 @@ impl Shifted {
             a[i * n + i] += s;
             scale = a[span].iter().fold(scale, |m, &z| if cabs1(z) > m { cabs1(z) } else { m });
         }
-        let mut r = r;
+        let mut steps = Vec::with_capacity(n.saturating_sub(1));
         // eliminate the subdiagonal, column by column
         for k in 0..n.saturating_sub(1) {
-            if cabs1(a[(k + 1) * n + k]) > cabs1(a[k * n + k]) {
+            let swapped = cabs1(a[(k + 1) * n + k]) > cabs1(a[k * n + k]);
+            if swapped {
                 let (upper, lower) = a.split_at_mut((k + 1) * n);
                 upper[k * n + k..].swap_with_slice(&mut lower[k..n]);
-                r.swap_rows(k, k + 1);
             }
             let pivot = a[k * n + k];
             if cabs1(pivot) <= f64::EPSILON * scale {
@@ -102,26 +117,57 @@ impl Shifted {
                 for (below, &above) in lower[k..n].iter_mut().zip(&upper[k * n + k..]) {
                     *below -= factor * above;
                 }
-                for j in 0..r.ncols() {
-                    let v = r[(k, j)];
-                    r[(k + 1, j)] -= factor * v;
-                }
             }
+            steps.push((swapped, factor));
         }
         if n > 0 && cabs1(a[n * n - 1]) <= f64::EPSILON * scale {
             return None;
         }
-        // back substitution
-        for mut column in r.column_iter_mut() {
-            let x = column.as_mut_slice();
-            for i in (0..n).rev() {
-                let row = &a[i * n..(i + 1) * n];
-                let tail: C64 = row[i + 1..].iter().zip(&x[i + 1..]).map(|(p, v)| p * v).sum();
-                x[i] = (x[i] - tail) / row[i];
+        Some(steps)
+    }
+}
+
+/// sI - H eliminated ([`Shifted::factor`]).
+pub struct Factored {
+    n: usize,
+    a: Vec<C64>,
+    steps: Vec<(bool, C64)>,
+}
+
+impl Factored {
+    /// (sI - H)^-1 R.
+    pub fn solve(&self, r: DMatrix<C64>) -> DMatrix<C64> {
+        substitute(self.n, &self.a, &self.steps, r)
+    }
+}
+
+fn cabs1(z: C64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
+/// The elimination's steps applied to R, then the back substitution with
+/// the eliminated upper triangle.
+fn substitute(n: usize, a: &[C64], steps: &[(bool, C64)], mut r: DMatrix<C64>) -> DMatrix<C64> {
+    for (k, &(swapped, factor)) in steps.iter().enumerate() {
+        if swapped {
+            r.swap_rows(k, k + 1);
+        }
+        if factor != C64::new(0.0, 0.0) {
+            for j in 0..r.ncols() {
+                let v = r[(k, j)];
+                r[(k + 1, j)] -= factor * v;
             }
         }
-        Some(r)
     }
+    for mut column in r.column_iter_mut() {
+        let x = column.as_mut_slice();
+        for i in (0..n).rev() {
+            let row = &a[i * n..(i + 1) * n];
+            let tail: C64 = row[i + 1..].iter().zip(&x[i + 1..]).map(|(p, v)| p * v).sum();
+            x[i] = (x[i] - tail) / row[i];
+        }
+    }
+    r
 }
 
 /// A real matrix times a complex X, as the real products of X's real and
