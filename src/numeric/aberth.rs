@@ -59,3 +59,40 @@ pub fn refine_with_conjugates(anchors: &[C64], offsets: &mut [C64], max_iteratio
     }
     false
 }
+
+/// Refines `offsets` (root k = anchors[k] + offsets[k]) without assuming
+/// conjugate pairs: every root is iterated on its own, so that a pair can
+/// split into two real roots (an over-damped closed loop's); the anchors may
+/// repeat (two roots next to one anchor). As [`refine_with_conjugates`]
+/// otherwise.
+pub fn refine(anchors: &[C64], offsets: &mut [C64], max_iterations: usize, mut newton: impl FnMut(usize, C64) -> Option<C64>) -> bool {
+    let n = anchors.len();
+    let mut done = vec![false; n];
+    for _ in 0..max_iterations {
+        let mut all_done = true;
+        for k in 0..n {
+            if done[k] {
+                continue;
+            }
+            let Some(correction) = newton(k, offsets[k]) else { return false };
+            let mut repulsion = C64::new(0.0, 0.0);
+            for l in (0..n).filter(|&l| l != k) {
+                repulsion += ((anchors[k] - anchors[l]) + (offsets[k] - offsets[l])).inv();
+            }
+            let step = correction / (C64::new(1.0, 0.0) - correction * repulsion);
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return false;
+            }
+            offsets[k] -= step;
+            if step.norm() <= 4.0 * f64::EPSILON * offsets[k].norm() || step.norm() < f64::MIN_POSITIVE {
+                done[k] = true;
+            } else {
+                all_done = false;
+            }
+        }
+        if all_done {
+            return true;
+        }
+    }
+    false
+}

@@ -141,6 +141,59 @@ impl Secular<'_> {
         let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
         (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
     }
+
+    /// The 2N roots without the conjugate pairing, where [`Secular::roots`]
+    /// does not settle (a strongly weighted regulator's over-damped modes
+    /// put real roots zeta = mu^2 > 0, far from every anchor): two per
+    /// anchor from its first-order guesses, made slightly asymmetric so that
+    /// a pair may split on the real line, refined together by Aberth's
+    /// iteration; then each is a real root (|Im| within 1e3 eps of |zeta|:
+    /// Im set to 0, one real Newton step) or one of a conjugate pair (its
+    /// partner the root nearest its conjugate, within 1e-8). The upper root
+    /// of each pair and each real root, as (anchor, offset); None where the
+    /// iteration does not settle or the roots do not pair.
+    pub fn roots_unpaired(&self) -> Option<Vec<(usize, C64)>> {
+        let n = self.lambda.len();
+        let mut anchors = Vec::with_capacity(2 * n);
+        let mut delta = Vec::with_capacity(2 * n);
+        for a in 0..n {
+            let kappa = self.anchored(a, C64::new(0.0, 0.0))?.kappa;
+            let guess = C64::new(0.0, 1.0) * kappa.sqrt();
+            let limit = 0.25 * self.gap(a);
+            let guess = if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess };
+            for (g, turn) in [(guess, C64::new(1.0, 0.05)), (guess.conj(), C64::new(1.0, 0.03))] {
+                anchors.push(a);
+                delta.push(g * turn);
+            }
+        }
+        let points: Vec<C64> = anchors.iter().map(|&a| C64::new(-self.lambda[a], 0.0)).collect();
+        if !crate::numeric::aberth::refine(&points, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(anchors[k], d)) {
+            return None;
+        }
+        let zeta = |k: usize| points[k] + delta[k];
+        let mut used = vec![false; 2 * n];
+        let mut kept = Vec::with_capacity(2 * n);
+        for k in 0..2 * n {
+            if used[k] {
+                continue;
+            }
+            used[k] = true;
+            let z = zeta(k);
+            if z.im.abs() <= 1e3 * f64::EPSILON * z.norm() {
+                let real = C64::new(delta[k].re, 0.0);
+                let step = self.newton_step(anchors[k], real)?;
+                kept.push((anchors[k], C64::new(real.re - step.re, 0.0)));
+                continue;
+            }
+            let partner = (0..2 * n).filter(|&l| !used[l]).min_by(|&a, &b| (zeta(a) - z.conj()).norm().total_cmp(&(zeta(b) - z.conj()).norm()))?;
+            if (zeta(partner) - z.conj()).norm() > 1e-8 * z.norm() {
+                return None;
+            }
+            used[partner] = true;
+            kept.push(if z.im > 0.0 { (anchors[k], delta[k]) } else { (anchors[partner], delta[partner]) });
+        }
+        Some(kept)
+    }
 }
 
 /// Mode j's block of the stable eigenvector of root k, in what both
@@ -165,35 +218,53 @@ impl Secular<'_> {
     /// iteration does not converge cleanly or a root is not stable.
     pub fn riccati(&self, block: impl Fn(&Column) -> ([C64; 2], [C64; 2])) -> Option<(DMatrix<f64>, Vec<C64>)> {
         let n = self.lambda.len();
-        let delta = self.roots()?;
+        // the upper root of each conjugate pair, or a real one, with its
+        // anchor: each root near its own anchor where the pairs settle
+        let roots: Vec<(usize, C64)> = match self.roots() {
+            Some(delta) => delta.into_iter().enumerate().collect(),
+            None => self.roots_unpaired()?,
+        };
         let mut x1 = DMatrix::zeros(2 * n, 2 * n);
         let mut x2 = DMatrix::zeros(2 * n, 2 * n);
         let mut eigenvalues = Vec::with_capacity(2 * n);
-        for k in 0..n {
-            let mu = stable_root(self.lambda[k], delta[k]);
-            if mu.re.is_nan() || mu.re >= 0.0 {
+        let mut column = 0;
+        for (k, delta) in roots {
+            let zeta = C64::new(-self.lambda[k], 0.0) + delta;
+            let real = delta.im == 0.0;
+            // a real zeta > 0 has the real stable root -sqrt(zeta)
+            let mu = if real { C64::new(-zeta.re.sqrt(), 0.0) } else { stable_root(self.lambda[k], delta) };
+            if mu.re.is_nan() || mu.re >= 0.0 || (real && zeta.re <= 0.0) || column + if real { 1 } else { 2 } > 2 * n {
                 return None;
             }
-            eigenvalues.push(mu.conj());
-            eigenvalues.push(mu);
-            let u = self.anchored(k, delta[k])?.u;
+            if real {
+                eigenvalues.push(mu);
+            } else {
+                eigenvalues.push(mu.conj());
+                eigenvalues.push(mu);
+            }
+            let u = self.anchored(k, delta)?.u;
             let projection = |j: usize| -> C64 { self.vectors[j].iter().zip(u.iter()).map(|(&v, &us)| v * us).sum() };
             let own = projection(k);
             if own == C64::new(0.0, 0.0) {
                 return None;
             }
-            let zeta = C64::new(-self.lambda[k], 0.0) + delta[k];
             for j in 0..n {
-                let offset = C64::new(self.lambda[j] - self.lambda[k], 0.0) + delta[k];
-                let weight = projection(j) / own * (delta[k] / offset);
+                let offset = C64::new(self.lambda[j] - self.lambda[k], 0.0) + delta;
+                let weight = projection(j) / own * (delta / offset);
                 let (v1, v2) = block(&Column { j, mu, zeta, weight, offset });
                 for (row, (p, q)) in [(2 * j, (v1[0], v2[0])), (2 * j + 1, (v1[1], v2[1]))] {
-                    x1[(row, 2 * k)] = p.re;
-                    x1[(row, 2 * k + 1)] = p.im;
-                    x2[(row, 2 * k)] = q.re;
-                    x2[(row, 2 * k + 1)] = q.im;
+                    x1[(row, column)] = p.re;
+                    x2[(row, column)] = q.re;
+                    if !real {
+                        x1[(row, column + 1)] = p.im;
+                        x2[(row, column + 1)] = q.im;
+                    }
                 }
             }
+            column += if real { 1 } else { 2 };
+        }
+        if column != 2 * n {
+            return None;
         }
         // X = X2 X1^-1: X1^T X^T = X2^T
         let transposed = x1.transpose().lu().solve(&x2.transpose())?;
