@@ -184,3 +184,61 @@ impl Problem {
         Some((x, all))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::secular;
+    use crate::model::balanced::Balanced;
+    use crate::numeric::riccati::{Secular, Weight, riccati_residual};
+    use nalgebra::{Complex, DMatrix};
+
+    /// The secular solution against the Hamiltonian's dense stable
+    /// eigenvalues and the Riccati equation's residual, for regulators
+    /// lightly and strongly weighted: with s = 1e4 and r = 1e-4 the closed
+    /// loop has over-damped modes (real eigenvalues), the conjugate-paired
+    /// roots do not settle (checked), and the unpaired ones answer.
+    #[test]
+    fn the_secular_regulator_has_the_hamiltonians_stable_eigenvalues() {
+        let n = 8;
+        let lambda: Vec<f64> = (1..=n).map(|j| 97.0 * (j as f64).powi(4)).collect();
+        let b: Vec<Vec<f64>> = (0..n).map(|j| vec![(0.7 * j as f64 + 0.3).sin(), (1.3 * j as f64 + 0.1).cos()]).collect();
+        let balanced = Balanced::new(&lambda);
+        let a = balanced.j();
+        let bx = DMatrix::from_fn(2 * n, 2, |row, i| if row % 2 == 1 { b[row / 2][i] } else { 0.0 });
+        for (s, r, paired) in [(1.0, 1.0, true), (1e4, 1e-4, false), (1e6, 1e-6, false)] {
+            let weights = [r, r];
+            let equation = Secular { lambda: &lambda, vectors: &b, weight: Weight::Energy(s), diagonal: &weights };
+            assert_eq!(equation.roots().is_some(), paired, "s {s}: the conjugate pairs settle only for the light weights");
+            let (x, eigenvalues) = secular(&lambda, &b, s, &weights).expect("the secular solution");
+            let r_inv = DMatrix::identity(2, 2) / r;
+            let q = DMatrix::identity(2 * n, 2 * n) * s;
+            let residual = riccati_residual(&a.transpose(), &bx.transpose(), &r_inv, &q, &x);
+            assert!(residual < 1e-10, "s {s}: Riccati residual {residual:e}");
+            // the Hamiltonian [[A, -B R^-1 B^T], [-Q, -A^T]]: its 2N stable eigenvalues
+            let mut h = DMatrix::zeros(4 * n, 4 * n);
+            h.view_mut((0, 0), (2 * n, 2 * n)).copy_from(&a);
+            h.view_mut((0, 2 * n), (2 * n, 2 * n)).copy_from(&(-(&bx * &r_inv * bx.transpose())));
+            h.view_mut((2 * n, 0), (2 * n, 2 * n)).copy_from(&(-&q));
+            h.view_mut((2 * n, 2 * n), (2 * n, 2 * n)).copy_from(&(-a.transpose()));
+            let mut dense: Vec<Complex<f64>> = h.complex_eigenvalues().iter().copied().filter(|z| z.re < 0.0).collect();
+            assert_eq!(dense.len(), 2 * n);
+            let real = eigenvalues.iter().filter(|z| z.im == 0.0).count();
+            assert!(paired || real > 0, "s {s}: over-damped modes give real eigenvalues");
+            let size = h.norm();
+            let mut mine = eigenvalues.clone();
+            let order = |a: &Complex<f64>, b: &Complex<f64>| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im));
+            mine.sort_by(order);
+            dense.sort_by(order);
+            for (m, d) in mine.iter().zip(&dense) {
+                assert!((m - d).norm() <= 1e-9 * size, "s {s}: {m} against the dense {d}");
+            }
+            // and A - BK has them (K = R^-1 B^T X)
+            let closed = &a - &bx * (&r_inv * bx.transpose() * &x);
+            let mut loop_values: Vec<Complex<f64>> = closed.complex_eigenvalues().iter().copied().collect();
+            loop_values.sort_by(order);
+            for (m, d) in mine.iter().zip(&loop_values) {
+                assert!((m - d).norm() <= 1e-9 * size, "s {s}: {m} against eig(A - BK) {d}");
+            }
+        }
+    }
+}
