@@ -23,9 +23,13 @@
 //!
 //! so X = X2 X1^-1 is one real 2N x 2N solve, and the closed loop's
 //! eigenvalues (those of A - BK) are the stable mu, to full relative
-//! accuracy. Where the iteration does not settle (real roots, near-repeated
-//! eigenvalues) or X's residual is above 1e-11, the matrix sign function of
-//! the dual filter problem takes over (`hamiltonian::filter_riccati`). A mode no
+//! accuracy. A strongly weighted regulator has over-damped modes, whose
+//! roots zeta = mu^2 are real and positive, far from every anchor: there
+//! the 2N roots are refined unpaired ([`Secular::roots_unpaired`]), each real
+//! root giving one real column of X1, X2. Where neither iteration settles
+//! (near-repeated eigenvalues) or X's residual is above 1e-11, the matrix
+//! sign function of the dual filter problem takes over
+//! (`riccati::filter_riccati`). A mode no
 //! input moves (its controllability margin, `galerkin::input_margin`, at
 //! most `MARGIN_TOLERANCE`: the shaker on its node, a patch symmetric about
 //! one, l0 a few ulps off one) has no stabilising solution, and a b_j of

@@ -24,9 +24,12 @@
 //! M there, give the Riccati solution's eigenvectors in closed form (each
 //! caller's own, as the two problems' vectors differ).
 //!
-//! Where the secular iteration does not settle, both fall back on the
-//! scaled sign function of the filter form ([`filter_riccati`]; the
-//! regulator passes its dual).
+//! Where the roots do not come in pairs next to their anchors (a strongly
+//! weighted regulator's over-damped modes put real roots far from them) the
+//! 2N roots are refined unpaired, each then real or one of a conjugate
+//! pair. Where neither iteration settles, both fall back on the scaled sign
+//! function of the filter form ([`filter_riccati`]; the regulator passes
+//! its dual).
 
 use nalgebra::{Complex, DMatrix, DVector};
 
