@@ -63,7 +63,8 @@ pub fn inverse<T: ComplexField<RealField = f64> + Copy>(mut a: DMatrix<T>) -> Op
             }
         }
     }
-    // A P^T ... : the row swaps, undone on the columns in reverse order
+    // the result is (P A)^-1 = A^-1 P^T: the row swaps, undone on its
+    // columns in reverse order
     for (k, &p) in swaps.iter().enumerate().rev() {
         if p != k {
             a.swap_columns(k, p);

@@ -223,7 +223,6 @@ mod tests {
         }
     }
 
-
     /// Both kernels (in place and packed) against the triple loop, on shapes
     /// with every remainder of the tiles and depths beyond one panel.
     #[test]

@@ -120,6 +120,11 @@ impl PoleSum {
         let entries = self.residue_re.len() / n;
         let (inputs, sensors) = (self.inputs, entries / self.inputs);
         let singular = f64::EPSILON * (scale + s.norm());
+        // within rounding of a pole (nearest by |re| + |im| of s - mu_k)
+        let nearest = self.mu.iter().map(|m| (s.re - m.re).abs() + (s.im - m.im).abs()).fold(f64::INFINITY, f64::min);
+        if nearest <= singular {
+            return None;
+        }
         // 1 / (s - mu_k) = conj(d) / |d|^2 over the poles in a loop that
         // vectorises, then each entry's four real dot products with the
         // residues' rows
@@ -131,14 +136,9 @@ impl PoleSum {
             let scale = 1.0 / (d_re * d_re + d_im * d_im);
             (*x, *y) = (d_re * scale, -d_im * scale);
         }
-        // the nearest pole by |re| + |im| of s - mu_k, and the bound with
-        // |1/d| = sqrt(x^2 + y^2) (hypot is a software routine in wasm, and
-        // the bound needs no last-ulp accuracy)
-        let nearest = self.mu.iter().map(|m| (s.re - m.re).abs() + (s.im - m.im).abs()).fold(f64::INFINITY, f64::min);
+        // the bound with |1/d| = sqrt(x^2 + y^2) (hypot is a software
+        // routine in wasm, and the bound needs no last-ulp accuracy)
         let magnitude: f64 = self.size.iter().zip(x.iter().zip(y.iter())).map(|(size, (x, y))| size * (x * x + y * y).sqrt()).sum();
-        if nearest <= singular {
-            return None;
-        }
         let h: Vec<C64> = self
             .residue_re
             .chunks_exact(n)

@@ -126,20 +126,22 @@ impl Secular<'_> {
         (denominator != C64::new(0.0, 0.0)).then(|| h / denominator)
     }
 
+    /// Anchor a's first-order root offset, delta^2 = -kappa_a(0) in the
+    /// upper half plane, held within a quarter of the gap to its neighbours.
+    fn first_guess(&self, a: usize) -> Option<C64> {
+        let kappa = self.anchored(a, C64::new(0.0, 0.0))?.kappa;
+        let guess = C64::new(0.0, 1.0) * kappa.sqrt();
+        let limit = 0.25 * self.gap(a);
+        Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
+    }
+
     /// The offsets delta_k of the N roots zeta_k = -lambda_k + delta_k in
     /// the upper half plane, by Aberth's iteration from the first-order
     /// guesses delta^2 = -kappa_a(0); None where it does not converge
     /// cleanly (a root on the real line, or one that wanders).
     pub fn roots(&self) -> Option<Vec<C64>> {
         let n = self.lambda.len();
-        let mut delta: Vec<C64> = (0..n)
-            .map(|a| {
-                let kappa = self.anchored(a, C64::new(0.0, 0.0))?.kappa;
-                let guess = C64::new(0.0, 1.0) * kappa.sqrt();
-                let limit = 0.25 * self.gap(a);
-                Some(if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess })
-            })
-            .collect::<Option<_>>()?;
+        let mut delta: Vec<C64> = (0..n).map(|a| self.first_guess(a)).collect::<Option<_>>()?;
         let anchors: Vec<C64> = self.lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
         let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
         (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
@@ -160,10 +162,7 @@ impl Secular<'_> {
         let mut anchors = Vec::with_capacity(2 * n);
         let mut delta = Vec::with_capacity(2 * n);
         for a in 0..n {
-            let kappa = self.anchored(a, C64::new(0.0, 0.0))?.kappa;
-            let guess = C64::new(0.0, 1.0) * kappa.sqrt();
-            let limit = 0.25 * self.gap(a);
-            let guess = if guess.norm() > limit { guess * (limit / guess.norm()) } else { guess };
+            let guess = self.first_guess(a)?;
             for (g, turn) in [(guess, C64::new(1.0, 0.05)), (guess.conj(), C64::new(1.0, 0.03))] {
                 anchors.push(a);
                 delta.push(g * turn);
