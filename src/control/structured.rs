@@ -182,11 +182,15 @@ impl<'a> Evaluator<'a> {
 /// are below 1e-8 of the offset (f's own rounding: the best iterate is
 /// kept). An offset within `zero` of 0 where f cannot be evaluated is the
 /// anchor itself to working precision (a core eigenvalue the residual
-/// modes do not move: H is singular there).
-fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, x1: C64, floor: f64, zero: f64) -> Option<C64> {
+/// modes do not move: H is singular there). `f0`: f(x0) where the caller
+/// has it already (each evaluation costs a sum over the residual modes).
+fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, f0: Option<C64>, x1: C64, floor: f64, zero: f64) -> Option<C64> {
     let at = |x: C64| -> Result<C64, ()> { f(x).ok_or(()) };
     let (mut a, mut b) = (x0, x1);
-    let (mut fa, mut fb) = (at(a).ok()?, at(b).ok()?);
+    let (mut fa, mut fb) = (match f0 {
+        Some(v) => v,
+        None => at(a).ok()?,
+    }, at(b).ok()?);
     let mut best = (fb.norm(), b);
     let mut last_step = f64::INFINITY;
     for iteration in 0..SECANT_ITERATIONS {
@@ -275,7 +279,7 @@ fn solve_residual(e: &Evaluator, j: usize, pole: C64, other: C64, tiny: f64) -> 
     }
     // Newton's first step with the pole factor's slope alone
     let first = -start / (pole - other);
-    let tau = secant(f, C64::new(0.0, 0.0), first, 1e-3 * tiny, 0.0)?;
+    let tau = secant(f, C64::new(0.0, 0.0), Some(start), first, 1e-3 * tiny, 0.0)?;
     Some(pole + if real { C64::new(tau.re, 0.0) } else { tau })
 }
 
@@ -289,7 +293,7 @@ fn solve_core(e: &Evaluator, mu: C64, tiny: f64) -> Option<C64> {
     let d = if real { C64::new(delta, 0.0) } else { C64::new(delta, delta) };
     let f = |sigma: C64| e.core(mu, if real { C64::new(sigma.re, 0.0) } else { sigma });
     // s = mu + sigma holds sigma to rounding of |mu|
-    let sigma = secant(f, d, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), rounding)?;
+    let sigma = secant(f, d, None, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), rounding)?;
     // below what s = mu + sigma can hold (or where the core is singular
     // to working precision and nothing moved it further): mu itself
     if sigma.norm() <= 4.0 * f64::EPSILON * mu.norm() {

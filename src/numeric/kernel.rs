@@ -25,6 +25,15 @@ pub fn multiply_columns(phi: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// A B through [`multiply_columns`] (wasm: the tiled kernel instead of
+/// matrixmultiply's scalar fallback).
+pub fn product(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    assert_eq!(a.ncols(), b.nrows(), "the inner dimensions agree");
+    let mut y = DMatrix::zeros(a.nrows(), b.ncols());
+    multiply_columns(a, b.as_slice(), y.as_mut_slice());
+    y
+}
+
 /// Products with Phi up to this many entries (128 KiB, within a core's L2)
 /// run as [`register_tiles`]; larger ones as [`packed_panels`], which keep
 /// a panel of Phi in L1 for a whole block of columns.

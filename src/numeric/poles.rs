@@ -65,17 +65,18 @@ impl PoleSum {
             }
             let bound = |factor: f64| factor * f64::EPSILON * (m.norm() + scale);
             let delta = bound(1e2);
-            let shift = m + C64::new(delta, delta);
-            let mut v = unit(shifted.solve(shift, start.clone())?)?;
+            // sI - H eliminated once for both steps
+            let factored = shifted.factor(m + C64::new(delta, delta))?;
+            let mut v = unit(factored.solve(start.clone()))?;
             if residual(&v, m) > bound(64.0) {
-                v = unit(shifted.solve(shift, v)?)?;
+                v = unit(factored.solve(v))?;
                 if residual(&v, m) > bound(1e3) {
                     return None;
                 }
             }
             w.column_mut(k).copy_from(&v);
         }
-        let inverse = crate::numeric::inverse::inverse(w.clone())?;
+        let inverse = basis_inverse(&mut w, mu)?;
         let condition = w.norm() * inverse.norm() / n as f64;
         if !(condition <= POLE_SUM_CONDITION) {
             return None;
@@ -120,8 +121,9 @@ impl PoleSum {
         let entries = self.residue_re.len() / n;
         let (inputs, sensors) = (self.inputs, entries / self.inputs);
         let singular = f64::EPSILON * (scale + s.norm());
-        // within rounding of a pole (nearest by |re| + |im| of s - mu_k)
-        let nearest = self.mu.iter().map(|m| (s.re - m.re).abs() + (s.im - m.im).abs()).fold(f64::INFINITY, f64::min);
+        // within rounding of a pole (nearest by |re| + |im| of s - mu_k;
+        // compared, not f64::min, a call to libm's fmin in wasm)
+        let nearest = self.mu.iter().map(|m| (s.re - m.re).abs() + (s.im - m.im).abs()).fold(f64::INFINITY, |a, d| if d < a { d } else { a });
         if nearest <= singular {
             return None;
         }
@@ -153,6 +155,53 @@ impl PoleSum {
         }
         Some((h, magnitude))
     }
+}
+
+/// W^-1 for W the eigenvectors of a real matrix at `mu`: by the inverse of
+/// a real matrix where every complex eigenvalue's conjugate follows it,
+/// with its eigenvector's conjugate, and every real one's eigenvector is
+/// real up to one phase (then made real in `w`): W = R T with R's columns
+/// (Re w_k, Im w_k) of a pair, w_k of a real one, T's blocks [[1, 1], [i,
+/// -i]], so W^-1 = T^-1 R^-1, a quarter of a complex inverse's
+/// operations. Else the complex inverse of W.
+fn basis_inverse(w: &mut DMatrix<C64>, mu: &[C64]) -> Option<DMatrix<C64>> {
+    let n = mu.len();
+    // the pairs (k, k + 1) and the real eigenvalues
+    let mut paired = true;
+    let mut k = 0;
+    while k < n {
+        if mu[k].im == 0.0 {
+            k += 1;
+        } else if k + 1 < n && mu[k].im > 0.0 && mu[k + 1] == mu[k].conj() {
+            k += 2;
+        } else {
+            paired = false;
+            break;
+        }
+    }
+    if !paired {
+        return crate::numeric::inverse::inverse(w.clone());
+    }
+    // a real eigenvector's phase: that of its largest entry, taken out;
+    // what is left of its imaginary part is rounding
+    for k in (0..n).filter(|&k| mu[k].im == 0.0) {
+        let largest = w.column(k).iter().copied().fold(C64::new(0.0, 0.0), |m, z| if z.norm_sqr() > m.norm_sqr() { z } else { m });
+        let phase = largest.conj() / largest.norm();
+        for z in w.column_mut(k).iter_mut() {
+            *z = C64::new((*z * phase).re, 0.0);
+        }
+    }
+    let r = DMatrix::from_fn(n, n, |i, k| if mu[k].im < 0.0 { w[(i, k - 1)].im } else { w[(i, k)].re });
+    let ri = crate::numeric::inverse::inverse(r)?;
+    Some(DMatrix::from_fn(n, n, |k, j| {
+        if mu[k].im > 0.0 {
+            C64::new(0.5 * ri[(k, j)], -0.5 * ri[(k + 1, j)])
+        } else if mu[k].im < 0.0 {
+            C64::new(0.5 * ri[(k - 1, j)], 0.5 * ri[(k, j)])
+        } else {
+            C64::new(ri[(k, j)], 0.0)
+        }
+    }))
 }
 
 #[cfg(test)]

@@ -138,12 +138,17 @@ impl Secular<'_> {
     /// The offsets delta_k of the N roots zeta_k = -lambda_k + delta_k in
     /// the upper half plane, by Aberth's iteration from the first-order
     /// guesses delta^2 = -kappa_a(0); None where it does not converge
-    /// cleanly (a root on the real line, or one that wanders).
+    /// cleanly (a root on the real line, or one that wanders: given up as
+    /// soon as an offset is a whole gap from its anchor, where the roots
+    /// are not pairs next to their anchors, so that the unpaired iteration
+    /// takes over without this one's iterations to the cap first).
     pub fn roots(&self) -> Option<Vec<C64>> {
         let n = self.lambda.len();
         let mut delta: Vec<C64> = (0..n).map(|a| self.first_guess(a)).collect::<Option<_>>()?;
         let anchors: Vec<C64> = self.lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
-        let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
+        let gaps: Vec<f64> = (0..n).map(|a| self.gap(a)).collect();
+        let newton = |k: usize, d: C64| if d.norm() > gaps[k] { None } else { self.newton_step(k, d) };
+        let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, newton);
         (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
     }
 
@@ -352,9 +357,11 @@ fn lyapunov(m: &DMatrix<f64>, y: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 
 /// The residual of the filter Riccati equation, relative to its terms.
 pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
-    let ap = a * p;
-    let pa = p * a.transpose();
-    let quadratic = p * c.transpose() * r_inv * c * p;
+    use crate::numeric::kernel::product;
+    let ap = product(a, p);
+    let pa = product(p, &a.transpose());
+    let pc = product(p, &c.transpose());
+    let quadratic = product(&product(&pc, r_inv), &product(c, p));
     let residual = &ap + &pa - &quadratic + w;
     residual.norm() / (ap.norm() + pa.norm() + quadratic.norm() + w.norm())
 }
