@@ -208,6 +208,34 @@ fn basis_inverse(w: &mut DMatrix<C64>, mu: &[C64]) -> Option<DMatrix<C64>> {
 mod tests {
     use super::*;
 
+    /// W^-1 by the real basis: W W^-1 = I for eigenvector matrices of
+    /// real ones (pairs (w, conj w) next to each other, real eigenvectors
+    /// given with an arbitrary phase, made real in place), and by the
+    /// complex inverse where a pair's lower member comes first.
+    #[test]
+    fn the_real_basis_inverts_the_eigenvectors() {
+        let mut next = crate::numeric::stream::centred(29);
+        let n = 7;
+        let r = DMatrix::from_fn(n, n, |_, _| next());
+        // real, pair, real, pair, real
+        let mu = [C64::new(-1.0, 0.0), C64::new(-0.5, 3.0), C64::new(-0.5, -3.0), C64::new(-2.0, 0.0), C64::new(-0.1, 7.0), C64::new(-0.1, -7.0), C64::new(-4.0, 0.0)];
+        let w = DMatrix::from_fn(n, n, |i, k| match mu[k].im {
+            x if x > 0.0 => C64::new(r[(i, k)], r[(i, k + 1)]),
+            x if x < 0.0 => C64::new(r[(i, k - 1)], -r[(i, k)]),
+            _ => C64::new(r[(i, k)], 0.0) * C64::from_polar(1.0 + k as f64, 0.3 * k as f64),
+        });
+        for (case, order) in [(0, (0..n).collect::<Vec<_>>()), (1, vec![0, 2, 1, 3, 4, 5, 6])] {
+            let mu: Vec<C64> = order.iter().map(|&k| mu[k]).collect();
+            let mut w = DMatrix::from_fn(n, n, |i, k| w[(i, order[k])]);
+            let inverse = basis_inverse(&mut w, &mu).expect("regular");
+            let error = (&w * &inverse - DMatrix::<C64>::identity(n, n)).norm();
+            assert!(error < 1e-12, "case {case}: {error:e}");
+            if case == 0 {
+                assert!((0..n).filter(|&k| mu[k].im == 0.0).all(|k| w.column(k).iter().all(|z| z.im == 0.0)), "the real eigenvectors made real");
+            }
+        }
+    }
+
     /// The pole sum against the dense solve Q (sI - M)^-1 P on random
     /// cores (real, 4 to 24 states, 1 to 3 inputs and sensors), at points
     /// 1e-3 of |mu| + 1 off each pole and far from them (nearer a pole both
