@@ -162,6 +162,10 @@ fn error_spectrum_by_the_secular_equation() {
             "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.6}, {"kind": "strain_patch", "from": 0.2, "to": 0.4}],
             "observer": {"gamma": [30, 1e-5, 1]}}"#,
     );
+    // large gains carry the low modes' roots beyond half a gap from their
+    // anchors (mode 2: 35 of a 43 rad/s gap): accepted as a set (in the
+    // anchors' order, their sum the trace), not the dense fallback's
+    check_error_spectrum(r#"{"modes": 20, "simulation": false, "observer": {"gamma": 3e5}}"#);
     check_error_spectrum(r#"{"modes": 500, "simulation": false}"#);
     check_error_spectrum(r#"{"modes": 2000, "simulation": false, "output": {"galerkin": false}}"#);
 }

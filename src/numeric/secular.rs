@@ -88,10 +88,25 @@ pub fn anchored_roots(omega: &[f64], g: &[Vec<f64>]) -> Option<Vec<C64>> {
         return None;
     }
     let roots: Vec<C64> = (0..n).map(|k| C64::new(tau[k].re, omega[k] + tau[k].im)).collect();
-    // each root stays in the upper half plane, near its own anchor,
-    // and (Theorem 1) in the closed left half plane
-    let sane = roots.iter().enumerate().all(|(k, z)| z.im > 0.0 && z.re <= 0.0 && tau[k].norm() < 0.5 * gaps[k]);
-    sane.then_some(tau)
+    // each root stays in the upper half plane and (Theorem 1) in the closed
+    // left half plane, near its own anchor; or, where large gains carry
+    // some beyond half a gap (tau ~ |g_a|^2 / 2 of tens of rad/s), the roots
+    // as a set are those of B: in the anchors' order of Im (the dense
+    // fallback's pairing of modes and roots), their sum B's trace
+    let upper_left = roots.iter().all(|z| z.im > 0.0 && z.re <= 0.0);
+    let near = (0..n).all(|k| tau[k].norm() < 0.5 * gaps[k]);
+    (upper_left && (near || as_a_set(&roots, g))).then_some(tau)
+}
+
+/// The anchored roots of B = J - G G^T as a set: Im strictly increasing with
+/// the anchors (so distinct, each mode's pair the dense fallback's), and
+/// 2 sum Re = trace B = -sum |g_j|^2 to 1e-10 of it (a root taken twice and
+/// one missed would move the sum by their difference).
+fn as_a_set(roots: &[C64], g: &[Vec<f64>]) -> bool {
+    let ordered = roots.windows(2).all(|w| w[1].im > w[0].im);
+    let trace: f64 = -g.iter().map(|gj| gj.iter().map(|x| x * x).sum::<f64>()).sum::<f64>();
+    let sum: f64 = 2.0 * roots.iter().map(|z| z.re).sum::<f64>();
+    ordered && (sum - trace).abs() <= 1e-10 * trace.abs()
 }
 
 /// Distance from omega_a to its nearest other pole (+-i omega_j or the
