@@ -73,7 +73,8 @@ for (const [label, dir] of builds) {
 // analysis without the simulation, heard before the loop is simulated) and
 // the whole analysis, for the largest loops the work model takes: N = 20
 // and N = 60 with a 2000-mode plant; a fresh analyser each run (the beam's
-// spectrum solved in it first, as the page's worker keeps it).
+// spectrum of all the plant's modes solved in it first, as the page's
+// worker keeps it while a slider moves).
 for (const [label, dir] of builds) {
   const glue = await load(dir);
   if (!glue.Analyzer) continue;
@@ -83,7 +84,7 @@ for (const [label, dir] of builds) {
     let refused = null;
     for (let run = 0; run < 5 && !refused; run++) {
       const analyser = new glue.Analyzer();
-      analyser.analyze({ ...s, simulation: false });
+      analyser.analyze({ ...s, control: undefined, simulation: { ...s.simulation, samples: 2 } });
       const t = performance.now();
       try {
         analyser.analyze(s, undefined, () => early.push(performance.now() - t));
@@ -96,4 +97,33 @@ for (const [label, dir] of builds) {
     const med = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
     console.log(refused ? `${label}: N = ${n}, plant ${plant}, ${samples} samples: refused (${refused})` : `${`${label}: N = ${n}, plant ${plant}, ${samples} samples: the verdict`.padEnd(66)} median ${med(early).toFixed(1).padStart(8)} ms; whole ${med(whole).toFixed(0)} ms  (5 runs)`);
   }
+}
+
+// The loop's spectrum against numpy's eigvals (benches/loop_numpy.py):
+// plant 400, N = 20, the builds interleaved run by run (40 runs each, the
+// order alternating), the model kept as above. "feedback" is the time from
+// the first to the last progress report of the feedback stage (the LQR and
+// the loop's eigenvalues, the stage's share of the progress below 0.3),
+// "verdict" the early callback's (with the observer, the Galerkin model of
+// the plant and the analysis converted to JS).
+{
+  const glues = [];
+  for (const [label, dir] of builds) glues.push([label, await load(dir)]);
+  const s = { ...loop(20, 400, 2), simulation: { horizon: 0.01, samples: 2, plant_modes: 400 } };
+  const verdicts = glues.map(() => []), spectra = glues.map(() => []);
+  for (let run = 0; run < 40; run++) {
+    for (let k = 0; k < glues.length; k++) {
+      const i = (k + run) % glues.length;
+      const analyser = new glues[i][1].Analyzer();
+      analyser.analyze({ ...s, control: undefined });
+      let first = null, last = null, verdict = null;
+      const t = performance.now();
+      analyser.analyze(s, (f) => { const now = performance.now(); first ??= now; if (f < 0.3) last = now; }, () => { verdict = performance.now() - t; });
+      verdicts[i].push(verdict);
+      spectra[i].push(last - first);
+      analyser.free();
+    }
+  }
+  const med = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
+  glues.forEach(([label], i) => console.log(`${`${label}: N = 20, plant 400: feedback (LQR and the loop's spectrum)`.padEnd(66)} median ${med(spectra[i]).toFixed(2).padStart(8)} ms; the verdict ${med(verdicts[i]).toFixed(2)} ms  (40 runs)`));
 }

@@ -57,10 +57,24 @@ pub fn block_product(phi: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
     }
     if phi.len() <= CACHED_ENTRIES {
         register_tiles(phi, rows, inner, x, y);
-    } else {
+    } else if (phi.as_ptr() as usize).is_multiple_of(CACHE_LINE) {
         packed_panels(phi, rows, inner, x, y);
+    } else {
+        // the panels read four rows of every column: off a cache line's
+        // start the same sweep ran 25 % slower in wasm (the whole analysis
+        // of a 1000-mode loop, Phi its 2040 x 2040 eigenvectors), so Phi is
+        // copied to one first (a copy of Phi per block of columns: a few
+        // percent of the product's own reads of it)
+        let mut copy: Vec<f64> = Vec::with_capacity(phi.len() + CACHE_LINE / 8);
+        let offset = copy.as_ptr().align_offset(CACHE_LINE);
+        copy.resize(offset, 0.0);
+        copy.extend_from_slice(phi);
+        packed_panels(&copy[offset..], rows, inner, x, y);
     }
 }
+
+/// Bytes per cache line.
+const CACHE_LINE: usize = 64;
 
 /// Rows of a packed panel, columns of X per register tile, and the depth of
 /// a panel (PANEL_ROWS x PANEL_DEPTH doubles: 8 KiB).
@@ -208,7 +222,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{block_product, dot};
+    use super::{CACHE_LINE, block_product, dot};
 
     /// A fixed pseudo-random stream in [-1, 1).
     fn stream(seed: u64, count: usize) -> Vec<f64> {
@@ -239,15 +253,20 @@ mod tests {
         for (case, &(rows, inner, width)) in
             [(1, 1, 1), (3, 5, 7), (8, 8, 2), (13, 9, 3), (130, 130, 9), (131, 257, 6), (300, 600, 5), (7, 3000, 4), (4040, 5, 3)].iter().enumerate()
         {
-            let phi = stream(case as u64, rows * inner);
+            // Phi from every offset of a cache line (the panels' path copies
+            // it to a line's start where it is off one)
+            let stored = stream(case as u64, rows * inner + CACHE_LINE / 8);
             let x = stream(100 + case as u64, inner * width);
-            let mut y = vec![f64::NAN; rows * width];
-            block_product(&phi, rows, &x, &mut y);
-            for j in 0..width {
-                for i in 0..rows {
-                    let exact: f64 = (0..inner).map(|k| phi[k * rows + i] * x[j * inner + k]).sum();
-                    let size: f64 = (0..inner).map(|k| (phi[k * rows + i] * x[j * inner + k]).abs()).sum();
-                    assert!((y[j * rows + i] - exact).abs() <= 1e-14 * size, "{rows} x {inner} x {width} at ({i}, {j})");
+            for shift in 0..CACHE_LINE / 8 {
+                let phi = &stored[shift..shift + rows * inner];
+                let mut y = vec![f64::NAN; rows * width];
+                block_product(phi, rows, &x, &mut y);
+                for j in 0..width {
+                    for i in 0..rows {
+                        let exact: f64 = (0..inner).map(|k| phi[k * rows + i] * x[j * inner + k]).sum();
+                        let size: f64 = (0..inner).map(|k| (phi[k * rows + i] * x[j * inner + k]).abs()).sum();
+                        assert!((y[j * rows + i] - exact).abs() <= 1e-14 * size, "{rows} x {inner} x {width} at ({i}, {j}), Phi {shift} doubles off");
+                    }
                 }
             }
         }

@@ -360,8 +360,7 @@ pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>
     use crate::numeric::kernel::product;
     let ap = product(a, p);
     let pa = product(p, &a.transpose());
-    let pc = product(p, &c.transpose());
-    let quadratic = product(&product(&pc, r_inv), &product(c, p));
+    let quadratic = product(&product(&product(p, &c.transpose()), r_inv), &product(c, p));
     let residual = &ap + &pa - &quadratic + w;
     residual.norm() / (ap.norm() + pa.norm() + quadratic.norm() + w.norm())
 }
