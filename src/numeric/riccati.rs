@@ -138,17 +138,15 @@ impl Secular<'_> {
     /// The offsets delta_k of the N roots zeta_k = -lambda_k + delta_k in
     /// the upper half plane, by Aberth's iteration from the first-order
     /// guesses delta^2 = -kappa_a(0); None where it does not converge
-    /// cleanly (a root on the real line, or one that wanders: given up as
-    /// soon as an offset is a whole gap from its anchor, where the roots
-    /// are not pairs next to their anchors, so that the unpaired iteration
-    /// takes over without this one's iterations to the cap first).
+    /// cleanly (a root on the real line, or one that wanders). Roots a gap
+    /// and more from their anchors are not given up early: strongly
+    /// weighted filters' roots settle there, to a residual 100x below the
+    /// unpaired iteration's.
     pub fn roots(&self) -> Option<Vec<C64>> {
         let n = self.lambda.len();
         let mut delta: Vec<C64> = (0..n).map(|a| self.first_guess(a)).collect::<Option<_>>()?;
         let anchors: Vec<C64> = self.lambda.iter().map(|&l| C64::new(-l, 0.0)).collect();
-        let gaps: Vec<f64> = (0..n).map(|a| self.gap(a)).collect();
-        let newton = |k: usize, d: C64| if d.norm() > gaps[k] { None } else { self.newton_step(k, d) };
-        let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, newton);
+        let converged = crate::numeric::aberth::refine_with_conjugates(&anchors, &mut delta, MAX_ITERATIONS, |k, d| self.newton_step(k, d));
         (converged && delta.iter().all(|z| z.im > 0.0)).then_some(delta)
     }
 
