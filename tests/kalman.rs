@@ -178,3 +178,23 @@ fn a_stiff_filter_equation_is_noted_exactly_when_its_residual_is_large() {
     // that change, take a stiffer case so that the note stays exercised
     assert!(flagged >= 1, "no case was stiff enough to be noted");
 }
+
+/// A strongly weighted filter (a generated scenario, process noise 7.6e4,
+/// measurement 5e-10) whose paired secular roots settle more than a gap
+/// from their anchors: the paired iteration must not give them up there,
+/// as the unpaired one leaves the Riccati residual at 8.7e-11 where the
+/// paired reaches 6.8e-13.
+#[test]
+fn a_strong_filter_keeps_its_paired_roots_beyond_a_gap() {
+    let json = r#"{"beam": {"kappa": 39.81790138697645, "l": 2.9398854711154594, "l0": 0.6924967922959111, "m": 0.0043455007073095785},
+        "design": {"kalman": {"measurement": 5.042358363002816e-10, "process": 76438.80653613812}}, "modes": 10,
+        "sensors": [{"from": 1.224952279631461, "kind": "strain_patch", "to": 1.430214553515611}, {"at": 1.7196929782723456, "kind": "displacement"}],
+        "simulation": false}"#;
+    let a = analyze(&scenario(json)).expect("analysis");
+    let k = a.kalman.expect("kalman");
+    assert_eq!(k.method, "secular");
+    assert!(k.residual < 1e-11, "residual {:e}", k.residual);
+    for [re, _] in &k.error_eigenvalues {
+        assert!(*re < 0.0, "A - LC not stable ({re})");
+    }
+}
