@@ -12,7 +12,7 @@
 //! powers with extra products and multiplies through matrixmultiply's scalar
 //! fallback there).
 
-use crate::numeric::kernel::multiply_columns;
+use crate::numeric::kernel::product;
 use nalgebra::DMatrix;
 
 /// theta_m of Higham (2005), Table 2.3: ||A||_1 <= theta_m bounds the
@@ -57,12 +57,6 @@ fn pade_coefficients(m: usize) -> &'static [f64] {
 /// with ||M t||: the propagation uses it instead of [`expm`] where given.
 pub trait Propagator {
     fn propagator(&self, t: f64) -> DMatrix<f64>;
-}
-
-fn product(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(a.nrows(), b.ncols());
-    multiply_columns(a, b.as_slice(), out.as_mut_slice());
-    out
 }
 
 /// sum_i w_i T_i + diagonal I over the (T_i, w_i) of `terms`.

@@ -31,6 +31,7 @@
 //! function of the filter form ([`filter_riccati`]; the regulator passes
 //! its dual).
 
+use crate::numeric::kernel::product;
 use nalgebra::{Complex, DMatrix, DVector};
 
 type C64 = Complex<f64>;
@@ -355,7 +356,6 @@ fn lyapunov(m: &DMatrix<f64>, y: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 
 /// The residual of the filter Riccati equation, relative to its terms.
 pub fn riccati_residual(a: &DMatrix<f64>, c: &DMatrix<f64>, r_inv: &DMatrix<f64>, w: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
-    use crate::numeric::kernel::product;
     let ap = product(a, p);
     let pa = product(p, &a.transpose());
     let quadratic = product(&product(&product(p, &c.transpose()), r_inv), &product(c, p));
