@@ -134,45 +134,109 @@ fn packed_panels(phi: &[f64], rows: usize, inner: usize, x: &[f64], y: &mut [f64
     }
 }
 
-/// Y = Phi X with Phi in place: register tiles of four rows by two columns
-/// (eight accumulators, six loads per eight multiply-adds) without packing.
+/// Y = Phi X with Phi in place: register tiles of four rows by four
+/// columns (sixteen accumulators, eight vector multiply-adds per two vector
+/// loads of Phi), then by two, without packing; the last odd column as a
+/// column sweep. Every entry is summed over Phi's columns in order.
 fn register_tiles(phi: &[f64], rows: usize, inner: usize, x: &[f64], y: &mut [f64]) {
     let tile_rows = rows - rows % 4;
     let mut columns_x = x.chunks_exact(inner);
     let mut columns_y = y.chunks_exact_mut(rows);
-    loop {
-        match (columns_x.next(), columns_x.next()) {
-            (Some(x0), Some(x1)) => {
-                let (Some(y0), Some(y1)) = (columns_y.next(), columns_y.next()) else { return };
-                for i in (0..tile_rows).step_by(4) {
-                    let (mut acc0, mut acc1) = ([0.0f64; 4], [0.0f64; 4]);
-                    for ((column, &b0), &b1) in phi.chunks_exact(rows).zip(x0).zip(x1) {
-                        let a = &column[i..i + 4];
-                        for r in 0..4 {
-                            acc0[r] += a[r] * b0;
-                            acc1[r] += a[r] * b1;
-                        }
-                    }
-                    y0[i..i + 4].copy_from_slice(&acc0);
-                    y1[i..i + 4].copy_from_slice(&acc1);
-                }
-                for i in tile_rows..rows {
-                    let (mut s0, mut s1) = (0.0, 0.0);
-                    for ((column, &b0), &b1) in phi.chunks_exact(rows).zip(x0).zip(x1) {
-                        s0 += column[i] * b0;
-                        s1 += column[i] * b1;
-                    }
-                    y0[i] = s0;
-                    y1[i] = s1;
+    while columns_x.len() >= 4 {
+        let x = [(); 4].map(|_| columns_x.next().unwrap_or_default());
+        let mut y = [(); 4].map(|_| columns_y.next().unwrap_or_default());
+        for i in (0..tile_rows).step_by(4) {
+            let mut acc = [[0.0f64; 4]; 4];
+            for ((((column, &b0), &b1), &b2), &b3) in phi.chunks_exact(rows).zip(x[0]).zip(x[1]).zip(x[2]).zip(x[3]) {
+                let a = &column[i..i + 4];
+                for r in 0..4 {
+                    acc[0][r] += a[r] * b0;
+                    acc[1][r] += a[r] * b1;
+                    acc[2][r] += a[r] * b2;
+                    acc[3][r] += a[r] * b3;
                 }
             }
-            (Some(x0), None) => {
-                if let Some(y0) = columns_y.next() {
-                    apply(phi, x0, y0);
-                }
-                return;
+            for (y, sums) in y.iter_mut().zip(&acc) {
+                y[i..i + 4].copy_from_slice(sums);
             }
-            _ => return,
+        }
+        remaining_rows(phi, rows, tile_rows, x, y);
+    }
+    if columns_x.len() >= 2 {
+        let x = [(); 2].map(|_| columns_x.next().unwrap_or_default());
+        let mut y = [(); 2].map(|_| columns_y.next().unwrap_or_default());
+        for i in (0..tile_rows).step_by(4) {
+            let mut acc = [[0.0f64; 4]; 2];
+            for ((column, &b0), &b1) in phi.chunks_exact(rows).zip(x[0]).zip(x[1]) {
+                let a = &column[i..i + 4];
+                for r in 0..4 {
+                    acc[0][r] += a[r] * b0;
+                    acc[1][r] += a[r] * b1;
+                }
+            }
+            for (y, sums) in y.iter_mut().zip(&acc) {
+                y[i..i + 4].copy_from_slice(sums);
+            }
+        }
+        remaining_rows(phi, rows, tile_rows, x, y);
+    }
+    if let (Some(x0), Some(y0)) = (columns_x.next(), columns_y.next()) {
+        apply(phi, x0, y0);
+    }
+}
+
+/// Rows from `first` on of Y = Phi X for the columns of `x` and `y` (those
+/// below a multiple of four rows: the tiles' remainder).
+fn remaining_rows<const C: usize>(phi: &[f64], rows: usize, first: usize, x: [&[f64]; C], mut y: [&mut [f64]; C]) {
+    for i in first..rows {
+        let mut sums = [0.0f64; C];
+        for (k, column) in phi.chunks_exact(rows).enumerate() {
+            for (s, x) in sums.iter_mut().zip(&x) {
+                *s += column[i] * x[k];
+            }
+        }
+        for (y, s) in y.iter_mut().zip(sums) {
+            y[i] = s;
+        }
+    }
+}
+
+/// One step of a propagation stored state-major (`d` rows of `stride`
+/// samples, one state's series per row): samples `to..to + width` of every
+/// row as Phi (d x d, column-major) times samples `from..from + width`
+/// (from + width <= to, so that the two do not overlap). Tiles of four
+/// rows by four samples (sixteen accumulators, the samples in lanes), each
+/// entry summed over Phi's columns in order from zero, as
+/// [`block_product`] sums it.
+pub fn advance_rows(phi: &[f64], d: usize, states: &mut [f64], stride: usize, from: usize, to: usize, width: usize) {
+    debug_assert!(from + width <= to && to + width <= stride && phi.len() == d * d);
+    let (tile_rows, tile_samples) = (d - d % 4, width - width % 4);
+    for i in (0..tile_rows).step_by(4) {
+        for s in (0..tile_samples).step_by(4) {
+            let mut acc = [[0.0f64; 4]; 4];
+            for (row, column) in states.chunks_exact(stride).zip(phi.chunks_exact(d)) {
+                let x = &row[from + s..from + s + 4];
+                let a = &column[i..i + 4];
+                for r in 0..4 {
+                    for c in 0..4 {
+                        acc[r][c] += a[r] * x[c];
+                    }
+                }
+            }
+            for (r, sums) in acc.iter().enumerate() {
+                states[(i + r) * stride + to + s..][..4].copy_from_slice(sums);
+            }
+        }
+    }
+    // the rows and samples beyond the tiles, one sum at a time
+    for i in 0..d {
+        let first = if i < tile_rows { tile_samples } else { 0 };
+        for s in first..width {
+            let mut sum = 0.0;
+            for (k, column) in phi.chunks_exact(d).enumerate() {
+                sum += column[i] * states[k * stride + from + s];
+            }
+            states[i * stride + to + s] = sum;
         }
     }
 }
@@ -204,6 +268,22 @@ fn apply(phi: &[f64], x: &[f64], y: &mut [f64]) {
 /// Outputs up to this length accumulate on the stack in [`apply`].
 const SMALL_DIMENSION: usize = 16;
 
+/// True when every value is a finite number: x * 0 is NaN exactly for
+/// infinite or NaN x, summed in sixteen independent lanes, so that the sum
+/// vectorises and eight vector additions are in flight at once (four lanes
+/// waited on the latency of each addition).
+pub fn finite(v: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 16];
+    let chunks = v.chunks_exact(16);
+    let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    for chunk in chunks {
+        for (lane, x) in lanes.iter_mut().zip(chunk) {
+            *lane += x * 0.0;
+        }
+    }
+    lanes.iter().sum::<f64>() + rest == 0.0
+}
+
 /// sum a_i b_i over equal-length slices, in eight independent lanes (the
 /// sum vectorises, and four vector additions are in flight at once): not
 /// the sequential order, so its last bits differ from a plain loop's.
@@ -222,7 +302,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{CACHE_LINE, block_product, dot};
+    use super::{CACHE_LINE, advance_rows, block_product, dot, finite};
 
     /// A fixed pseudo-random stream in [-1, 1).
     fn stream(seed: u64, count: usize) -> Vec<f64> {
@@ -251,7 +331,7 @@ mod tests {
     #[test]
     fn block_product_is_the_matrix_product() {
         for (case, &(rows, inner, width)) in
-            [(1, 1, 1), (3, 5, 7), (8, 8, 2), (13, 9, 3), (130, 130, 9), (131, 257, 6), (300, 600, 5), (7, 3000, 4), (4040, 5, 3)].iter().enumerate()
+            [(1, 1, 1), (3, 5, 7), (8, 8, 2), (13, 9, 3), (40, 40, 37), (12, 7, 5), (4, 4, 4), (130, 130, 9), (131, 257, 6), (300, 600, 5), (7, 3000, 4), (4040, 5, 3)].iter().enumerate()
         {
             // Phi from every offset of a cache line (the panels' path copies
             // it to a line's start where it is off one)
@@ -267,6 +347,50 @@ mod tests {
                         let size: f64 = (0..inner).map(|k| (phi[k * rows + i] * x[j * inner + k]).abs()).sum();
                         assert!((y[j * rows + i] - exact).abs() <= 1e-14 * size, "{rows} x {inner} x {width} at ({i}, {j}), Phi {shift} doubles off");
                     }
+                }
+            }
+        }
+    }
+
+    /// The state-major step against the triple loop, on every remainder of
+    /// its tiles (rows and samples), the other samples left as they were.
+    #[test]
+    fn advance_rows_is_the_matrix_product_of_the_rows() {
+        for (case, &(d, width)) in [(1, 1), (2, 3), (3, 4), (4, 5), (6, 8), (8, 32), (40, 32), (41, 33), (40, 7)].iter().enumerate() {
+            let stride = 3 * width + 5;
+            let (from, to) = (2, 2 + width + 1);
+            let phi = stream(200 + case as u64, d * d);
+            let before = stream(300 + case as u64, d * stride);
+            let mut states = before.clone();
+            advance_rows(&phi, d, &mut states, stride, from, to, width);
+            for i in 0..d {
+                for s in 0..stride {
+                    let got = states[i * stride + s];
+                    if (to..to + width).contains(&s) {
+                        let x = |k: usize| before[k * stride + from + s - to];
+                        let exact: f64 = (0..d).map(|k| phi[k * d + i] * x(k)).sum();
+                        let size: f64 = (0..d).map(|k| (phi[k * d + i] * x(k)).abs()).sum();
+                        assert!((got - exact).abs() <= 1e-14 * size, "d {d}, width {width}: row {i}, sample {s}");
+                    } else {
+                        assert_eq!(got, before[i * stride + s], "d {d}, width {width}: row {i}, sample {s} is not the step's");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Finite exactly when no value is infinite or NaN, wherever it sits in
+    /// the lanes.
+    #[test]
+    fn finite_finds_every_non_finite_value() {
+        for n in [0, 1, 15, 16, 17, 100] {
+            let v: Vec<f64> = (0..n).map(|i| 1e300 * (i as f64 - 7.0)).collect();
+            assert!(finite(&v), "n {n}");
+            for i in 0..n {
+                for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                    let mut w = v.clone();
+                    w[i] = bad;
+                    assert!(!finite(&w), "n {n}: {bad} at {i}");
                 }
             }
         }

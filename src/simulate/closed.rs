@@ -26,7 +26,6 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
     let samples = spec.samples;
     let (t, h) = time_grid(spec);
     let exo = Exosystem::new(run.input);
-    let nh = 2 * n;
     let modal = if total > n { spectral::simulate(lp, run, gain, spectral::Wanted::All) } else { None };
     let propagation = if modal.is_some() { "eigenvectors" } else { "exponential" };
     let states = match modal {
@@ -39,7 +38,9 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
     };
     let plant_energy = energy(&q, &p);
-    let mut simulation = assemble(lp, spec, t, &errors, nh, &error_scale, Arc::new(q), Arc::new(p));
+    // the loop's states are its own (not the cached plant response's):
+    // the whole simulation is checked finite below
+    let (mut simulation, _) = assemble(lp, spec, t, &errors, &error_scale, Arc::new(q), Arc::new(p));
     let (q_hat, p_hat) = (&simulation.q_hat, &simulation.p_hat);
     let applied: Vec<Vec<f64>> = exo
         .inputs(h, samples)
@@ -124,18 +125,15 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
         // the error alone in closed form, then the plant driven by it
         let errors = error_response(plant, observer, &e0, h, samples);
         let exo_states = exo.states(h, samples);
-        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.row(r).iter().map(|x| x / error_scale[r]).collect()).collect();
+        let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.column(r).iter().map(|x| x / error_scale[r]).collect()).collect();
         let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
         let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
-        (states, errors.as_slice().to_vec())
+        (states, errors)
     } else {
         x0.rows_mut(np, nh).copy_from(&e0);
         x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
         let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
-        let mut errors = Vec::with_capacity(nh * samples);
-        for column in states.as_slice().chunks_exact(d) {
-            errors.extend_from_slice(&column[np..np + nh]);
-        }
+        let errors = states.rows(np, nh).transpose();
         (states, errors)
     };
     // unbalanced plant coordinates

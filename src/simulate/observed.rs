@@ -17,7 +17,7 @@ use crate::model::galerkin::{Galerkin, row_products};
 use crate::scenario::{Initial, Input};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::plant::PlantResponse;
-use crate::simulate::propagate::propagate;
+use crate::simulate::propagate::{propagate, propagate_rows};
 use crate::simulate::series::{Simulation, assemble, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run, spectral};
 use nalgebra::{DMatrix, DVector};
@@ -40,17 +40,16 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
     let (t, h) = time_grid(spec);
     let exo = Exosystem::new(input);
 
-    let PlantResponse { q, p } = plant_response;
+    let PlantResponse { q, p, finite: plant_finite } = plant_response;
 
     // the error: e' = (A - FC) e, or with spillover [e; z_rest; exosystem]
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
     // the balanced states and their scale, the error's 2n first
-    let (rows, errors, scale): (usize, Vec<f64>, Vec<f64>) = if rest == 0 {
-        let errors = error_response(observer_model, observer, &e0, h, samples);
-        (errors.nrows(), errors.data.into(), balanced::scale(&plant.lambda[..n], 0))
+    let (errors, scale): (DMatrix<f64>, Vec<f64>) = if rest == 0 {
+        (error_response(observer_model, observer, &e0, h, samples), balanced::scale(&plant.lambda[..n], 0))
     } else if let Some(errors) = error_by_eigenvectors(lp, run) {
-        (ne, errors, balanced::scale(&plant.lambda[..n], 0))
+        (errors, balanced::scale(&plant.lambda[..n], 0))
     } else {
         let dimension = ne + nr + exo.dimension;
         if !crate::scenario::work::dense_loop_fits(dimension) {
@@ -79,18 +78,18 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let errors = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
-        (errors.nrows(), errors.data.into(), scale)
+        let states = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
+        (states.rows(0, ne).transpose(), scale)
     };
 
-    let simulation = assemble(lp, spec, t, &errors, rows, &scale, q, p);
-    verify(&simulation, plant, observer, input, initial, n)?;
+    let (simulation, built_finite) = assemble(lp, spec, t, &errors, &scale, q, p);
+    verify(&simulation, plant_finite && built_finite, plant, observer, input, initial, n)?;
     Ok(simulation)
 }
 
-/// The error e(t_k) with spillover (2N balanced states per sample) from
+/// The error e(t_k) with spillover (balanced, one column per state) from
 /// the loop's eigenvectors at K = 0, or None where they are not trusted.
-fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<Vec<f64>> {
+fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<DMatrix<f64>> {
     let plant = lp.plant;
     let zero = DMatrix::zeros(plant.inputs(), 2 * lp.n());
     let poles = balanced::Balanced::of(plant);
@@ -101,7 +100,8 @@ fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<Vec<f64>> {
 }
 
 /// e(t_k) of the error e' = (A - FC) e without spillover, balanced (omega_j
-/// Delta_j, delta_j), from e0 (unbalanced) on the grid t_k = k h: the
+/// Delta_j, delta_j; samples x 2N, one column per state), from e0
+/// (unbalanced) on the grid t_k = k h: the
 /// error's own modes give its propagator in closed form, exact for every
 /// gain and sample spacing; the matrix exponential where they are too close
 /// to parallel (near critical damping). `model` holds (at least) the
@@ -112,11 +112,13 @@ pub fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, 
     let scale = balanced::scale(&model.lambda, 0);
     let modal = Modal::new(&observer.spectrum);
     let exact = modal.as_ref().map(|m| m as &dyn crate::numeric::expm::Propagator);
-    propagate(&error_matrix(&model, &observer.f), &scale, &[], e0, h, samples, &[], None, exact)
+    propagate_rows(&error_matrix(&model, &observer.f), &scale, &[], e0, h, samples, &[], exact)
 }
 
 /// What the theory guarantees of a simulation, checked before it is
-/// reported; where double precision broke it, the scenario is refused.
+/// reported (`finite`: whether every value of it is a finite number, as
+/// checked while it was built); where double precision broke it, the
+/// scenario is refused.
 ///
 /// - Energy bounds, a priori: a plant mode's balanced norm sqrt(2 E_j) =
 ///   |(omega_j q_j, p_j)| grows at most by |b_j . u| <= F_j = sum_i |b_ji|
@@ -126,7 +128,7 @@ pub fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, 
 /// - With it, the error's balanced norm grows at most by the spillover's
 ///   drive: d|e|/dt <= |X z_rest| (e^T (J - G G^T) e <= 0), so |e(t)| <=
 ///   |e(0)| + t ||X||_F max |z_rest|.
-fn verify(s: &Simulation, plant: &Galerkin, observer: &Observer, input: &Input, initial: &Initial, n: usize) -> Result<(), InputError> {
+fn verify(s: &Simulation, finite: bool, plant: &Galerkin, observer: &Observer, input: &Input, initial: &Initial, n: usize) -> Result<(), InputError> {
     let horizon = s.t.last().copied().unwrap_or(0.0);
     let amplitudes: Vec<f64> = input.signals().map(|u| u.amplitude().abs()).collect();
     // per plant mode: |z_j(0)| and F_j
@@ -139,7 +141,7 @@ fn verify(s: &Simulation, plant: &Galerkin, observer: &Observer, input: &Input, 
         })
         .collect();
     let bound_at = |t: f64| growth.iter().map(|(z0, f)| z0 + f * t).fold(0.0, f64::max);
-    if !s.is_finite() {
+    if !finite {
         let bound = bound_at(horizon);
         return Err(if bound > 1e300 {
             InputError::new("input", format!("the response exceeds double precision: its modes may reach {bound:.1e} by t = {horizon}; lower the input amplitudes or simulation.horizon"))

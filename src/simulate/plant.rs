@@ -6,7 +6,7 @@ use crate::model::balanced;
 use crate::model::galerkin::Galerkin;
 use crate::scenario::{Initial, Input, SimulationSpec};
 use crate::simulate::exosystem::Exosystem;
-use crate::simulate::propagate::propagate;
+use crate::simulate::propagate::{Oscillator, propagate_driven, propagate_rows};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -17,42 +17,44 @@ use std::sync::Arc;
 pub struct PlantResponse {
     pub q: Arc<Vec<Vec<f64>>>,
     pub p: Arc<Vec<Vec<f64>>>,
+    /// every q_j(t_k) and p_j(t_k) is a finite number
+    pub finite: bool,
 }
 
-/// The plant `Galerkin3`, mode by mode: [q_j, p_j, exosystem] propagated
-/// exactly on the grid of `spec`.
+/// The plant `Galerkin3`, mode by mode: the inputs' exosystem propagated
+/// once, then each mode's [q_j, p_j] driven by it (two rows of its
+/// [q_j, p_j, exosystem] propagator per sample), exactly on the grid of
+/// `spec`.
 pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: &SimulationSpec) -> PlantResponse {
     let samples = spec.samples;
     let h = spec.horizon / (samples - 1) as f64;
     let exo = Exosystem::new(input);
     let plant_modes = plant.modes();
-    let mut q = Vec::with_capacity(plant_modes);
-    let mut p = Vec::with_capacity(plant_modes);
-    // mode by mode, each [q_j, p_j, exosystem]: a sample costs (2 + exo)^2
-    // per mode (groups of modes sharing the exosystem cost (2 g + exo)^2
-    // per g modes: measured slower in wasm, BENCHMARKS.md)
-    let d = 2 + exo.dimension;
-    for j in 0..plant_modes {
-        let mut mj = DMatrix::zeros(d, d);
-        let mut x0 = DVector::zeros(d);
-        exo.write_mode(&mut mj, 0, plant, j, 2);
-        x0[0] = initial.q.value(j);
-        x0[1] = initial.p.value(j);
-        let mut rotations = vec![(0, plant.lambda[j].sqrt(), plant.damping[j])];
-        exo.write(&mut mj, 2);
-        x0.rows_mut(2, exo.dimension).copy_from_slice(&exo.initial);
-        rotations.extend(exo.rotations_at(2));
-        let scale = balanced::scale(&plant.lambda[j..j + 1], exo.dimension);
-        let states = crate::progress::part(j, plant_modes, || propagate(&mj, &scale, &rotations, &x0, h, samples, &exo.onsets_at(2), None, None));
-        // times 1/scale as the error's series are read (ErrorSeries), so
-        // that equal q and Delta give q_hat = 0 exactly; read column by
-        // column (the states are column-major)
-        let inverse_omega = 1.0 / scale[0];
-        let columns = states.as_slice().chunks_exact(d);
-        q.push(columns.clone().map(|column| column[0] * inverse_omega).collect());
-        p.push(columns.map(|column| column[1]).collect());
-    }
-
-    PlantResponse { q: Arc::new(q), p: Arc::new(p) }
+    let e = exo.dimension;
+    // the exosystem alone (its scale is 1: its states are their own
+    // balanced series), one series per state
+    let mut me = DMatrix::zeros(e, e);
+    exo.write(&mut me, 0);
+    let rotations: Vec<_> = exo.rotations_at(0).collect();
+    let states = propagate_rows(&me, &vec![1.0; e], &rotations, &DVector::from_column_slice(&exo.initial), h, samples, &exo.onsets_at(0), None);
+    let known: Vec<&[f64]> = (0..e).map(|i| &states.as_slice()[i * samples..(i + 1) * samples]).collect();
+    let d = 2 + e;
+    let oscillators: Vec<Oscillator> = (0..plant_modes)
+        .map(|j| {
+            let mut mj = DMatrix::zeros(d, d);
+            exo.write_mode(&mut mj, 0, plant, j, 2);
+            let mut rotations = vec![(0, plant.lambda[j].sqrt(), plant.damping[j])];
+            exo.write(&mut mj, 2);
+            rotations.extend(exo.rotations_at(2));
+            let scale = balanced::scale(&plant.lambda[j..j + 1], e);
+            let m = DMatrix::from_fn(d, d, |r, c| mj[(r, c)] * scale[r] / scale[c]);
+            let z0 = [initial.q.value(j) * scale[0], initial.p.value(j) * scale[1]];
+            // q times 1/scale as the error's series are read (ErrorSeries),
+            // so that equal q and Delta give q_hat = 0 exactly
+            Oscillator { m, rotations, z0, unscale: [1.0 / scale[0], 1.0] }
+        })
+        .collect();
+    let (series, finite) = propagate_driven(&oscillators, h, samples, &exo.onsets_at(2), &known);
+    let (q, p) = series.into_iter().map(|[q, p]| (q, p)).unzip();
+    PlantResponse { q: Arc::new(q), p: Arc::new(p), finite }
 }
-

@@ -8,7 +8,7 @@
 //! is given (model.md, "Time propagation").
 
 use crate::numeric::expm::Propagator;
-use crate::numeric::kernel::multiply_columns;
+use crate::numeric::kernel::{advance_rows, finite, multiply_columns};
 use crate::simulate::exosystem::Onset;
 use nalgebra::{DMatrix, DVector};
 
@@ -76,13 +76,18 @@ pub fn propagate(
     out
 }
 
-/// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
-/// x0, and rows from `computed` on hold the known states.
-fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
-    let samples = out.ncols();
-    let d = out.nrows();
-    let exact_rotations = |mut e: DMatrix<f64>, t: f64| -> DMatrix<f64> {
-        for &(i, omega, d) in rotations {
+/// exp(M t) of a balanced M: its closed-form propagator where given, else
+/// the Padé exponential with the free oscillators' blocks set to their
+/// closed form (`rotations`, as in [`propagate`]).
+struct Exponential<'a> {
+    m: &'a DMatrix<f64>,
+    rotations: &'a [(usize, f64, f64)],
+    exact: Option<&'a dyn Propagator>,
+}
+
+impl Exponential<'_> {
+    fn with_rotations(&self, mut e: DMatrix<f64>, t: f64) -> DMatrix<f64> {
+        for &(i, omega, d) in self.rotations {
             let block = oscillator(omega, d, t);
             e[(i, i)] = block[0][0];
             e[(i, i + 1)] = block[0][1];
@@ -90,45 +95,77 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
             e[(i + 1, i + 1)] = block[1][1];
         }
         e
-    };
-    let exp = |t: f64| match exact {
-        Some(modal) => modal.propagator(t),
-        None => exact_rotations(crate::numeric::expm::expm(&(m * t)), t),
-    };
-    // exp(M 2^i h), i = 0..=log2(BLOCK), by squaring (or directly in closed
-    // form), when there are blocks
-    let mut powers = vec![exp(h)];
-    if samples > 2 * BLOCK {
-        for i in 1..=BLOCK.trailing_zeros() {
-            let t = (1usize << i) as f64 * h;
-            if exact.is_some() {
-                powers.push(exp(t));
-                continue;
-            }
-            let previous = &powers[powers.len() - 1];
-            let mut square = DMatrix::zeros(d, d);
-            multiply_columns(previous, previous.as_slice(), square.as_mut_slice());
-            powers.push(exact_rotations(square, t));
+    }
+
+    fn at(&self, t: f64) -> DMatrix<f64> {
+        match self.exact {
+            Some(modal) => modal.propagator(t),
+            None => self.with_rotations(crate::numeric::expm::expm(&(self.m * t)), t),
         }
     }
-    let doubling = powers.len() > 1;
-    // the rows that are propagated, and a scratch block of them when the
-    // rest is known
-    let partial = computed < d;
-    let top_powers: Vec<DMatrix<f64>> = if partial { powers.iter().map(|p| p.rows(0, computed).clone_owned()).collect() } else { Vec::new() };
-    let mut scratch = vec![0.0; if partial { computed * BLOCK } else { 0 }];
+
+    /// exp(M 2^i h), i = 0..=log2(BLOCK) when a grid of `samples` has
+    /// blocks (by squaring, or directly in closed form), else exp(M h)
+    /// alone.
+    fn powers(&self, h: f64, samples: usize) -> Vec<DMatrix<f64>> {
+        let mut powers = vec![self.at(h)];
+        if samples > 2 * BLOCK {
+            for i in 1..=BLOCK.trailing_zeros() {
+                let t = (1usize << i) as f64 * h;
+                if self.exact.is_some() {
+                    powers.push(self.at(t));
+                    continue;
+                }
+                let previous = &powers[powers.len() - 1];
+                let mut square = DMatrix::zeros(previous.nrows(), previous.ncols());
+                multiply_columns(previous, previous.as_slice(), square.as_mut_slice());
+                powers.push(self.with_rotations(square, t));
+            }
+        }
+        powers
+    }
+
+    /// x(t_k) from x(t_{k-1}) through the onsets in between (all of them in
+    /// the interval (t_{k-1}, t_k], in order of time).
+    fn through(&self, mut x: DVector<f64>, k: usize, h: f64, onsets: &[Onset]) -> DVector<f64> {
+        let mut now = (k - 1) as f64 * h;
+        for onset in onsets {
+            x = self.at(onset.at - now) * x;
+            x[onset.state] = onset.amplitude;
+            now = onset.at;
+        }
+        self.at(k as f64 * h - now) * x
+    }
+}
+
+/// One step of the propagation's [`schedule`].
+enum Step {
+    /// samples c..c + width as exp(M level h) times the `width` samples
+    /// from c - level on (known by then; `level` a power of two)
+    Block { c: usize, level: usize, width: usize },
+    /// sample k from k - 1 through the onsets in its interval (t_{k-1},
+    /// t_k], in order of time
+    Split { k: usize, onsets: Vec<Onset> },
+}
+
+/// The propagation's schedule over samples 1..samples of the grid t_k = k
+/// h, in order of the samples it computes: between onsets, blocks of
+/// `level` = 1, 2, 4, ... up to BLOCK samples with `doubling` (else 1), and
+/// a split at each sample whose interval holds onsets.
+fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool) -> Vec<Step> {
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
-    let mut split: Vec<(usize, Onset)> = onsets
+    let mut splits: Vec<(usize, Onset)> = onsets
         .iter()
         .filter(|o| o.at > 0.0 && o.at <= last)
         .map(|o| (o.sample(h, samples), *o))
         .collect();
-    split.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
+    splits.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
+    let mut steps = Vec::new();
     let mut k = 1;
     let mut next_split = 0;
     while k < samples {
-        let segment_end = split.get(next_split).map_or(samples, |s| s.0);
+        let segment_end = splits.get(next_split).map_or(samples, |s| s.0);
         // regular samples k..segment_end from x_{k-1}: with `known` samples
         // since x_{k-1}, the next `level` = min(known, BLOCK) (a power of two)
         // are exp(M level h) times the `level` before them, one product each
@@ -136,40 +173,268 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
         // sample is more than log2(BLOCK) + (its blocks) products from x_{k-1}
         let mut c = k;
         while c < segment_end {
-            crate::progress::report(c as f64 / samples as f64);
             let known = c + 1 - k;
             let level = if doubling { known.min(BLOCK) } else { 1 };
             let width = level.min(segment_end - c);
-            let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
-            let source = &head[(c - level) * d..(c - level + width) * d];
-            let power = level.trailing_zeros() as usize;
-            if partial {
-                let block = &mut scratch[..computed * width];
-                multiply_columns(&top_powers[power], source, block);
-                for (column, part) in tail.chunks_exact_mut(d).zip(block.chunks_exact(computed)) {
-                    column[..computed].copy_from_slice(part);
-                }
-            } else {
-                multiply_columns(&powers[power], source, &mut tail[..width * d]);
-            }
+            steps.push(Step::Block { c, level, width });
             c += width;
         }
         if segment_end == samples {
             break;
         }
         // the split sample: through each onset in its interval
-        let mut x: DVector<f64> = out.column(segment_end - 1).clone_owned();
-        let mut now = (segment_end - 1) as f64 * h;
-        while next_split < split.len() && split[next_split].0 == segment_end {
-            let onset = split[next_split].1;
-            x = exp(onset.at - now) * x;
-            x[onset.state] = onset.amplitude;
-            now = onset.at;
+        let first = next_split;
+        while next_split < splits.len() && splits[next_split].0 == segment_end {
             next_split += 1;
         }
-        x = exp(segment_end as f64 * h - now) * x;
-        out.view_mut((0, segment_end), (computed, 1)).copy_from(&x.rows(0, computed));
+        steps.push(Step::Split { k: segment_end, onsets: splits[first..next_split].iter().map(|s| s.1).collect() });
         k = segment_end + 1;
+    }
+    steps
+}
+
+/// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
+/// x0, and rows from `computed` on hold the known states.
+fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
+    let samples = out.ncols();
+    let d = out.nrows();
+    let exponential = Exponential { m, rotations, exact };
+    let powers = exponential.powers(h, samples);
+    // the rows that are propagated, and a scratch block of them when the
+    // rest is known
+    let partial = computed < d;
+    let top_powers: Vec<DMatrix<f64>> = if partial { powers.iter().map(|p| p.rows(0, computed).clone_owned()).collect() } else { Vec::new() };
+    let mut scratch = vec![0.0; if partial { computed * BLOCK } else { 0 }];
+    for step in schedule(samples, h, onsets, powers.len() > 1) {
+        match step {
+            Step::Block { c, level, width } => {
+                crate::progress::report(c as f64 / samples as f64);
+                let (head, tail) = out.as_mut_slice().split_at_mut(c * d);
+                let source = &head[(c - level) * d..(c - level + width) * d];
+                let power = level.trailing_zeros() as usize;
+                if partial {
+                    let block = &mut scratch[..computed * width];
+                    multiply_columns(&top_powers[power], source, block);
+                    for (column, part) in tail.chunks_exact_mut(d).zip(block.chunks_exact(computed)) {
+                        column[..computed].copy_from_slice(part);
+                    }
+                } else {
+                    multiply_columns(&powers[power], source, &mut tail[..width * d]);
+                }
+            }
+            Step::Split { k, onsets } => {
+                let x = exponential.through(out.column(k - 1).clone_owned(), k, h, &onsets);
+                out.view_mut((0, k), (computed, 1)).copy_from(&x.rows(0, computed));
+            }
+        }
+    }
+}
+
+/// [`propagate`] without known states, stored state-major: the result
+/// holds x(t_k) in balanced coordinates as one column per state (samples
+/// x d: each state's series contiguous, as the series are read), each step
+/// of the same schedule and the same sums as [`propagate`]'s
+/// ([`advance_rows`]).
+#[allow(clippy::too_many_arguments)]
+pub fn propagate_rows(m: &DMatrix<f64>, scale: &[f64], rotations: &[(usize, f64, f64)], x0: &DVector<f64>, h: f64, samples: usize, onsets: &[Onset], exact: Option<&dyn Propagator>) -> DMatrix<f64> {
+    let d = m.nrows();
+    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
+    let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
+    let mut out = DMatrix::zeros(samples, d);
+    for i in 0..d {
+        out[(0, i)] = x0[i] * scale[i];
+    }
+    if samples < 2 || d == 0 {
+        return out;
+    }
+    let exponential = Exponential { m: &m, rotations, exact };
+    let powers = exponential.powers(h, samples);
+    let states = out.as_mut_slice();
+    for step in schedule(samples, h, &onsets, powers.len() > 1) {
+        match step {
+            Step::Block { c, level, width } => {
+                crate::progress::report(c as f64 / samples as f64);
+                advance_rows(powers[level.trailing_zeros() as usize].as_slice(), d, states, samples, c - level, c, width);
+            }
+            Step::Split { k, onsets } => {
+                let x = DVector::from_fn(d, |i, _| states[i * samples + k - 1]);
+                let x = exponential.through(x, k, h, &onsets);
+                for (i, x) in x.iter().enumerate() {
+                    states[i * samples + k] = *x;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// An oscillator of [`propagate_driven`]: x = [z; w], x' = M x with `m`
+/// balanced, z its two balanced states (omega q, p) from `z0`, its free
+/// oscillator blocks `rotations` (as in [`propagate`]); its series are
+/// reported as z_i times `unscale[i]` (the inverse scale: q and p).
+pub struct Oscillator {
+    pub m: DMatrix<f64>,
+    pub rotations: Vec<(usize, f64, f64)>,
+    pub z0: [f64; 2],
+    pub unscale: [f64; 2],
+}
+
+/// Samples per group of [`propagate_driven`]: every oscillator advances a
+/// group at a time, so that the known states' stretch and each
+/// oscillator's window stay in cache.
+const GROUP: usize = 512;
+
+/// Oscillators driven by known states, as [`propagate`] with `known` but
+/// swept along the series instead of column by column: for each
+/// [`Oscillator`], z(t_k) on [`propagate`]'s schedule, each step two rows of
+/// exp(M level h) times [z; w] `level` samples before, over runs of
+/// contiguous samples (so that it vectorises: a sample costs 2 (2 + w)
+/// multiply-adds, not the product of a (2 + w)-column state), w = x[2..]
+/// known at every sample (one balanced series per state, the inputs'
+/// exosystem). All oscillators advance by groups of samples, each in a
+/// window of its latest balanced samples; the onsets hold balanced
+/// amplitudes. The two series of each oscillator, unscaled, and whether
+/// every value of them is finite (checked group by group, in cache).
+pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onsets: &[Onset], known: &[&[f64]]) -> (Vec<[Vec<f64>; 2]>, bool) {
+    let d = 2 + known.len();
+    let mut out: Vec<[Vec<f64>; 2]> = oscillators
+        .iter()
+        .map(|o| {
+            let series = |i: usize| {
+                let mut v = Vec::with_capacity(samples);
+                v.push(o.z0[i] * o.unscale[i]);
+                v
+            };
+            [series(0), series(1)]
+        })
+        .collect();
+    let mut all_finite = out.iter().flatten().all(|series| finite(series));
+    if samples < 2 {
+        return (out, all_finite);
+    }
+    let exponentials: Vec<Exponential> = oscillators.iter().map(|o| Exponential { m: &o.m, rotations: &o.rotations, exact: None }).collect();
+    // the two rows of each power, row-major
+    let powers: Vec<Vec<[Vec<f64>; 2]>> = exponentials
+        .iter()
+        .map(|e| e.powers(h, samples).iter().map(|p| [p.row(0).iter().copied().collect(), p.row(1).iter().copied().collect()]).collect())
+        .collect();
+    let doubling = samples > 2 * BLOCK;
+    let steps = schedule(samples, h, onsets, doubling);
+    // each oscillator's last BLOCK balanced samples before the group (a
+    // step reads at most BLOCK back), and the window of one group: those
+    // BLOCK, then the group's samples (a group ends at the first step
+    // boundary GROUP samples on: less than GROUP + BLOCK)
+    let mut tails: Vec<[[f64; BLOCK]; 2]> = oscillators
+        .iter()
+        .map(|o| {
+            let mut tail = [[0.0; BLOCK]; 2];
+            tail[0][BLOCK - 1] = o.z0[0];
+            tail[1][BLOCK - 1] = o.z0[1];
+            tail
+        })
+        .collect();
+    let mut window = [vec![0.0; BLOCK + GROUP + BLOCK], vec![0.0; BLOCK + GROUP + BLOCK]];
+    let mut first = 0;
+    let mut base = 1;
+    while first < steps.len() {
+        // the group's steps: first..last, samples base..end
+        let mut last = first;
+        let mut end = base;
+        while last < steps.len() && end < base + GROUP {
+            end = match &steps[last] {
+                Step::Block { c, width, .. } => c + width,
+                Step::Split { k, .. } => k + 1,
+            };
+            last += 1;
+        }
+        crate::progress::report(base as f64 / samples as f64);
+        // sample s at window[s + BLOCK - base]
+        let at = |s: usize| s + BLOCK - base;
+        for (j, oscillator) in oscillators.iter().enumerate() {
+            let [wq, wp] = &mut window;
+            wq[..BLOCK].copy_from_slice(&tails[j][0]);
+            wp[..BLOCK].copy_from_slice(&tails[j][1]);
+            for step in &steps[first..last] {
+                match *step {
+                    Step::Block { c, level, width } => {
+                        let rows = &powers[j][level.trailing_zeros() as usize];
+                        let from = c - level;
+                        let (sq, tq) = wq.split_at_mut(at(c));
+                        let (sp, tp) = wp.split_at_mut(at(c));
+                        let (yq, yp) = (&mut tq[..width], &mut tp[..width]);
+                        let (a, b) = (&sq[at(from)..at(from) + width], &sp[at(from)..at(from) + width]);
+                        driven_step([yq, yp], rows, a, b, known, from);
+                    }
+                    Step::Split { k, ref onsets } => {
+                        let x = DVector::from_iterator(d, [wq[at(k - 1)], wp[at(k - 1)]].into_iter().chain(known.iter().map(|w| w[k - 1])));
+                        let x = exponentials[j].through(x, k, h, onsets);
+                        wq[at(k)] = x[0];
+                        wp[at(k)] = x[1];
+                    }
+                }
+            }
+            for (i, (series, w)) in out[j].iter_mut().zip([&*wq, &*wp]).enumerate() {
+                let unscale = oscillator.unscale[i];
+                let from = series.len();
+                series.extend(w[at(base)..at(end)].iter().map(|z| z * unscale));
+                all_finite &= finite(&series[from..]);
+                tails[j][i].copy_from_slice(&w[at(end) - BLOCK..at(end)]);
+            }
+        }
+        first = last;
+        base = end;
+    }
+    (out, all_finite)
+}
+
+/// One step of a driven oscillator: y_i = rows[i] . [a; b; w] for both of
+/// its states, over a run of samples (`known[s][from..]` the known states'
+/// stretch), each sum in the order of the columns from zero, as the
+/// products of [`propagate`] accumulate it: the oscillator's two columns
+/// and up to two known states in one pass, further known states one pass
+/// each.
+fn driven_step(y: [&mut [f64]; 2], rows: &[Vec<f64>; 2], a: &[f64], b: &[f64], known: &[&[f64]], from: usize) {
+    let width = a.len();
+    let w = |s: usize| &known[s][from..from + width];
+    for (y, row) in y.into_iter().zip(rows) {
+        match known.len() {
+            0 => two_columns(y, row[0], a, row[1], b, None, None),
+            1 => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), None),
+            _ => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), Some((row[3], w(1)))),
+        }
+        for s in 2..known.len() {
+            for (y, w) in y.iter_mut().zip(w(s)) {
+                *y += row[2 + s] * w;
+            }
+        }
+    }
+}
+
+/// y = (((0 + a x) + b z) + c u) + e v elementwise, the last two terms
+/// where given (slices as arguments, so that the loop vectorises without
+/// checks of overlap).
+#[inline]
+fn two_columns(y: &mut [f64], a: f64, x: &[f64], b: f64, z: &[f64], c: Option<(f64, &[f64])>, e: Option<(f64, &[f64])>) {
+    let n = y.len();
+    let (x, z) = (&x[..n], &z[..n]);
+    match (c, e) {
+        (Some((c, u)), Some((e, v))) => {
+            let (u, v) = (&u[..n], &v[..n]);
+            for k in 0..n {
+                y[k] = (((0.0 + a * x[k]) + b * z[k]) + c * u[k]) + e * v[k];
+            }
+        }
+        (Some((c, u)), None) => {
+            let u = &u[..n];
+            for k in 0..n {
+                y[k] = ((0.0 + a * x[k]) + b * z[k]) + c * u[k];
+            }
+        }
+        _ => {
+            for k in 0..n {
+                y[k] = (0.0 + a * x[k]) + b * z[k];
+            }
+        }
     }
 }
 
@@ -208,8 +473,75 @@ pub fn oscillator(omega: f64, d: f64, t: f64) -> [[f64; 2]; 2] {
 
 #[cfg(test)]
 mod tests {
-    use super::oscillator;
-    use nalgebra::DMatrix;
+    use super::{Oscillator, oscillator, propagate, propagate_driven, propagate_rows};
+    use crate::simulate::exosystem::Onset;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A driven, damped oscillator [q, p] (omega 30, d 0.4) with the
+    /// exosystem of a sine (nu 7) and a step switching on mid-grid (and one
+    /// between two samples' onsets), unbalanced, its scale, its free
+    /// rotations and its onsets.
+    type System = (DMatrix<f64>, Vec<f64>, Vec<(usize, f64, f64)>, Vec<Onset>);
+
+    fn driven_system() -> System {
+        let (omega, d, nu) = (30.0f64, 0.4, 7.0);
+        let mut m = DMatrix::zeros(5, 5);
+        m[(0, 1)] = 1.0;
+        m[(1, 0)] = -omega * omega;
+        m[(1, 1)] = -d;
+        m[(1, 2)] = 0.8;
+        m[(1, 4)] = -1.5;
+        m[(2, 3)] = nu;
+        m[(3, 2)] = -nu;
+        let scale = vec![omega, 1.0, 1.0, 1.0, 1.0];
+        let onsets = vec![Onset { at: 0.4137, state: 4, amplitude: 2.0 }, Onset { at: 0.4139, state: 4, amplitude: -0.5 }];
+        (m, scale, vec![(0, omega, d), (2, nu, 0.0)], onsets)
+    }
+
+    /// The state-major propagation holds the same states as the
+    /// column-major one (the same schedule and sums: to rounding, natively
+    /// the column-major products are matrixmultiply's).
+    #[test]
+    fn the_state_major_propagation_is_the_column_major_one() {
+        let (m, scale, rotations, onsets) = driven_system();
+        let x0 = DVector::from_vec(vec![0.01, -0.3, 0.0, 1.0, 0.0]);
+        let (h, samples) = (1e-3, 1000);
+        let columns = propagate(&m, &scale, &rotations, &x0, h, samples, &onsets, None, None);
+        let rows = propagate_rows(&m, &scale, &rotations, &x0, h, samples, &onsets, None);
+        let size = columns.amax();
+        for k in 0..samples {
+            for i in 0..5 {
+                assert!((rows[(k, i)] - columns[(i, k)]).abs() <= 1e-13 * size, "sample {k}, state {i}: {} vs {}", rows[(k, i)], columns[(i, k)]);
+            }
+        }
+    }
+
+    /// The oscillator driven by its known exosystem, swept along the series
+    /// group by group, is the whole system propagated as one, onsets and all.
+    #[test]
+    fn a_driven_oscillator_is_the_whole_system_propagated() {
+        let (m, scale, rotations, onsets) = driven_system();
+        let x0 = DVector::from_vec(vec![0.01, -0.3, 0.0, 1.0, 0.0]);
+        for samples in [2, 50, 1000, 1500] {
+            let h = 1.0 / samples as f64;
+            let whole = propagate(&m, &scale, &rotations, &x0, h, samples, &onsets, None, None);
+            // the exosystem alone, then the oscillator driven by it
+            let exo = m.view((2, 2), (3, 3)).clone_owned();
+            let exo_onsets: Vec<Onset> = onsets.iter().map(|o| Onset { state: o.state - 2, ..*o }).collect();
+            let known = propagate_rows(&exo, &[1.0; 3], &[(0, 7.0, 0.0)], &x0.rows(2, 3).clone_owned(), h, samples, &exo_onsets, None);
+            let known: Vec<&[f64]> = (0..3).map(|i| &known.as_slice()[i * samples..(i + 1) * samples]).collect();
+            let balanced = DMatrix::from_fn(5, 5, |r, c| m[(r, c)] * scale[r] / scale[c]);
+            let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };
+            let (series, finite) = propagate_driven(&[oscillator], h, samples, &onsets, &known);
+            assert!(finite);
+            let [q, p] = &series[0];
+            let size = whole.rows(0, 2).amax();
+            for k in 0..samples {
+                assert!((q[k] * scale[0] - whole[(0, k)]).abs() <= 1e-13 * size, "{samples} samples, q at {k}: {} vs {}", q[k] * scale[0], whole[(0, k)]);
+                assert!((p[k] - whole[(1, k)]).abs() <= 1e-13 * size, "{samples} samples, p at {k}");
+            }
+        }
+    }
 
     /// The closed-form block against the Pade exponential of its 2 x 2
     /// matrix, under-, critically and overdamped, for short and long t.

@@ -5,9 +5,10 @@
 
 use crate::error::InputError;
 use crate::model::modes::Mode;
-use crate::numeric::kernel::block_product;
+use crate::numeric::kernel::{block_product, finite};
 use crate::scenario::{Initial, SimulationSpec};
 use crate::simulate::Loop;
+use nalgebra::DMatrix;
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -63,21 +64,6 @@ pub struct ControlSeries {
 impl Simulation {
     /// True when every value is a finite number.
     pub fn is_finite(&self) -> bool {
-        // x * 0 is NaN exactly for infinite or NaN x; summed in sixteen
-        // independent lanes, so that the sum vectorises and eight vector
-        // additions are in flight at once (four lanes waited on the
-        // latency of each addition)
-        let finite = |v: &[f64]| {
-            let mut lanes = [0.0f64; 16];
-            let chunks = v.chunks_exact(16);
-            let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
-            for chunk in chunks {
-                for (lane, x) in lanes.iter_mut().zip(chunk) {
-                    *lane += x * 0.0;
-                }
-            }
-            lanes.iter().sum::<f64>() + rest == 0.0
-        };
         let all = |rows: &[Vec<f64>]| rows.iter().all(|r| finite(r));
         finite(&self.error_norm2)
             && finite(&self.lyapunov)
@@ -124,35 +110,31 @@ pub fn initial_error(initial: &Initial, n: usize) -> Vec<f64> {
 
 /// The simulated series from the plant's modal coordinates q, p (all its
 /// modes) and the error e = z_N - z_hat of the observer's n modes, held in
-/// `errors` as one column of `d` balanced states per sample (the error's 2n
-/// first, balanced by `scale`): the error measures, the observer's
-/// estimate, the outputs and the deflection field.
-#[allow(clippy::too_many_arguments)]
-pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &[f64], d: usize, scale: &[f64], q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> Simulation {
+/// `errors` as one column per balanced state (samples x 2n, balanced by
+/// `scale`): the error measures, the observer's estimate, the outputs and
+/// the deflection field; and whether every series it built (all but t, q
+/// and p) is finite, checked as they are built.
+pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<f64>, scale: &[f64], q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> (Simulation, bool) {
     let (plant, modes, n, kappa, m) = (lp.plant, lp.modes, lp.n(), lp.kappa, lp.m);
-    let samples = t.len();
-    let sensors = plant.sensors();
-    let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat } =
-        ErrorSeries::new(errors, d, scale, &plant.lambda[..n], &q, &p, kappa, m);
-    for row in &q[n..] {
+    let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built } =
+        ErrorSeries::new(errors, scale, &plant.lambda[..n], &plant.c, &q, &p, kappa, m);
+    // the plant's modes beyond the observer's
+    for (j, row) in q.iter().enumerate().skip(n) {
         for (d, qk) in deflection_error2.iter_mut().zip(row) {
             *d += qk * qk;
         }
-    }
-    let output = |coords: &[Vec<f64>], s: usize| -> Vec<f64> {
-        let mut y = vec![0.0; samples];
-        for (j, qj) in coords.iter().enumerate() {
+        for (s, ys) in y.iter_mut().enumerate() {
             let c = plant.c[(j, s)];
-            for (yk, qk) in y.iter_mut().zip(qj) {
+            for (yk, qk) in ys.iter_mut().zip(row) {
                 *yk += c * qk;
             }
         }
-        y
-    };
-    let y = (0..sensors).map(|s| output(&q, s)).collect();
-    let y_hat = (0..sensors).map(|s| output(&q_hat, s)).collect();
+    }
     let field = spec.field.as_ref().map(|fs| deflection_field(modes, fs.points, fs.every, &t, &q, &q_hat));
-    Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field, control: None }
+    let all_finite = built
+        && (n == q.len() || (finite(&deflection_error2) && y.iter().all(|y| finite(y))))
+        && field.as_ref().is_none_or(|f| f.w.iter().chain(&f.w_hat).all(|w| finite(w)));
+    (Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field, control: None }, all_finite)
 }
 
 /// Theorem 1 without spillover: V(e) never increases (to rounding), or the
@@ -207,56 +189,127 @@ struct ErrorSeries {
     mode_error_energy: Vec<Vec<f64>>,
     q_hat: Vec<Vec<f64>>,
     p_hat: Vec<Vec<f64>>,
+    /// per sensor, sum_{j<n} c_sj q_j (the plant's modes beyond n are added
+    /// by the caller), and y_hat = sum_{j<n} c_sj q_hat_j
+    y: Vec<Vec<f64>>,
+    y_hat: Vec<Vec<f64>>,
+    /// every value above is finite (y: its sum over the first n modes)
+    finite: bool,
 }
 
-/// Samples per chunk of the pass over the error's columns: a chunk of
-/// columns stays in cache while each mode's series is written from it.
-const SERIES_CHUNK: usize = 256;
+/// Samples per chunk of [`ErrorSeries::new`]: the chunk's totals and
+/// outputs stay in cache while every mode adds its share.
+const SERIES_CHUNK: usize = 1024;
 
 impl ErrorSeries {
-    /// `errors` holds one column of `d` balanced states per sample, the
-    /// error's 2n first, balanced by `scale`; `lambda` the observer's n
-    /// eigenvalues.
+    /// `errors` holds one column per balanced state (samples x 2n, balanced
+    /// by `scale`); `lambda` the observer's n eigenvalues, `c` the sensors'
+    /// c_sj (modes x sensors). Chunk by chunk of samples, each mode's loops
+    /// run over its contiguous columns (so that they vectorise) and extend
+    /// every series by the chunk, checked finite while it is in cache.
     #[allow(clippy::too_many_arguments)]
-    fn new(errors: &[f64], d: usize, scale: &[f64], lambda: &[f64], q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
+    fn new(errors: &DMatrix<f64>, scale: &[f64], lambda: &[f64], c: &DMatrix<f64>, q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
         let n = lambda.len();
-        let samples = errors.len() / d;
+        let samples = errors.nrows();
+        let sensors = c.ncols();
+        debug_assert_eq!(errors.ncols(), 2 * n);
+        let series = |count: usize| -> Vec<Vec<f64>> { (0..count).map(|_| Vec::with_capacity(samples)).collect() };
         let mut s = ErrorSeries {
-            error_norm2: vec![0.0; samples],
-            lyapunov: vec![0.0; samples],
-            deflection_error2: vec![0.0; samples],
-            mode_error_energy: vec![vec![0.0; samples]; n],
-            q_hat: vec![vec![0.0; samples]; n],
-            p_hat: vec![vec![0.0; samples]; n],
+            error_norm2: Vec::with_capacity(samples),
+            lyapunov: Vec::with_capacity(samples),
+            deflection_error2: Vec::with_capacity(samples),
+            mode_error_energy: series(n),
+            q_hat: series(n),
+            p_hat: series(n),
+            y: series(sensors),
+            y_hat: series(sensors),
+            finite: true,
         };
-        for (chunk, columns) in errors.chunks(SERIES_CHUNK * d).enumerate() {
-            let range = chunk * SERIES_CHUNK..chunk * SERIES_CHUNK + columns.len() / d;
+        let mut totals = [[0.0; SERIES_CHUNK]; 3];
+        let mut buffers = [[0.0; SERIES_CHUNK]; 3];
+        let mut outputs = vec![[0.0; SERIES_CHUNK]; 2 * sensors];
+        let column = |i: usize| &errors.as_slice()[i * samples..(i + 1) * samples];
+        for start in (0..samples).step_by(SERIES_CHUNK) {
+            let range = start..samples.min(start + SERIES_CHUNK);
+            let width = range.len();
+            let [norm2, v, deflection] = &mut totals;
+            let (norm2, v, deflection) = (&mut norm2[..width], &mut v[..width], &mut deflection[..width]);
+            // the sums over the modes in their order, from zero
+            norm2.fill(0.0);
+            v.fill(0.0);
+            deflection.fill(0.0);
+            outputs.iter_mut().for_each(|o| o.fill(0.0));
             for (j, &lambda) in lambda.iter().enumerate() {
-                let inverse_omega = 1.0 / scale[2 * j];
-                // zipped slices of one length: no bounds checks in the loop
-                let totals = s.error_norm2[range.clone()]
-                    .iter_mut()
-                    .zip(&mut s.lyapunov[range.clone()])
-                    .zip(&mut s.deflection_error2[range.clone()]);
-                let estimates = s.mode_error_energy[j][range.clone()]
-                    .iter_mut()
-                    .zip(&mut s.q_hat[j][range.clone()])
-                    .zip(&mut s.p_hat[j][range.clone()]);
-                let plant = q[j][range.clone()].iter().zip(&p[j][range.clone()]);
-                for ((column, (&qk, &pk)), (((norm2, v), deflection), ((energy, qh), ph))) in
-                    columns.chunks_exact(d).zip(plant).zip(totals.zip(estimates))
-                {
-                    let (dq, dp) = (column[2 * j] * inverse_omega, column[2 * j + 1]);
-                    let e = error_energy(kappa, m, dq, dp);
-                    *energy = e;
-                    *norm2 += e;
-                    *v += 0.5 * (dp * dp + lambda * dq * dq);
-                    *deflection += dq * dq;
-                    *qh = qk - dq;
-                    *ph = pk - dp;
+                let (dq, dp) = (&column(2 * j)[range.clone()], &column(2 * j + 1)[range.clone()]);
+                let (qj, pj) = (&q[j][range.clone()], &p[j][range.clone()]);
+                let [energy, q_hat, p_hat] = &mut buffers;
+                let (energy, q_hat, p_hat) = (&mut energy[..width], &mut q_hat[..width], &mut p_hat[..width]);
+                let mode = ErrorMode { inverse_omega: 1.0 / scale[2 * j], lambda, kappa, m };
+                mode.series(dq, dp, qj, pj, [energy, q_hat, p_hat], [norm2, v, deflection]);
+                for (sensor, pair) in outputs.chunks_exact_mut(2).enumerate() {
+                    let c = c[(j, sensor)];
+                    let [y, y_hat] = pair else { unreachable!() };
+                    add_scaled(&mut y[..width], c, qj);
+                    add_scaled(&mut y_hat[..width], c, q_hat);
                 }
+                s.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
+                s.mode_error_energy[j].extend_from_slice(energy);
+                s.q_hat[j].extend_from_slice(q_hat);
+                s.p_hat[j].extend_from_slice(p_hat);
+            }
+            s.finite &= finite(norm2) && finite(v) && finite(deflection);
+            s.error_norm2.extend_from_slice(norm2);
+            s.lyapunov.extend_from_slice(v);
+            s.deflection_error2.extend_from_slice(deflection);
+            for (sensor, pair) in outputs.chunks_exact(2).enumerate() {
+                s.finite &= finite(&pair[0][..width]) && finite(&pair[1][..width]);
+                s.y[sensor].extend_from_slice(&pair[0][..width]);
+                s.y_hat[sensor].extend_from_slice(&pair[1][..width]);
             }
         }
         s
+    }
+}
+
+/// y += c x elementwise (from zero, the sums of the outputs in the order of
+/// the modes).
+fn add_scaled(y: &mut [f64], c: f64, x: &[f64]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += c * x;
+    }
+}
+
+/// One observer mode's constants in [`ErrorSeries::new`].
+struct ErrorMode {
+    inverse_omega: f64,
+    lambda: f64,
+    kappa: f64,
+    m: f64,
+}
+
+impl ErrorMode {
+    /// One pass over a chunk of samples (slices as arguments, so that it
+    /// vectorises without checks of overlap): from the balanced error
+    /// (omega Delta, delta) and the plant's q, p, the mode's error energy
+    /// and estimate (q_hat, p_hat) into `out`, its shares added to the
+    /// totals (error_norm2, V, the deflection error), each value the
+    /// expression of the series' definition.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn series(&self, dq: &[f64], dp: &[f64], q: &[f64], p: &[f64], out: [&mut [f64]; 3], totals: [&mut [f64]; 3]) {
+        let [energy, q_hat, p_hat] = out;
+        let [norm2, v, deflection] = totals;
+        let n = dq.len();
+        let (dp, q, p, energy, q_hat, p_hat, norm2, v, deflection) = (&dp[..n], &q[..n], &p[..n], &mut energy[..n], &mut q_hat[..n], &mut p_hat[..n], &mut norm2[..n], &mut v[..n], &mut deflection[..n]);
+        for k in 0..n {
+            let (dq, dp) = (dq[k] * self.inverse_omega, dp[k]);
+            let e = error_energy(self.kappa, self.m, dq, dp);
+            energy[k] = e;
+            norm2[k] += e;
+            v[k] += 0.5 * (dp * dp + self.lambda * dq * dq);
+            deflection[k] += dq * dq;
+            q_hat[k] = q[k] - dq;
+            p_hat[k] = p[k] - dp;
+        }
     }
 }

@@ -50,12 +50,12 @@ const BLOCK: usize = 64;
 pub const MAX_AMPLIFICATION: f64 = 1e6;
 
 /// The loop's states: per plant mode q_j, p_j (model coordinates,
-/// [mode][sample]) and the error in balanced coordinates (2N per sample,
-/// sample-major).
+/// [mode][sample]) and the error in balanced coordinates (samples x 2N,
+/// one column per state).
 pub struct States {
     pub q: Vec<Vec<f64>>,
     pub p: Vec<Vec<f64>>,
-    pub errors: Vec<f64>,
+    pub errors: DMatrix<f64>,
 }
 
 /// The loop (module doc) as a bordered system, and the external inputs'
@@ -289,7 +289,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
     let stored = if all { total } else { 0 };
     let mut q = vec![vec![0.0; samples]; stored];
     let mut p = vec![vec![0.0; samples]; stored];
-    let mut errors = vec![0.0; 2 * n * samples];
+    let mut errors = DMatrix::zeros(samples, 2 * n);
     let mut block = vec![0.0; width * BLOCK];
     let mut states = vec![0.0; rows * BLOCK];
     let inverse_omega: Vec<f64> = bal.omega.iter().map(|w| 1.0 / w).collect();
@@ -323,7 +323,9 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
             let k = start + b;
             let x = &states[b * rows..(b + 1) * rows];
             if !all {
-                errors[k * 2 * n..(k + 1) * 2 * n].copy_from_slice(x);
+                for (r, x) in x.iter().enumerate() {
+                    errors[(k, r)] = *x;
+                }
                 continue;
             }
             for j in 0..total {
@@ -331,7 +333,9 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
                 q[j][k] = x[row] * inverse_omega[j];
                 p[j][k] = x[row + 1];
             }
-            errors[k * 2 * n..(k + 1) * 2 * n].copy_from_slice(&x[2 * n..4 * n]);
+            for (r, x) in x[2 * n..4 * n].iter().enumerate() {
+                errors[(k, r)] = *x;
+            }
         }
         start += count;
     }
