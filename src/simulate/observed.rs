@@ -17,10 +17,12 @@ use crate::model::galerkin::{Galerkin, row_products};
 use crate::scenario::{Initial, Input};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::plant::PlantResponse;
-use crate::simulate::propagate::{propagate, propagate_rows};
-use crate::simulate::series::{Simulation, assemble, initial_error, lyapunov_holds, time_grid};
+use crate::numeric::expm::Propagator;
+use crate::simulate::propagate::{propagate, propagate_chunks, propagate_rows};
+use crate::simulate::series::{ErrorSeries, Simulation, assemble, finish, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run, spectral};
 use nalgebra::{DMatrix, DVector};
+use std::ops::Range;
 
 /// Theorem 1's observer of the first N modes against the plant without
 /// feedback: the plant's response is the open-loop one (`plant_response`,
@@ -46,10 +48,15 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
     let (ne, nr) = (2 * n, 2 * rest);
     let e0 = DVector::from_vec(initial_error(initial, n));
     // the balanced states and their scale, the error's 2n first
-    let (errors, scale): (DMatrix<f64>, Vec<f64>) = if rest == 0 {
-        (error_response(observer_model, observer, &e0, h, samples), balanced::scale(&plant.lambda[..n], 0))
+    let scale = balanced::scale(&plant.lambda[..n], 0);
+    let (simulation, built_finite) = if rest == 0 {
+        // without spillover, the error's series are read off its
+        // propagation chunk by chunk, while in cache
+        let mut series = ErrorSeries::new(lp, &scale, samples, q, p);
+        error_chunks(observer_model, observer, &e0, h, samples, |range, rows, stride, offset| series.extend(range, rows, stride, offset));
+        finish(series, spec, t)
     } else if let Some(errors) = error_by_eigenvectors(lp, run) {
-        (errors, balanced::scale(&plant.lambda[..n], 0))
+        assemble(lp, spec, t, &errors, &scale, q, p)
     } else {
         let dimension = ne + nr + exo.dimension;
         if !crate::scenario::work::dense_loop_fits(dimension) {
@@ -79,10 +86,8 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
         let states = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
-        (states.rows(0, ne).transpose(), scale)
+        assemble(lp, spec, t, &states.rows(0, ne).transpose(), &scale, q, p)
     };
-
-    let (simulation, built_finite) = assemble(lp, spec, t, &errors, &scale, q, p);
     verify(&simulation, plant_finite && built_finite, plant, observer, input, initial, n)?;
     Ok(simulation)
 }
@@ -107,12 +112,23 @@ fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<DMatrix<f64>> {
 /// to parallel (near critical damping). `model` holds (at least) the
 /// observer's modes.
 pub fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize) -> DMatrix<f64> {
+    let (matrix, scale, modal) = error_system(model, observer);
+    propagate_rows(&matrix, &scale, &[], e0, h, samples, &[], modal.as_ref().map(|m| m as &dyn Propagator))
+}
+
+/// [`error_response`] chunk by chunk ([`propagate_chunks`]'s `consume`),
+/// without the whole matrix.
+fn error_chunks(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize, consume: impl FnMut(Range<usize>, &[f64], usize, usize)) {
+    let (matrix, scale, modal) = error_system(model, observer);
+    propagate_chunks(&matrix, &scale, &[], e0, h, samples, &[], modal.as_ref().map(|m| m as &dyn Propagator), consume);
+}
+
+/// A - FC of the observer's n modes, its balance and its closed-form
+/// propagator (None where the error's modes are too close to parallel).
+fn error_system(model: &Galerkin, observer: &Observer) -> (DMatrix<f64>, Vec<f64>, Option<Modal>) {
     let n = observer.f.nrows();
     let model = model.truncated(n);
-    let scale = balanced::scale(&model.lambda, 0);
-    let modal = Modal::new(&observer.spectrum);
-    let exact = modal.as_ref().map(|m| m as &dyn crate::numeric::expm::Propagator);
-    propagate_rows(&error_matrix(&model, &observer.f), &scale, &[], e0, h, samples, &[], exact)
+    (error_matrix(&model, &observer.f), balanced::scale(&model.lambda, 0), Modal::new(&observer.spectrum))
 }
 
 /// What the theory guarantees of a simulation, checked before it is

@@ -11,6 +11,7 @@ use crate::numeric::expm::Propagator;
 use crate::numeric::kernel::{advance_rows, finite, multiply_columns};
 use crate::simulate::exosystem::Onset;
 use nalgebra::{DMatrix, DVector};
+use std::ops::Range;
 
 /// Samples per block of the blocked propagation (a power of two).
 const BLOCK: usize = 32;
@@ -234,38 +235,102 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
 /// holds x(t_k) in balanced coordinates as one column per state (samples
 /// x d: each state's series contiguous, as the series are read), each step
 /// of the same schedule and the same sums as [`propagate`]'s
-/// ([`advance_rows`]).
+/// ([`advance_rows`]); [`propagate_chunks`] into one matrix.
 #[allow(clippy::too_many_arguments)]
 pub fn propagate_rows(m: &DMatrix<f64>, scale: &[f64], rotations: &[(usize, f64, f64)], x0: &DVector<f64>, h: f64, samples: usize, onsets: &[Onset], exact: Option<&dyn Propagator>) -> DMatrix<f64> {
     let d = m.nrows();
+    let mut out = DMatrix::zeros(samples, d);
+    let all = out.as_mut_slice();
+    propagate_chunks(m, scale, rotations, x0, h, samples, onsets, exact, |range, window, stride, offset| {
+        for i in 0..d {
+            all[i * samples + range.start..i * samples + range.end].copy_from_slice(&window[i * stride + offset..][..range.len()]);
+        }
+    });
+    out
+}
+
+/// Samples per chunk of [`propagate_chunks`] (at most, less than
+/// [`CHUNK_TARGET`] + BLOCK).
+pub const CHUNK_TARGET: usize = 960;
+
+/// Steps of a [`schedule`] in groups of at least `target` samples (the last
+/// group shorter): (the group's steps, its samples), in order.
+fn groups(steps: &[Step], first_sample: usize, target: usize) -> Vec<(Range<usize>, Range<usize>)> {
+    let mut out = Vec::new();
+    let (mut first, mut base) = (0, first_sample);
+    while first < steps.len() {
+        let (mut last, mut end) = (first, base);
+        while last < steps.len() && end < base + target {
+            end = match &steps[last] {
+                Step::Block { c, width, .. } => c + width,
+                Step::Split { k, .. } => k + 1,
+            };
+            last += 1;
+        }
+        out.push((first..last, base..end));
+        first = last;
+        base = end;
+    }
+    out
+}
+
+/// [`propagate_rows`] chunk by chunk, without the whole matrix: the states
+/// advance in a window of d rows (its last BLOCK samples, then a chunk of
+/// fewer than [`CHUNK_TARGET`] + BLOCK), and `consume(range, window,
+/// stride, offset)` reads each chunk's samples `range` as they are done:
+/// state i's at `window[i * stride + offset..][..range.len()]` (sample 0
+/// alone first), while they are in cache.
+#[allow(clippy::too_many_arguments)]
+pub fn propagate_chunks(
+    m: &DMatrix<f64>,
+    scale: &[f64],
+    rotations: &[(usize, f64, f64)],
+    x0: &DVector<f64>,
+    h: f64,
+    samples: usize,
+    onsets: &[Onset],
+    exact: Option<&dyn Propagator>,
+    mut consume: impl FnMut(Range<usize>, &[f64], usize, usize),
+) {
+    let d = m.nrows();
     let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
     let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
-    let mut out = DMatrix::zeros(samples, d);
+    let stride = BLOCK + CHUNK_TARGET + BLOCK;
+    let mut window = vec![0.0; d * stride];
+    // sample s at column s + BLOCK - base of the window, base the chunk's
+    // first sample (1 to begin with: sample 0 in the last history column)
     for i in 0..d {
-        out[(0, i)] = x0[i] * scale[i];
+        window[i * stride + BLOCK - 1] = x0[i] * scale[i];
     }
+    consume(0..1, &window, stride, BLOCK - 1);
     if samples < 2 || d == 0 {
-        return out;
+        return;
     }
     let exponential = Exponential { m: &m, rotations, exact };
     let powers = exponential.powers(h, samples);
-    let states = out.as_mut_slice();
-    for step in schedule(samples, h, &onsets, powers.len() > 1) {
-        match step {
-            Step::Block { c, level, width } => {
-                crate::progress::report(c as f64 / samples as f64);
-                advance_rows(powers[level.trailing_zeros() as usize].as_slice(), d, states, samples, c - level, c, width);
-            }
-            Step::Split { k, onsets } => {
-                let x = DVector::from_fn(d, |i, _| states[i * samples + k - 1]);
-                let x = exponential.through(x, k, h, &onsets);
-                for (i, x) in x.iter().enumerate() {
-                    states[i * samples + k] = *x;
+    let steps = schedule(samples, h, &onsets, powers.len() > 1);
+    for (group, range) in groups(&steps, 1, CHUNK_TARGET) {
+        crate::progress::report(range.start as f64 / samples as f64);
+        let at = |s: usize| s + BLOCK - range.start;
+        for step in &steps[group] {
+            match *step {
+                Step::Block { c, level, width } => advance_rows(powers[level.trailing_zeros() as usize].as_slice(), d, &mut window, stride, at(c - level), at(c), width),
+                Step::Split { k, ref onsets } => {
+                    let x = DVector::from_fn(d, |i, _| window[i * stride + at(k - 1)]);
+                    let x = exponential.through(x, k, h, onsets);
+                    for (i, x) in x.iter().enumerate() {
+                        window[i * stride + at(k)] = *x;
+                    }
                 }
             }
         }
+        consume(range.clone(), &window, stride, at(range.start));
+        // the chunk's last BLOCK samples become the next one's history
+        let last = at(range.end);
+        for row in window.chunks_exact_mut(stride) {
+            row.copy_within(last - BLOCK..last, 0);
+        }
     }
-    out
 }
 
 /// An oscillator of [`propagate_driven`]: x = [z; w], x' = M x with `m`
@@ -334,19 +399,8 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
         })
         .collect();
     let mut window = [vec![0.0; BLOCK + GROUP + BLOCK], vec![0.0; BLOCK + GROUP + BLOCK]];
-    let mut first = 0;
-    let mut base = 1;
-    while first < steps.len() {
-        // the group's steps: first..last, samples base..end
-        let mut last = first;
-        let mut end = base;
-        while last < steps.len() && end < base + GROUP {
-            end = match &steps[last] {
-                Step::Block { c, width, .. } => c + width,
-                Step::Split { k, .. } => k + 1,
-            };
-            last += 1;
-        }
+    for (group, range) in groups(&steps, 1, GROUP) {
+        let (base, end) = (range.start, range.end);
         crate::progress::report(base as f64 / samples as f64);
         // sample s at window[s + BLOCK - base]
         let at = |s: usize| s + BLOCK - base;
@@ -354,7 +408,7 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
             let [wq, wp] = &mut window;
             wq[..BLOCK].copy_from_slice(&tails[j][0]);
             wp[..BLOCK].copy_from_slice(&tails[j][1]);
-            for step in &steps[first..last] {
+            for step in &steps[group.clone()] {
                 match *step {
                     Step::Block { c, level, width } => {
                         let rows = &powers[j][level.trailing_zeros() as usize];
@@ -381,8 +435,6 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
                 tails[j][i].copy_from_slice(&w[at(end) - BLOCK..at(end)]);
             }
         }
-        first = last;
-        base = end;
     }
     (out, all_finite)
 }

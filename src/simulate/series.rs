@@ -10,6 +10,7 @@ use crate::scenario::{Initial, SimulationSpec};
 use crate::simulate::Loop;
 use nalgebra::DMatrix;
 use serde::Serialize;
+use std::ops::Range;
 use std::sync::Arc;
 
 /// The simulated series (contract.md `simulation`). Per-mode and per-sensor
@@ -111,13 +112,19 @@ pub fn initial_error(initial: &Initial, n: usize) -> Vec<f64> {
 /// The simulated series from the plant's modal coordinates q, p (all its
 /// modes) and the error e = z_N - z_hat of the observer's n modes, held in
 /// `errors` as one column per balanced state (samples x 2n, balanced by
-/// `scale`): the error measures, the observer's estimate, the outputs and
-/// the deflection field; and whether every series it built (all but t, q
-/// and p) is finite, checked as they are built.
+/// `scale`): [`ErrorSeries::of_columns`], then [`finish`].
 pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<f64>, scale: &[f64], q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> (Simulation, bool) {
-    let (plant, modes, n, kappa, m) = (lp.plant, lp.modes, lp.n(), lp.kappa, lp.m);
-    let ErrorSeries { error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built } =
-        ErrorSeries::new(errors, scale, &plant.lambda[..n], &plant.c, &q, &p, kappa, m);
+    finish(ErrorSeries::of_columns(lp, scale, errors, q, p), spec, t)
+}
+
+/// The simulation of the error's series (every sample extended): the
+/// error measures, the observer's estimate, the outputs and the deflection
+/// field; and whether every series it built (all but t, q and p) is
+/// finite, checked as they were built.
+pub fn finish(series: ErrorSeries, spec: &SimulationSpec, t: Vec<f64>) -> (Simulation, bool) {
+    let ErrorSeries { lp, q, p, error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built, .. } = series;
+    debug_assert_eq!(error_norm2.len(), t.len());
+    let (plant, modes, n) = (lp.plant, lp.modes, lp.n());
     // the plant's modes beyond the observer's
     for (j, row) in q.iter().enumerate().skip(n) {
         for (d, qk) in deflection_error2.iter_mut().zip(row) {
@@ -180,17 +187,24 @@ fn deflection_field(
 
 /// The series of the observer's n modes, from the error e = (Delta_j,
 /// delta_j) in balanced coordinates (omega_j Delta_j, delta_j) and the
-/// plant's q_j, p_j.
-struct ErrorSeries {
+/// plant's q_j, p_j, built chunk by chunk of samples in order
+/// ([`ErrorSeries::extend`]: from a whole matrix, or from a propagation's
+/// chunks while they are in cache), then made a [`Simulation`] by
+/// [`finish`].
+pub struct ErrorSeries<'a> {
+    lp: &'a Loop<'a>,
+    scale: &'a [f64],
+    q: Arc<Vec<Vec<f64>>>,
+    p: Arc<Vec<Vec<f64>>>,
     error_norm2: Vec<f64>,
     lyapunov: Vec<f64>,
-    /// sum_j Delta_j^2 (the plant's modes beyond n are added by the caller)
+    /// sum_j Delta_j^2 (the plant's modes beyond n are added by `finish`)
     deflection_error2: Vec<f64>,
     mode_error_energy: Vec<Vec<f64>>,
     q_hat: Vec<Vec<f64>>,
     p_hat: Vec<Vec<f64>>,
     /// per sensor, sum_{j<n} c_sj q_j (the plant's modes beyond n are added
-    /// by the caller), and y_hat = sum_{j<n} c_sj q_hat_j
+    /// by `finish`), and y_hat = sum_{j<n} c_sj q_hat_j
     y: Vec<Vec<f64>>,
     y_hat: Vec<Vec<f64>>,
     /// every value above is finite (y: its sum over the first n modes)
@@ -201,20 +215,17 @@ struct ErrorSeries {
 /// outputs stay in cache while every mode adds its share.
 const SERIES_CHUNK: usize = 1024;
 
-impl ErrorSeries {
-    /// `errors` holds one column per balanced state (samples x 2n, balanced
-    /// by `scale`); `lambda` the observer's n eigenvalues, `c` the sensors'
-    /// c_sj (modes x sensors). Chunk by chunk of samples, each mode's loops
-    /// run over its contiguous columns (so that they vectorise) and extend
-    /// every series by the chunk, checked finite while it is in cache.
-    #[allow(clippy::too_many_arguments)]
-    fn new(errors: &DMatrix<f64>, scale: &[f64], lambda: &[f64], c: &DMatrix<f64>, q: &[Vec<f64>], p: &[Vec<f64>], kappa: f64, m: f64) -> ErrorSeries {
-        let n = lambda.len();
-        let samples = errors.nrows();
-        let sensors = c.ncols();
-        debug_assert_eq!(errors.ncols(), 2 * n);
+impl<'a> ErrorSeries<'a> {
+    /// No samples yet, room for `samples`: the error balanced by `scale`
+    /// (2n), the plant's q, p (all its modes, every sample).
+    pub fn new(lp: &'a Loop<'a>, scale: &'a [f64], samples: usize, q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> ErrorSeries<'a> {
+        let (n, sensors) = (lp.n(), lp.plant.sensors());
         let series = |count: usize| -> Vec<Vec<f64>> { (0..count).map(|_| Vec::with_capacity(samples)).collect() };
-        let mut s = ErrorSeries {
+        ErrorSeries {
+            lp,
+            scale,
+            q,
+            p,
             error_norm2: Vec::with_capacity(samples),
             lyapunov: Vec::with_capacity(samples),
             deflection_error2: Vec::with_capacity(samples),
@@ -224,14 +235,36 @@ impl ErrorSeries {
             y: series(sensors),
             y_hat: series(sensors),
             finite: true,
-        };
+        }
+    }
+
+    /// The series of a whole error matrix (one column per balanced state,
+    /// samples x 2n).
+    pub fn of_columns(lp: &'a Loop<'a>, scale: &'a [f64], errors: &DMatrix<f64>, q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> ErrorSeries<'a> {
+        let samples = errors.nrows();
+        debug_assert_eq!(errors.ncols(), 2 * lp.n());
+        let mut s = ErrorSeries::new(lp, scale, samples, q, p);
+        s.extend(0..samples, errors.as_slice(), samples, 0);
+        s
+    }
+
+    /// Extends every series by the samples `range` (the next ones), state
+    /// i's error at `rows[i * stride + offset..][..range.len()]`: chunk by
+    /// chunk of SERIES_CHUNK, each mode's loops over contiguous samples (so
+    /// that they vectorise), its shares of the totals and outputs added in
+    /// the order of the modes, each chunk checked finite while in cache.
+    pub fn extend(&mut self, range: Range<usize>, rows: &[f64], stride: usize, offset: usize) {
+        debug_assert_eq!(range.start, self.error_norm2.len());
+        let (plant, kappa, m) = (self.lp.plant, self.lp.kappa, self.lp.m);
+        let (lambda, c) = (&plant.lambda[..self.lp.n()], &plant.c);
+        let sensors = c.ncols();
         let mut totals = [[0.0; SERIES_CHUNK]; 3];
         let mut buffers = [[0.0; SERIES_CHUNK]; 3];
         let mut outputs = vec![[0.0; SERIES_CHUNK]; 2 * sensors];
-        let column = |i: usize| &errors.as_slice()[i * samples..(i + 1) * samples];
-        for start in (0..samples).step_by(SERIES_CHUNK) {
-            let range = start..samples.min(start + SERIES_CHUNK);
-            let width = range.len();
+        for start in range.clone().step_by(SERIES_CHUNK) {
+            let samples = start..range.end.min(start + SERIES_CHUNK);
+            let width = samples.len();
+            let column = |i: usize| &rows[i * stride + offset + start - range.start..][..width];
             let [norm2, v, deflection] = &mut totals;
             let (norm2, v, deflection) = (&mut norm2[..width], &mut v[..width], &mut deflection[..width]);
             // the sums over the modes in their order, from zero
@@ -240,11 +273,11 @@ impl ErrorSeries {
             deflection.fill(0.0);
             outputs.iter_mut().for_each(|o| o.fill(0.0));
             for (j, &lambda) in lambda.iter().enumerate() {
-                let (dq, dp) = (&column(2 * j)[range.clone()], &column(2 * j + 1)[range.clone()]);
-                let (qj, pj) = (&q[j][range.clone()], &p[j][range.clone()]);
+                let (dq, dp) = (column(2 * j), column(2 * j + 1));
+                let (qj, pj) = (&self.q[j][samples.clone()], &self.p[j][samples.clone()]);
                 let [energy, q_hat, p_hat] = &mut buffers;
                 let (energy, q_hat, p_hat) = (&mut energy[..width], &mut q_hat[..width], &mut p_hat[..width]);
-                let mode = ErrorMode { inverse_omega: 1.0 / scale[2 * j], lambda, kappa, m };
+                let mode = ErrorMode { inverse_omega: 1.0 / self.scale[2 * j], lambda, kappa, m };
                 mode.series(dq, dp, qj, pj, [energy, q_hat, p_hat], [norm2, v, deflection]);
                 for (sensor, pair) in outputs.chunks_exact_mut(2).enumerate() {
                     let c = c[(j, sensor)];
@@ -252,22 +285,21 @@ impl ErrorSeries {
                     add_scaled(&mut y[..width], c, qj);
                     add_scaled(&mut y_hat[..width], c, q_hat);
                 }
-                s.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
-                s.mode_error_energy[j].extend_from_slice(energy);
-                s.q_hat[j].extend_from_slice(q_hat);
-                s.p_hat[j].extend_from_slice(p_hat);
+                self.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
+                self.mode_error_energy[j].extend_from_slice(energy);
+                self.q_hat[j].extend_from_slice(q_hat);
+                self.p_hat[j].extend_from_slice(p_hat);
             }
-            s.finite &= finite(norm2) && finite(v) && finite(deflection);
-            s.error_norm2.extend_from_slice(norm2);
-            s.lyapunov.extend_from_slice(v);
-            s.deflection_error2.extend_from_slice(deflection);
+            self.finite &= finite(norm2) && finite(v) && finite(deflection);
+            self.error_norm2.extend_from_slice(norm2);
+            self.lyapunov.extend_from_slice(v);
+            self.deflection_error2.extend_from_slice(deflection);
             for (sensor, pair) in outputs.chunks_exact(2).enumerate() {
-                s.finite &= finite(&pair[0][..width]) && finite(&pair[1][..width]);
-                s.y[sensor].extend_from_slice(&pair[0][..width]);
-                s.y_hat[sensor].extend_from_slice(&pair[1][..width]);
+                self.finite &= finite(&pair[0][..width]) && finite(&pair[1][..width]);
+                self.y[sensor].extend_from_slice(&pair[0][..width]);
+                self.y_hat[sensor].extend_from_slice(&pair[1][..width]);
             }
         }
-        s
     }
 }
 
