@@ -12,6 +12,7 @@
 //! - `series`: the simulated series and what Theorem 1 guarantees of them.
 
 pub mod closed;
+pub mod driven;
 pub mod exosystem;
 pub mod noise;
 pub mod observed;

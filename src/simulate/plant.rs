@@ -6,7 +6,8 @@ use crate::model::balanced;
 use crate::model::galerkin::Galerkin;
 use crate::scenario::{Initial, Input, SimulationSpec};
 use crate::simulate::exosystem::Exosystem;
-use crate::simulate::propagate::{Oscillator, propagate_driven, propagate_rows};
+use crate::simulate::driven::{Oscillator, propagate_driven};
+use crate::simulate::propagate::propagate_rows;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 

@@ -8,13 +8,13 @@
 //! is given (model.md, "Time propagation").
 
 use crate::numeric::expm::Propagator;
-use crate::numeric::kernel::{advance_rows, finite, multiply_columns};
+use crate::numeric::kernel::{advance_rows, multiply_columns};
 use crate::simulate::exosystem::Onset;
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
 
 /// Samples per block of the blocked propagation (a power of two).
-const BLOCK: usize = 32;
+pub(super) const BLOCK: usize = 32;
 
 /// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
 /// x(t_k) in balanced coordinates, scale_i x_i (omega_j q_j beside p_j),
@@ -53,9 +53,8 @@ pub fn propagate(
     exact: Option<&dyn Propagator>,
 ) -> DMatrix<f64> {
     let d = m.nrows();
-    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
+    let (m, onsets) = balanced(m, scale, onsets);
     let m = &m;
-    let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
     let mut out = DMatrix::zeros(d, samples);
     let computed = match known {
         Some((first, rows)) => {
@@ -80,10 +79,10 @@ pub fn propagate(
 /// exp(M t) of a balanced M: its closed-form propagator where given, else
 /// the Padé exponential with the free oscillators' blocks set to their
 /// closed form (`rotations`, as in [`propagate`]).
-struct Exponential<'a> {
-    m: &'a DMatrix<f64>,
-    rotations: &'a [(usize, f64, f64)],
-    exact: Option<&'a dyn Propagator>,
+pub(super) struct Exponential<'a> {
+    pub(super) m: &'a DMatrix<f64>,
+    pub(super) rotations: &'a [(usize, f64, f64)],
+    pub(super) exact: Option<&'a dyn Propagator>,
 }
 
 impl Exponential<'_> {
@@ -108,7 +107,7 @@ impl Exponential<'_> {
     /// exp(M 2^i h), i = 0..=log2(BLOCK) when a grid of `samples` has
     /// blocks (by squaring, or directly in closed form), else exp(M h)
     /// alone.
-    fn powers(&self, h: f64, samples: usize) -> Vec<DMatrix<f64>> {
+    pub(super) fn powers(&self, h: f64, samples: usize) -> Vec<DMatrix<f64>> {
         let mut powers = vec![self.at(h)];
         if samples > 2 * BLOCK {
             for i in 1..=BLOCK.trailing_zeros() {
@@ -128,7 +127,7 @@ impl Exponential<'_> {
 
     /// x(t_k) from x(t_{k-1}) through the onsets in between (all of them in
     /// the interval (t_{k-1}, t_k], in order of time).
-    fn through(&self, mut x: DVector<f64>, k: usize, h: f64, onsets: &[Onset]) -> DVector<f64> {
+    pub(super) fn through(&self, mut x: DVector<f64>, k: usize, h: f64, onsets: &[Onset]) -> DVector<f64> {
         let mut now = (k - 1) as f64 * h;
         for onset in onsets {
             x = self.at(onset.at - now) * x;
@@ -140,7 +139,7 @@ impl Exponential<'_> {
 }
 
 /// One step of the propagation's [`schedule`].
-enum Step {
+pub(super) enum Step {
     /// samples c..c + width as exp(M level h) times the `width` samples
     /// from c - level on (known by then; `level` a power of two)
     Block { c: usize, level: usize, width: usize },
@@ -153,7 +152,7 @@ enum Step {
 /// h, in order of the samples it computes: between onsets, blocks of
 /// `level` = 1, 2, 4, ... up to BLOCK samples with `doubling` (else 1), and
 /// a split at each sample whose interval holds onsets.
-fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool) -> Vec<Step> {
+pub(super) fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool) -> Vec<Step> {
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
     let mut splits: Vec<(usize, Onset)> = onsets
@@ -192,6 +191,13 @@ fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool) -> Vec<Ste
         k = segment_end + 1;
     }
     steps
+}
+
+/// M and the onsets' amplitudes in the balanced coordinates scale_i x_i.
+fn balanced(m: &DMatrix<f64>, scale: &[f64], onsets: &[Onset]) -> (DMatrix<f64>, Vec<Onset>) {
+    let d = m.nrows();
+    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
+    (m, onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect())
 }
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
@@ -255,7 +261,7 @@ pub const CHUNK_TARGET: usize = 960;
 
 /// Steps of a [`schedule`] in groups of at least `target` samples (the last
 /// group shorter): (the group's steps, its samples), in order.
-fn groups(steps: &[Step], first_sample: usize, target: usize) -> Vec<(Range<usize>, Range<usize>)> {
+pub(super) fn groups(steps: &[Step], first_sample: usize, target: usize) -> Vec<(Range<usize>, Range<usize>)> {
     let mut out = Vec::new();
     let (mut first, mut base) = (0, first_sample);
     while first < steps.len() {
@@ -293,8 +299,7 @@ pub fn propagate_chunks(
     mut consume: impl FnMut(Range<usize>, &[f64], usize, usize),
 ) {
     let d = m.nrows();
-    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
-    let onsets: Vec<Onset> = onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect();
+    let (m, onsets) = balanced(m, scale, onsets);
     let stride = BLOCK + CHUNK_TARGET + BLOCK;
     let mut window = vec![0.0; d * stride];
     // sample s at column s + BLOCK - base of the window, base the chunk's
@@ -333,163 +338,6 @@ pub fn propagate_chunks(
     }
 }
 
-/// An oscillator of [`propagate_driven`]: x = [z; w], x' = M x with `m`
-/// balanced, z its two balanced states (omega q, p) from `z0`, its free
-/// oscillator blocks `rotations` (as in [`propagate`]); its series are
-/// reported as z_i times `unscale[i]` (the inverse scale: q and p).
-pub struct Oscillator {
-    pub m: DMatrix<f64>,
-    pub rotations: Vec<(usize, f64, f64)>,
-    pub z0: [f64; 2],
-    pub unscale: [f64; 2],
-}
-
-/// Samples per group of [`propagate_driven`]: every oscillator advances a
-/// group at a time, so that the known states' stretch and each
-/// oscillator's window stay in cache.
-const GROUP: usize = 512;
-
-/// Oscillators driven by known states, as [`propagate`] with `known` but
-/// swept along the series instead of column by column: for each
-/// [`Oscillator`], z(t_k) on [`propagate`]'s schedule, each step two rows of
-/// exp(M level h) times [z; w] `level` samples before, over runs of
-/// contiguous samples (so that it vectorises: a sample costs 2 (2 + w)
-/// multiply-adds, not the product of a (2 + w)-column state), w = x[2..]
-/// known at every sample (one balanced series per state, the inputs'
-/// exosystem). All oscillators advance by groups of samples, each in a
-/// window of its latest balanced samples; the onsets hold balanced
-/// amplitudes. The two series of each oscillator, unscaled, and whether
-/// every value of them is finite (checked group by group, in cache).
-pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onsets: &[Onset], known: &[&[f64]]) -> (Vec<[Vec<f64>; 2]>, bool) {
-    let d = 2 + known.len();
-    let mut out: Vec<[Vec<f64>; 2]> = oscillators
-        .iter()
-        .map(|o| {
-            let series = |i: usize| {
-                let mut v = Vec::with_capacity(samples);
-                v.push(o.z0[i] * o.unscale[i]);
-                v
-            };
-            [series(0), series(1)]
-        })
-        .collect();
-    let mut all_finite = out.iter().flatten().all(|series| finite(series));
-    if samples < 2 {
-        return (out, all_finite);
-    }
-    let exponentials: Vec<Exponential> = oscillators.iter().map(|o| Exponential { m: &o.m, rotations: &o.rotations, exact: None }).collect();
-    // the two rows of each power, row-major
-    let powers: Vec<Vec<[Vec<f64>; 2]>> = exponentials
-        .iter()
-        .map(|e| e.powers(h, samples).iter().map(|p| [p.row(0).iter().copied().collect(), p.row(1).iter().copied().collect()]).collect())
-        .collect();
-    let doubling = samples > 2 * BLOCK;
-    let steps = schedule(samples, h, onsets, doubling);
-    // each oscillator's last BLOCK balanced samples before the group (a
-    // step reads at most BLOCK back), and the window of one group: those
-    // BLOCK, then the group's samples (a group ends at the first step
-    // boundary GROUP samples on: less than GROUP + BLOCK)
-    let mut tails: Vec<[[f64; BLOCK]; 2]> = oscillators
-        .iter()
-        .map(|o| {
-            let mut tail = [[0.0; BLOCK]; 2];
-            tail[0][BLOCK - 1] = o.z0[0];
-            tail[1][BLOCK - 1] = o.z0[1];
-            tail
-        })
-        .collect();
-    let mut window = [vec![0.0; BLOCK + GROUP + BLOCK], vec![0.0; BLOCK + GROUP + BLOCK]];
-    for (group, range) in groups(&steps, 1, GROUP) {
-        let (base, end) = (range.start, range.end);
-        crate::progress::report(base as f64 / samples as f64);
-        // sample s at window[s + BLOCK - base]
-        let at = |s: usize| s + BLOCK - base;
-        for (j, oscillator) in oscillators.iter().enumerate() {
-            let [wq, wp] = &mut window;
-            wq[..BLOCK].copy_from_slice(&tails[j][0]);
-            wp[..BLOCK].copy_from_slice(&tails[j][1]);
-            for step in &steps[group.clone()] {
-                match *step {
-                    Step::Block { c, level, width } => {
-                        let rows = &powers[j][level.trailing_zeros() as usize];
-                        let from = c - level;
-                        let (sq, tq) = wq.split_at_mut(at(c));
-                        let (sp, tp) = wp.split_at_mut(at(c));
-                        let (yq, yp) = (&mut tq[..width], &mut tp[..width]);
-                        let (a, b) = (&sq[at(from)..at(from) + width], &sp[at(from)..at(from) + width]);
-                        driven_step([yq, yp], rows, a, b, known, from);
-                    }
-                    Step::Split { k, ref onsets } => {
-                        let x = DVector::from_iterator(d, [wq[at(k - 1)], wp[at(k - 1)]].into_iter().chain(known.iter().map(|w| w[k - 1])));
-                        let x = exponentials[j].through(x, k, h, onsets);
-                        wq[at(k)] = x[0];
-                        wp[at(k)] = x[1];
-                    }
-                }
-            }
-            for (i, (series, w)) in out[j].iter_mut().zip([&*wq, &*wp]).enumerate() {
-                let unscale = oscillator.unscale[i];
-                let from = series.len();
-                series.extend(w[at(base)..at(end)].iter().map(|z| z * unscale));
-                all_finite &= finite(&series[from..]);
-                tails[j][i].copy_from_slice(&w[at(end) - BLOCK..at(end)]);
-            }
-        }
-    }
-    (out, all_finite)
-}
-
-/// One step of a driven oscillator: y_i = rows[i] . [a; b; w] for both of
-/// its states, over a run of samples (`known[s][from..]` the known states'
-/// stretch), each sum in the order of the columns from zero, as the
-/// products of [`propagate`] accumulate it: the oscillator's two columns
-/// and up to two known states in one pass, further known states one pass
-/// each.
-fn driven_step(y: [&mut [f64]; 2], rows: &[Vec<f64>; 2], a: &[f64], b: &[f64], known: &[&[f64]], from: usize) {
-    let width = a.len();
-    let w = |s: usize| &known[s][from..from + width];
-    for (y, row) in y.into_iter().zip(rows) {
-        match known.len() {
-            0 => two_columns(y, row[0], a, row[1], b, None, None),
-            1 => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), None),
-            _ => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), Some((row[3], w(1)))),
-        }
-        for s in 2..known.len() {
-            for (y, w) in y.iter_mut().zip(w(s)) {
-                *y += row[2 + s] * w;
-            }
-        }
-    }
-}
-
-/// y = (((0 + a x) + b z) + c u) + e v elementwise, the last two terms
-/// where given (slices as arguments, so that the loop vectorises without
-/// checks of overlap).
-#[inline]
-fn two_columns(y: &mut [f64], a: f64, x: &[f64], b: f64, z: &[f64], c: Option<(f64, &[f64])>, e: Option<(f64, &[f64])>) {
-    let n = y.len();
-    let (x, z) = (&x[..n], &z[..n]);
-    match (c, e) {
-        (Some((c, u)), Some((e, v))) => {
-            let (u, v) = (&u[..n], &v[..n]);
-            for k in 0..n {
-                y[k] = (((0.0 + a * x[k]) + b * z[k]) + c * u[k]) + e * v[k];
-            }
-        }
-        (Some((c, u)), None) => {
-            let u = &u[..n];
-            for k in 0..n {
-                y[k] = ((0.0 + a * x[k]) + b * z[k]) + c * u[k];
-            }
-        }
-        _ => {
-            for k in 0..n {
-                y[k] = (0.0 + a * x[k]) + b * z[k];
-            }
-        }
-    }
-}
-
 /// exp(t [[0, omega], [-omega, -d]]) in closed form: the rotation by omega t
 /// undamped; with damping e^(-d t/2) (C I + S N), N = [[d/2, omega], [-omega,
 /// -d/2]], N^2 = -nu^2 I with nu^2 = omega^2 - d^2/4, C = cos(nu t) and S =
@@ -524,8 +372,8 @@ pub fn oscillator(omega: f64, d: f64, t: f64) -> [[f64; 2]; 2] {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::{Oscillator, oscillator, propagate, propagate_driven, propagate_rows};
+pub(crate) mod tests {
+    use super::{oscillator, propagate, propagate_rows};
     use crate::simulate::exosystem::Onset;
     use nalgebra::{DMatrix, DVector};
 
@@ -535,7 +383,7 @@ mod tests {
     /// rotations and its onsets.
     type System = (DMatrix<f64>, Vec<f64>, Vec<(usize, f64, f64)>, Vec<Onset>);
 
-    fn driven_system() -> System {
+    pub(crate) fn driven_system() -> System {
         let (omega, d, nu) = (30.0f64, 0.4, 7.0);
         let mut m = DMatrix::zeros(5, 5);
         m[(0, 1)] = 1.0;
@@ -564,33 +412,6 @@ mod tests {
         for k in 0..samples {
             for i in 0..5 {
                 assert!((rows[(k, i)] - columns[(i, k)]).abs() <= 1e-13 * size, "sample {k}, state {i}: {} vs {}", rows[(k, i)], columns[(i, k)]);
-            }
-        }
-    }
-
-    /// The oscillator driven by its known exosystem, swept along the series
-    /// group by group, is the whole system propagated as one, onsets and all.
-    #[test]
-    fn a_driven_oscillator_is_the_whole_system_propagated() {
-        let (m, scale, rotations, onsets) = driven_system();
-        let x0 = DVector::from_vec(vec![0.01, -0.3, 0.0, 1.0, 0.0]);
-        for samples in [2, 50, 1000, 1500] {
-            let h = 1.0 / samples as f64;
-            let whole = propagate(&m, &scale, &rotations, &x0, h, samples, &onsets, None, None);
-            // the exosystem alone, then the oscillator driven by it
-            let exo = m.view((2, 2), (3, 3)).clone_owned();
-            let exo_onsets: Vec<Onset> = onsets.iter().map(|o| Onset { state: o.state - 2, ..*o }).collect();
-            let known = propagate_rows(&exo, &[1.0; 3], &[(0, 7.0, 0.0)], &x0.rows(2, 3).clone_owned(), h, samples, &exo_onsets, None);
-            let known: Vec<&[f64]> = (0..3).map(|i| &known.as_slice()[i * samples..(i + 1) * samples]).collect();
-            let balanced = DMatrix::from_fn(5, 5, |r, c| m[(r, c)] * scale[r] / scale[c]);
-            let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };
-            let (series, finite) = propagate_driven(&[oscillator], h, samples, &onsets, &known);
-            assert!(finite);
-            let [q, p] = &series[0];
-            let size = whole.rows(0, 2).amax();
-            for k in 0..samples {
-                assert!((q[k] * scale[0] - whole[(0, k)]).abs() <= 1e-13 * size, "{samples} samples, q at {k}: {} vs {}", q[k] * scale[0], whole[(0, k)]);
-                assert!((p[k] - whole[(1, k)]).abs() <= 1e-13 * size, "{samples} samples, p at {k}");
             }
         }
     }
