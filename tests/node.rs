@@ -111,7 +111,7 @@ fn analyzer_keeps_the_spectrum_while_only_gains_change() {
 fn a_loop_with_spillover_is_heard_first_in_wasm() {
     let mut analyzer = Analyzer::new();
     let heard = Array::new();
-    let push = js_sys::Function::new_with_args("a", "this.push(a)").bind(&heard);
+    let push = js_sys::Function::new_with_args("a", "this.push(a)").bind0(&heard);
     let spillover = r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5},
         "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 10, "samples": 101, "horizon": 0.1}}"#;
     let analysis = analyzer.analyze(js(spillover), None, Some(push.clone())).map_err(JsValue::from).expect("analysis");
