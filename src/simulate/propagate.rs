@@ -300,7 +300,9 @@ pub fn propagate_chunks(
 ) {
     let d = m.nrows();
     let (m, onsets) = balanced(m, scale, onsets);
-    let stride = BLOCK + CHUNK_TARGET + BLOCK;
+    // off a power of two (1024 doubles), so that one column of the rows
+    // falls in different cache sets
+    let stride = BLOCK + CHUNK_TARGET + BLOCK + 8;
     let mut window = vec![0.0; d * stride];
     // sample s at column s + BLOCK - base of the window, base the chunk's
     // first sample (1 to begin with: sample 0 in the last history column)
