@@ -17,7 +17,7 @@ node scripts/bundle.mjs
 # overwrite it (and the other way round)
 cargo build --quiet --release --target wasm32-unknown-unknown --lib --features ffi --target-dir target/ffi
 mkdir -p dist
-wasm-opt -O3 --strip-debug --enable-simd --enable-bulk-memory --enable-mutable-globals --enable-nontrapping-float-to-int --enable-sign-ext --enable-multivalue \
+wasm-opt -O3 --one-caller-inline-max-function-size 200 --strip-debug --enable-simd --enable-bulk-memory --enable-mutable-globals --enable-nontrapping-float-to-int --enable-sign-ext --enable-multivalue \
   target/ffi/wasm32-unknown-unknown/release/beam_observer.wasm -o dist/beam-observer-core.wasm
 echo "dist/beam-observer-core.wasm: $(( $(stat -c %s dist/beam-observer-core.wasm) / 1024 )) KiB"
 if [ -x .venv/bin/python ]; then
