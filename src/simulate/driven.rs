@@ -8,7 +8,7 @@
 
 use crate::numeric::kernel::finite;
 use crate::simulate::exosystem::Onset;
-use crate::simulate::propagate::{BLOCK, Exponential, Step, groups, schedule};
+use crate::simulate::propagate::{BLOCK, Exponential, Step, doubling, groups, schedule};
 use nalgebra::{DMatrix, DVector};
 
 /// An oscillator of [`propagate_driven`]: x = [z; w], x' = M x with `m`
@@ -61,8 +61,7 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
         .iter()
         .map(|e| e.powers(h, samples).iter().map(|p| [p.row(0).iter().copied().collect(), p.row(1).iter().copied().collect()]).collect())
         .collect();
-    let doubling = samples > 2 * BLOCK;
-    let steps = schedule(samples, h, onsets, doubling);
+    let steps = schedule(samples, h, onsets, doubling(samples));
     // each oscillator's last BLOCK balanced samples before the group (a
     // step reads at most BLOCK back), and the window of one group: those
     // BLOCK, then the group's samples (a group ends at the first step
@@ -173,8 +172,8 @@ mod tests {
     use super::{Oscillator, propagate_driven};
     use crate::simulate::exosystem::Onset;
     use crate::simulate::propagate::tests::driven_system;
-    use crate::simulate::propagate::{propagate, propagate_rows};
-    use nalgebra::{DMatrix, DVector};
+    use crate::simulate::propagate::{balance, propagate, propagate_rows};
+    use nalgebra::DVector;
 
     /// The oscillator driven by its known exosystem, swept along the series
     /// group by group, is the whole system propagated as one, onsets and all.
@@ -190,7 +189,7 @@ mod tests {
             let exo_onsets: Vec<Onset> = onsets.iter().map(|o| Onset { state: o.state - 2, ..*o }).collect();
             let known = propagate_rows(&exo, &[1.0; 3], &[(0, 7.0, 0.0)], &x0.rows(2, 3).clone_owned(), h, samples, &exo_onsets, None);
             let known: Vec<&[f64]> = (0..3).map(|i| &known.as_slice()[i * samples..(i + 1) * samples]).collect();
-            let balanced = DMatrix::from_fn(5, 5, |r, c| m[(r, c)] * scale[r] / scale[c]);
+            let balanced = balance(&m, &scale);
             let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };
             let (series, finite) = propagate_driven(&[oscillator], h, samples, &onsets, &known);
             assert!(finite);

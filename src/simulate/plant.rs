@@ -7,7 +7,7 @@ use crate::model::galerkin::Galerkin;
 use crate::scenario::{Initial, Input, SimulationSpec};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::driven::{Oscillator, propagate_driven};
-use crate::simulate::propagate::propagate_rows;
+use crate::simulate::propagate::{balance, propagate_rows};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -48,7 +48,7 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
             exo.write(&mut mj, 2);
             rotations.extend(exo.rotations_at(2));
             let scale = balanced::scale(&plant.lambda[j..j + 1], e);
-            let m = DMatrix::from_fn(d, d, |r, c| mj[(r, c)] * scale[r] / scale[c]);
+            let m = balance(&mj, &scale);
             let z0 = [initial.q.value(j) * scale[0], initial.p.value(j) * scale[1]];
             // q times 1/scale as the error's series are read (ErrorSeries),
             // so that equal q and Delta give q_hat = 0 exactly

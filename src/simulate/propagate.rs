@@ -109,7 +109,7 @@ impl Exponential<'_> {
     /// alone.
     pub(super) fn powers(&self, h: f64, samples: usize) -> Vec<DMatrix<f64>> {
         let mut powers = vec![self.at(h)];
-        if samples > 2 * BLOCK {
+        if doubling(samples) {
             for i in 1..=BLOCK.trailing_zeros() {
                 let t = (1usize << i) as f64 * h;
                 if self.exact.is_some() {
@@ -136,6 +136,12 @@ impl Exponential<'_> {
         }
         self.at(k as f64 * h - now) * x
     }
+}
+
+/// Whether a grid of `samples` is propagated in doubled blocks (else one
+/// sample per step).
+pub(super) fn doubling(samples: usize) -> bool {
+    samples > 2 * BLOCK
 }
 
 /// One step of the propagation's [`schedule`].
@@ -193,11 +199,15 @@ pub(super) fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool)
     steps
 }
 
+/// M in the balanced coordinates scale_i x_i.
+pub(super) fn balance(m: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
+    let d = m.nrows();
+    DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j])
+}
+
 /// M and the onsets' amplitudes in the balanced coordinates scale_i x_i.
 fn balanced(m: &DMatrix<f64>, scale: &[f64], onsets: &[Onset]) -> (DMatrix<f64>, Vec<Onset>) {
-    let d = m.nrows();
-    let m = DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j]);
-    (m, onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect())
+    (balance(m, scale), onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect())
 }
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
@@ -212,7 +222,7 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
     let partial = computed < d;
     let top_powers: Vec<DMatrix<f64>> = if partial { powers.iter().map(|p| p.rows(0, computed).clone_owned()).collect() } else { Vec::new() };
     let mut scratch = vec![0.0; if partial { computed * BLOCK } else { 0 }];
-    for step in schedule(samples, h, onsets, powers.len() > 1) {
+    for step in schedule(samples, h, onsets, doubling(samples)) {
         match step {
             Step::Block { c, level, width } => {
                 crate::progress::report(c as f64 / samples as f64);
@@ -257,7 +267,7 @@ pub fn propagate_rows(m: &DMatrix<f64>, scale: &[f64], rotations: &[(usize, f64,
 
 /// Samples per chunk of [`propagate_chunks`] (at most, less than
 /// [`CHUNK_TARGET`] + BLOCK).
-pub const CHUNK_TARGET: usize = 960;
+const CHUNK_TARGET: usize = 960;
 
 /// Steps of a [`schedule`] in groups of at least `target` samples (the last
 /// group shorter): (the group's steps, its samples), in order.
@@ -315,7 +325,7 @@ pub fn propagate_chunks(
     }
     let exponential = Exponential { m: &m, rotations, exact };
     let powers = exponential.powers(h, samples);
-    let steps = schedule(samples, h, &onsets, powers.len() > 1);
+    let steps = schedule(samples, h, &onsets, doubling(samples));
     for (group, range) in groups(&steps, 1, CHUNK_TARGET) {
         crate::progress::report(range.start as f64 / samples as f64);
         let at = |s: usize| s + BLOCK - range.start;
@@ -379,12 +389,12 @@ pub(crate) mod tests {
     use crate::simulate::exosystem::Onset;
     use nalgebra::{DMatrix, DVector};
 
-    /// A driven, damped oscillator [q, p] (omega 30, d 0.4) with the
-    /// exosystem of a sine (nu 7) and a step switching on mid-grid (and one
-    /// between two samples' onsets), unbalanced, its scale, its free
-    /// rotations and its onsets.
+    /// An unbalanced M, its scale, its free rotations and its onsets.
     type System = (DMatrix<f64>, Vec<f64>, Vec<(usize, f64, f64)>, Vec<Onset>);
 
+    /// A driven, damped oscillator [q, p] (omega 30, d 0.4) with the
+    /// exosystem of a sine (nu 7) and a step switching on mid-grid (and one
+    /// between two samples' onsets).
     pub(crate) fn driven_system() -> System {
         let (omega, d, nu) = (30.0f64, 0.4, 7.0);
         let mut m = DMatrix::zeros(5, 5);
