@@ -119,18 +119,22 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
 /// One step of a driven oscillator: y_i = rows[i] . [a; b; w] for both of
 /// its states, over a run of samples (`known[s][from..]` the known states'
 /// stretch), each sum in the order of the columns from zero, as the
-/// products of [`propagate`] accumulate it: the oscillator's two columns
-/// and up to two known states in one pass, further known states one pass
-/// each.
+/// products of [`propagate`] accumulate it: both states, the oscillator's
+/// two columns and up to two known states in one pass, further known states
+/// one pass each.
+///
+/// [`propagate`]: crate::simulate::propagate::propagate
 fn driven_step(y: [&mut [f64]; 2], rows: &[Vec<f64>; 2], a: &[f64], b: &[f64], known: &[&[f64]], from: usize) {
     let width = a.len();
     let w = |s: usize| &known[s][from..from + width];
-    for (y, row) in y.into_iter().zip(rows) {
-        match known.len() {
-            0 => two_columns(y, row[0], a, row[1], b, None, None),
-            1 => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), None),
-            _ => two_columns(y, row[0], a, row[1], b, Some((row[2], w(0))), Some((row[3], w(1)))),
-        }
+    let [yq, yp] = y;
+    let (rq, rp) = (&rows[0], &rows[1]);
+    match known.len() {
+        0 => both_rows([yq, yp], [[rq[0], rq[1]], [rp[0], rp[1]]], [a, b]),
+        1 => both_rows([yq, yp], [[rq[0], rq[1], rq[2]], [rp[0], rp[1], rp[2]]], [a, b, w(0)]),
+        _ => both_rows([yq, yp], [[rq[0], rq[1], rq[2], rq[3]], [rp[0], rp[1], rp[2], rp[3]]], [a, b, w(0), w(1)]),
+    }
+    for (y, row) in [yq, yp].into_iter().zip(rows) {
         for s in 2..known.len() {
             for (y, w) in y.iter_mut().zip(w(s)) {
                 *y += row[2 + s] * w;
@@ -139,31 +143,22 @@ fn driven_step(y: [&mut [f64]; 2], rows: &[Vec<f64>; 2], a: &[f64], b: &[f64], k
     }
 }
 
-/// y = (((0 + a x) + b z) + c u) + e v elementwise, the last two terms
-/// where given (slices as arguments, so that the loop vectorises without
-/// checks of overlap).
+/// y_i = (((0 + c_i0 x_0) + c_i1 x_1) + ...) elementwise for both outputs
+/// in one pass over the columns x (slices as arguments, so that the loop
+/// vectorises without checks of overlap).
 #[inline]
-fn two_columns(y: &mut [f64], a: f64, x: &[f64], b: f64, z: &[f64], c: Option<(f64, &[f64])>, e: Option<(f64, &[f64])>) {
-    let n = y.len();
-    let (x, z) = (&x[..n], &z[..n]);
-    match (c, e) {
-        (Some((c, u)), Some((e, v))) => {
-            let (u, v) = (&u[..n], &v[..n]);
-            for k in 0..n {
-                y[k] = (((0.0 + a * x[k]) + b * z[k]) + c * u[k]) + e * v[k];
-            }
+fn both_rows<const C: usize>(y: [&mut [f64]; 2], c: [[f64; C]; 2], x: [&[f64]; C]) {
+    let [y0, y1] = y;
+    let n = y0.len();
+    let (y1, x) = (&mut y1[..n], x.map(|x| &x[..n]));
+    for k in 0..n {
+        let (mut s0, mut s1) = (0.0, 0.0);
+        for i in 0..C {
+            s0 += c[0][i] * x[i][k];
+            s1 += c[1][i] * x[i][k];
         }
-        (Some((c, u)), None) => {
-            let u = &u[..n];
-            for k in 0..n {
-                y[k] = ((0.0 + a * x[k]) + b * z[k]) + c * u[k];
-            }
-        }
-        _ => {
-            for k in 0..n {
-                y[k] = (0.0 + a * x[k]) + b * z[k];
-            }
-        }
+        y0[k] = s0;
+        y1[k] = s1;
     }
 }
 
