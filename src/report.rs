@@ -13,7 +13,7 @@ use crate::model::modes::Mode;
 use crate::model::spectrum::ModeKind;
 use crate::scenario::Scenario;
 use crate::scenario::limits::{MAX_SIMULATED_MODES, TRUSTED_RESIDUAL};
-use crate::simulate::Simulation;
+use crate::simulate::{Rows, Simulation};
 use serde::Serialize;
 
 /// The analysis JSON (contract.md, "Analysis").
@@ -168,19 +168,15 @@ impl ObserverReport {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Shapes {
     pub x: Vec<f64>,
-    pub w: Vec<Vec<f64>>,
-    pub ddw: Vec<Vec<f64>>,
+    pub w: Rows,
+    pub ddw: Rows,
 }
 
 impl Shapes {
     pub fn sample(modes: &[crate::model::modes::Mode], l: f64, points: usize) -> Shapes {
         let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
-        let shapes: Vec<Vec<crate::model::modes::Shape>> = modes.iter().map(|m| x.iter().map(|&xi| m.shape(xi)).collect()).collect();
-        Shapes {
-            w: shapes.iter().map(|s| s.iter().map(|p| p.w).collect()).collect(),
-            ddw: shapes.iter().map(|s| s.iter().map(|p| p.ddw).collect()).collect(),
-            x,
-        }
+        let shapes: Vec<crate::model::modes::Shape> = modes.iter().flat_map(|m| x.iter().map(|&xi| m.shape(xi))).collect();
+        Shapes { w: Rows::from_values(shapes.iter().map(|p| p.w).collect(), points), ddw: Rows::from_values(shapes.iter().map(|p| p.ddw).collect(), points), x }
     }
 }
 
@@ -245,8 +241,8 @@ pub fn analysis(parts: Parts) -> Analysis {
     {
         s.q = Default::default();
         s.p = Default::default();
-        s.q_hat.clear();
-        s.p_hat.clear();
+        s.q_hat = Default::default();
+        s.p_hat = Default::default();
     }
     let mode_rows = modes
         .iter()

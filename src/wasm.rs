@@ -12,7 +12,7 @@ use crate::report::Analysis;
 use crate::error::InputError;
 use crate::scenario::json::Json;
 use crate::scenario::Scenario;
-use crate::simulate::Simulation;
+use crate::simulate::{Rows, Simulation};
 use crate::{Model, analyze as analyze_scenario};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
@@ -132,21 +132,15 @@ fn series(values: &[f64]) -> JsValue {
 }
 
 /// Per-mode, per-sensor or per-frame series as an Array of Float64Array
-/// views of one ArrayBuffer: one allocation for all rows, each row copied
-/// once out of wasm memory (the animation's field has hundreds of short rows).
-fn series_list(rows: &[Vec<f64>]) -> JsValue {
-    let buffer = Float64Array::new_with_length(rows.iter().map(Vec::len).sum::<usize>() as u32);
-    let mut start = 0u32;
-    rows.iter()
-        .map(|row| {
-            let end = start + row.len() as u32;
-            let view = buffer.subarray(start, end);
-            view.copy_from(row);
-            start = end;
-            view
-        })
-        .collect::<Array>()
-        .into()
+/// views of one ArrayBuffer: all the rows copied out of wasm memory at once,
+/// into a buffer the engine need not zero first (`new Float64Array(view)`;
+/// a zeroed buffer filled row by row took 1.4x as long for the 2.1 M values
+/// of N = 20 over 20001 samples), and one allocation for the animation
+/// field's hundreds of short rows.
+fn series_list(rows: &Rows) -> JsValue {
+    let buffer = Float64Array::from(rows.as_slice());
+    let width = rows.width() as u32;
+    (0..rows.len() as u32).map(|i| buffer.subarray(i * width, (i + 1) * width)).collect::<Array>().into()
 }
 
 fn set(object: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {

@@ -9,7 +9,7 @@ use crate::simulate::plant::PlantResponse;
 use crate::simulate::propagate::propagate;
 use crate::simulate::spectral::{self, States};
 use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
-use crate::simulate::{Loop, Run};
+use crate::simulate::{Loop, Rows, Run};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -34,7 +34,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
     };
     let States { q, p, errors } = states;
     let error_scale = balanced::scale(&plant.lambda[..n], 0);
-    let energy = |q: &[Vec<f64>], p: &[Vec<f64>]| -> Vec<f64> {
+    let energy = |q: &Rows, p: &Rows| -> Vec<f64> {
         (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
     };
     let plant_energy = energy(&q, &p);
@@ -50,7 +50,7 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
             external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
         })
         .collect();
-    simulation.control = Some(ControlSeries { u: applied, energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
+    simulation.control = Some(ControlSeries { u: Rows::from_rows(&applied), energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
     if !simulation.is_finite() {
         return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
     }
@@ -138,7 +138,7 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
     };
     // unbalanced plant coordinates
     let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
-    let q: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j)).collect();
-    let p: Vec<Vec<f64>> = (0..total).map(|j| row(2 * j + 1)).collect();
+    let q = Rows::from_rows(&(0..total).map(|j| row(2 * j)).collect::<Vec<_>>());
+    let p = Rows::from_rows(&(0..total).map(|j| row(2 * j + 1)).collect::<Vec<_>>());
     Ok(States { q, p, errors })
 }

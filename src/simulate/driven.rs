@@ -8,6 +8,7 @@
 
 use crate::numeric::kernel::finite;
 use crate::simulate::exosystem::Onset;
+use crate::simulate::Rows;
 use crate::simulate::propagate::{BLOCK, Exponential, Step, doubling, groups, schedule};
 use nalgebra::{DMatrix, DVector};
 
@@ -36,22 +37,19 @@ const GROUP: usize = 512;
 /// known at every sample (one balanced series per state, the inputs'
 /// exosystem). All oscillators advance by groups of samples, each in a
 /// window of its latest balanced samples; the onsets hold balanced
-/// amplitudes. The two series of each oscillator, unscaled, and whether
-/// every value of them is finite (checked group by group, in cache).
-pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onsets: &[Onset], known: &[&[f64]]) -> (Vec<[Vec<f64>; 2]>, bool) {
+/// amplitudes. The two series of the oscillators, unscaled (one row per
+/// oscillator of each), and whether every value of them is finite (checked
+/// group by group, in cache).
+pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onsets: &[Onset], known: &[&[f64]]) -> ([Rows; 2], bool) {
     let d = 2 + known.len();
-    let mut out: Vec<[Vec<f64>; 2]> = oscillators
-        .iter()
-        .map(|o| {
-            let series = |i: usize| {
-                let mut v = Vec::with_capacity(samples);
-                v.push(o.z0[i] * o.unscale[i]);
-                v
-            };
-            [series(0), series(1)]
-        })
-        .collect();
-    let mut all_finite = out.iter().flatten().all(|series| finite(series));
+    let mut out = [Rows::zeros(oscillators.len(), samples), Rows::zeros(oscillators.len(), samples)];
+    let mut all_finite = true;
+    for (i, series) in out.iter_mut().enumerate() {
+        for (row, o) in series.iter_mut().zip(oscillators) {
+            row[0] = o.z0[i] * o.unscale[i];
+            all_finite &= row[0].is_finite();
+        }
+    }
     if samples < 2 {
         return (out, all_finite);
     }
@@ -104,11 +102,13 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
                     }
                 }
             }
-            for (i, (series, w)) in out[j].iter_mut().zip([&*wq, &*wp]).enumerate() {
+            for (i, (series, w)) in out.iter_mut().zip([&*wq, &*wp]).enumerate() {
                 let unscale = oscillator.unscale[i];
-                let from = series.len();
-                series.extend(w[at(base)..at(end)].iter().map(|z| z * unscale));
-                all_finite &= finite(&series[from..]);
+                let row = &mut series[j][base..end];
+                for (y, z) in row.iter_mut().zip(&w[at(base)..at(end)]) {
+                    *y = z * unscale;
+                }
+                all_finite &= finite(row);
                 tails[j][i].copy_from_slice(&w[at(end) - BLOCK..at(end)]);
             }
         }
@@ -188,7 +188,7 @@ mod tests {
             let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };
             let (series, finite) = propagate_driven(&[oscillator], h, samples, &onsets, &known);
             assert!(finite);
-            let [q, p] = &series[0];
+            let (q, p) = (&series[0][0], &series[1][0]);
             let size = whole.rows(0, 2).amax();
             for k in 0..samples {
                 assert!((q[k] * scale[0] - whole[(0, k)]).abs() <= 1e-13 * size, "{samples} samples, q at {k}: {} vs {}", q[k] * scale[0], whole[(0, k)]);

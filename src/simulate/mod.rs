@@ -9,7 +9,8 @@
 //! - `observed`: the observer's error against it (no feedback);
 //! - `closed`: the loop with K;
 //! - `exosystem`, `propagate`: the inputs as states, the exact propagation;
-//! - `series`: the simulated series and what Theorem 1 guarantees of them.
+//! - `series`: the simulated series and what Theorem 1 guarantees of them,
+//!   each kind of per-mode or per-sensor series in one buffer (`rows`).
 
 pub mod closed;
 pub mod driven;
@@ -18,6 +19,7 @@ pub mod noise;
 pub mod observed;
 pub mod plant;
 pub mod propagate;
+pub mod rows;
 pub mod series;
 pub mod spectral;
 
@@ -29,6 +31,7 @@ use crate::scenario::{Initial, Input, SimulationSpec};
 use nalgebra::{Complex, DMatrix};
 
 pub use plant::{PlantResponse, plant_response};
+pub use rows::Rows;
 pub use series::{ControlSeries, DeflectionField, Simulation};
 
 /// The system simulated: a plant of `plant.modes()` modes, Theorem 1's

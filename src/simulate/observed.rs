@@ -84,7 +84,7 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         // only the error's rows are propagated
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
-            (n..plant_modes).flat_map(|j| [q[j].as_slice(), p[j].as_slice()]).chain(exo_states.iter().map(Vec::as_slice)).collect();
+            (n..plant_modes).flat_map(|j| [&q[j], &p[j]]).chain(exo_states.iter().map(Vec::as_slice)).collect();
         let states = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
         assemble(lp, spec, t, &states.rows(0, ne).transpose(), &scale, q, p)
     };

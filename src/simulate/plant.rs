@@ -8,6 +8,7 @@ use crate::scenario::{Initial, Input, SimulationSpec};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::driven::{Oscillator, propagate_driven};
 use crate::simulate::propagate::{balance, propagate_rows};
+use crate::simulate::Rows;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -16,8 +17,8 @@ use std::sync::Arc;
 /// copied, with the simulations that report them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantResponse {
-    pub q: Arc<Vec<Vec<f64>>>,
-    pub p: Arc<Vec<Vec<f64>>>,
+    pub q: Arc<Rows>,
+    pub p: Arc<Rows>,
     /// every q_j(t_k) and p_j(t_k) is a finite number
     pub finite: bool,
 }
@@ -56,6 +57,6 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
         })
         .collect();
     let (series, finite) = propagate_driven(&oscillators, h, samples, &exo.onsets_at(2), &known);
-    let (q, p) = series.into_iter().map(|[q, p]| (q, p)).unzip();
+    let [q, p] = series;
     PlantResponse { q: Arc::new(q), p: Arc::new(p), finite }
 }

@@ -7,7 +7,7 @@ use crate::error::InputError;
 use crate::model::modes::Mode;
 use crate::numeric::kernel::{block_product, finite};
 use crate::scenario::{Initial, SimulationSpec};
-use crate::simulate::Loop;
+use crate::simulate::{Loop, Rows};
 use nalgebra::DMatrix;
 use serde::Serialize;
 use std::ops::Range;
@@ -23,21 +23,21 @@ pub struct Simulation {
     /// V(e) = 1/2 sum (delta_j^2 + lambda_j Delta_j^2) (Theorem 1)
     pub lyapunov: Vec<f64>,
     /// kappa/2 Delta_j^2 + m/2 delta_j^2 (Figs. 2-3)
-    pub mode_error_energy: Vec<Vec<f64>>,
+    pub mode_error_energy: Rows,
     /// ||w - w_hat||^2 in the H-norm's position part, rho int (w - w_hat)^2 +
     /// m (w - w_hat)(l0)^2 = sum_{j<=N} Delta_j^2 + sum_{j>N} q_j^2
     pub deflection_error2: Vec<f64>,
     /// the plant's modal coordinates (plant_modes of them), shared with the
     /// plant response they come from
-    pub q: Arc<Vec<Vec<f64>>>,
-    pub p: Arc<Vec<Vec<f64>>>,
+    pub q: Arc<Rows>,
+    pub p: Arc<Rows>,
     /// the observer's (N of them)
-    pub q_hat: Vec<Vec<f64>>,
-    pub p_hat: Vec<Vec<f64>>,
+    pub q_hat: Rows,
+    pub p_hat: Rows,
     /// measured outputs y_s = sum_j c_sj q_j over the plant's modes
-    pub y: Vec<Vec<f64>>,
+    pub y: Rows,
     /// the estimate's outputs sum_{j<=N} c_sj q_hat_j
-    pub y_hat: Vec<Vec<f64>>,
+    pub y_hat: Rows,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field: Option<DeflectionField>,
     /// with feedback (`control`): the applied inputs and the plant's energy
@@ -50,7 +50,7 @@ pub struct Simulation {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ControlSeries {
     /// u_i(t_k) = u_ext,i - (K z_hat)_i, per input (the force, then the patches)
-    pub u: Vec<Vec<f64>>,
+    pub u: Rows,
     /// E = sum over the plant's modes of lambda_j q_j^2 + p_j^2, with feedback
     pub energy: Vec<f64>,
     /// the same without feedback
@@ -65,7 +65,7 @@ pub struct ControlSeries {
 impl Simulation {
     /// True when every value is a finite number.
     pub fn is_finite(&self) -> bool {
-        let all = |rows: &[Vec<f64>]| rows.iter().all(|r| finite(r));
+        let all = |rows: &Rows| finite(rows.as_slice());
         finite(&self.error_norm2)
             && finite(&self.lyapunov)
             && finite(&self.deflection_error2)
@@ -88,8 +88,8 @@ pub struct DeflectionField {
     /// the sample times of the frames
     pub t: Vec<f64>,
     /// w[frame][point]
-    pub w: Vec<Vec<f64>>,
-    pub w_hat: Vec<Vec<f64>>,
+    pub w: Rows,
+    pub w_hat: Rows,
 }
 
 /// t_k = k h, k < samples (the last exactly the horizon), and h.
@@ -113,7 +113,7 @@ pub fn initial_error(initial: &Initial, n: usize) -> Vec<f64> {
 /// modes) and the error e = z_N - z_hat of the observer's n modes, held in
 /// `errors` as one column per balanced state (samples x 2n, balanced by
 /// `scale`): [`ErrorSeries::of_columns`], then [`finish`].
-pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<f64>, scale: &[f64], q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> (Simulation, bool) {
+pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<f64>, scale: &[f64], q: Arc<Rows>, p: Arc<Rows>) -> (Simulation, bool) {
     finish(ErrorSeries::of_columns(lp, scale, errors, q, p), spec, t)
 }
 
@@ -122,8 +122,8 @@ pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<
 /// field; and whether every series it built (all but t, q and p) is
 /// finite, checked as they were built.
 pub fn finish(series: ErrorSeries, spec: &SimulationSpec, t: Vec<f64>) -> (Simulation, bool) {
-    let ErrorSeries { lp, q, p, error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built, .. } = series;
-    debug_assert_eq!(error_norm2.len(), t.len());
+    let ErrorSeries { lp, q, p, error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built, done, .. } = series;
+    debug_assert_eq!(done, t.len());
     let (plant, modes, n) = (lp.plant, lp.modes, lp.n());
     // the plant's modes beyond the observer's
     for (j, row) in q.iter().enumerate().skip(n) {
@@ -139,8 +139,8 @@ pub fn finish(series: ErrorSeries, spec: &SimulationSpec, t: Vec<f64>) -> (Simul
     }
     let field = spec.field.as_ref().map(|fs| deflection_field(modes, fs.points, fs.every, &t, &q, &q_hat));
     let all_finite = built
-        && (n == q.len() || (finite(&deflection_error2) && y.iter().all(|y| finite(y))))
-        && field.as_ref().is_none_or(|f| f.w.iter().chain(&f.w_hat).all(|w| finite(w)));
+        && (n == q.len() || (finite(&deflection_error2) && finite(y.as_slice())))
+        && field.as_ref().is_none_or(|f| finite(f.w.as_slice()) && finite(f.w_hat.as_slice()));
     (Simulation { t, error_norm2, lyapunov, mode_error_energy, deflection_error2, q, p, q_hat, p_hat, y, y_hat, field, control: None }, all_finite)
 }
 
@@ -167,8 +167,8 @@ fn deflection_field(
     points: usize,
     every: usize,
     t: &[f64],
-    q: &[Vec<f64>],
-    q_hat: &[Vec<f64>],
+    q: &Rows,
+    q_hat: &Rows,
 ) -> DeflectionField {
     let l = modes.first().map_or(1.0, Mode::length);
     let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
@@ -176,11 +176,11 @@ fn deflection_field(
     let shapes: Vec<f64> = modes.iter().take(q.len()).flat_map(|mode| x.iter().map(|&xi| mode.w(xi))).collect();
     let frames: Vec<usize> = (0..t.len()).step_by(every).collect();
     // every frame at once: [w(x_i, t_f)] = [W_j(x_i)] [q_j(t_f)], one product
-    let field = |coords: &[Vec<f64>]| -> Vec<Vec<f64>> {
+    let field = |coords: &Rows| -> Rows {
         let frame_coords: Vec<f64> = frames.iter().flat_map(|&k| coords.iter().map(move |c| c[k])).collect();
         let mut w = vec![0.0; points * frames.len()];
         block_product(&shapes[..points * coords.len()], points, &frame_coords, &mut w);
-        w.chunks_exact(points).map(<[f64]>::to_vec).collect()
+        Rows::from_values(w, points)
     };
     DeflectionField { x, t: frames.iter().map(|&k| t[k]).collect(), w: field(q), w_hat: field(q_hat) }
 }
@@ -189,58 +189,60 @@ fn deflection_field(
 /// delta_j) in balanced coordinates (omega_j Delta_j, delta_j) and the
 /// plant's q_j, p_j, built chunk by chunk of samples in order
 /// ([`ErrorSeries::extend`]: from a whole matrix, or from a propagation's
-/// chunks while they are in cache), then made a [`Simulation`] by
-/// [`finish`].
+/// chunks while they are in cache), each written in place, then made a
+/// [`Simulation`] by [`finish`].
 pub struct ErrorSeries<'a> {
     lp: &'a Loop<'a>,
     scale: &'a [f64],
-    q: Arc<Vec<Vec<f64>>>,
-    p: Arc<Vec<Vec<f64>>>,
+    q: Arc<Rows>,
+    p: Arc<Rows>,
     error_norm2: Vec<f64>,
     lyapunov: Vec<f64>,
     /// sum_j Delta_j^2 (the plant's modes beyond n are added by `finish`)
     deflection_error2: Vec<f64>,
-    mode_error_energy: Vec<Vec<f64>>,
-    q_hat: Vec<Vec<f64>>,
-    p_hat: Vec<Vec<f64>>,
+    mode_error_energy: Rows,
+    q_hat: Rows,
+    p_hat: Rows,
     /// per sensor, sum_{j<n} c_sj q_j (the plant's modes beyond n are added
     /// by `finish`), and y_hat = sum_{j<n} c_sj q_hat_j
-    y: Vec<Vec<f64>>,
-    y_hat: Vec<Vec<f64>>,
+    y: Rows,
+    y_hat: Rows,
     /// every value above is finite (y: its sum over the first n modes)
     finite: bool,
+    /// the samples written so far (each series is zero beyond them)
+    done: usize,
 }
 
-/// Samples per chunk of [`ErrorSeries::new`]: the chunk's totals and
+/// Samples per chunk of [`ErrorSeries::extend`]: the chunk's totals and
 /// outputs stay in cache while every mode adds its share.
 const SERIES_CHUNK: usize = 1024;
 
 impl<'a> ErrorSeries<'a> {
     /// No samples yet, room for `samples`: the error balanced by `scale`
     /// (2n), the plant's q, p (all its modes, every sample).
-    pub fn new(lp: &'a Loop<'a>, scale: &'a [f64], samples: usize, q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> ErrorSeries<'a> {
+    pub fn new(lp: &'a Loop<'a>, scale: &'a [f64], samples: usize, q: Arc<Rows>, p: Arc<Rows>) -> ErrorSeries<'a> {
         let (n, sensors) = (lp.n(), lp.plant.sensors());
-        let series = |count: usize| -> Vec<Vec<f64>> { (0..count).map(|_| Vec::with_capacity(samples)).collect() };
         ErrorSeries {
             lp,
             scale,
             q,
             p,
-            error_norm2: Vec::with_capacity(samples),
-            lyapunov: Vec::with_capacity(samples),
-            deflection_error2: Vec::with_capacity(samples),
-            mode_error_energy: series(n),
-            q_hat: series(n),
-            p_hat: series(n),
-            y: series(sensors),
-            y_hat: series(sensors),
+            error_norm2: vec![0.0; samples],
+            lyapunov: vec![0.0; samples],
+            deflection_error2: vec![0.0; samples],
+            mode_error_energy: Rows::zeros(n, samples),
+            q_hat: Rows::zeros(n, samples),
+            p_hat: Rows::zeros(n, samples),
+            y: Rows::zeros(sensors, samples),
+            y_hat: Rows::zeros(sensors, samples),
             finite: true,
+            done: 0,
         }
     }
 
     /// The series of a whole error matrix (one column per balanced state,
     /// samples x 2n).
-    pub fn of_columns(lp: &'a Loop<'a>, scale: &'a [f64], errors: &DMatrix<f64>, q: Arc<Vec<Vec<f64>>>, p: Arc<Vec<Vec<f64>>>) -> ErrorSeries<'a> {
+    pub fn of_columns(lp: &'a Loop<'a>, scale: &'a [f64], errors: &DMatrix<f64>, q: Arc<Rows>, p: Arc<Rows>) -> ErrorSeries<'a> {
         let samples = errors.nrows();
         debug_assert_eq!(errors.ncols(), 2 * lp.n());
         let mut s = ErrorSeries::new(lp, scale, samples, q, p);
@@ -251,55 +253,36 @@ impl<'a> ErrorSeries<'a> {
     /// Extends every series by the samples `range` (the next ones), state
     /// i's error at `rows[i * stride + offset..][..range.len()]`: chunk by
     /// chunk of SERIES_CHUNK, each mode's loops over contiguous samples (so
-    /// that they vectorise), its shares of the totals and outputs added in
-    /// the order of the modes, each chunk checked finite while in cache.
+    /// that they vectorise), its series written in place, its shares of the
+    /// totals and outputs added (from zero) in the order of the modes, each
+    /// chunk checked finite while in cache.
     pub fn extend(&mut self, range: Range<usize>, rows: &[f64], stride: usize, offset: usize) {
-        debug_assert_eq!(range.start, self.error_norm2.len());
+        debug_assert_eq!(range.start, self.done);
         let (plant, kappa, m) = (self.lp.plant, self.lp.kappa, self.lp.m);
         let (lambda, c) = (&plant.lambda[..self.lp.n()], &plant.c);
-        let sensors = c.ncols();
-        let mut totals = [[0.0; SERIES_CHUNK]; 3];
-        let mut buffers = [[0.0; SERIES_CHUNK]; 3];
-        let mut outputs = vec![[0.0; SERIES_CHUNK]; 2 * sensors];
         for start in range.clone().step_by(SERIES_CHUNK) {
             let samples = start..range.end.min(start + SERIES_CHUNK);
-            let width = samples.len();
-            let column = |i: usize| &rows[i * stride + offset + start - range.start..][..width];
-            let [norm2, v, deflection] = &mut totals;
-            let (norm2, v, deflection) = (&mut norm2[..width], &mut v[..width], &mut deflection[..width]);
-            // the sums over the modes in their order, from zero
-            norm2.fill(0.0);
-            v.fill(0.0);
-            deflection.fill(0.0);
-            outputs.iter_mut().for_each(|o| o.fill(0.0));
+            let column = |i: usize| &rows[i * stride + offset + start - range.start..][..samples.len()];
+            let (norm2, v, deflection) = (&mut self.error_norm2[samples.clone()], &mut self.lyapunov[samples.clone()], &mut self.deflection_error2[samples.clone()]);
             for (j, &lambda) in lambda.iter().enumerate() {
                 let (dq, dp) = (column(2 * j), column(2 * j + 1));
                 let (qj, pj) = (&self.q[j][samples.clone()], &self.p[j][samples.clone()]);
-                let [energy, q_hat, p_hat] = &mut buffers;
-                let (energy, q_hat, p_hat) = (&mut energy[..width], &mut q_hat[..width], &mut p_hat[..width]);
+                let (energy, q_hat, p_hat) = (&mut self.mode_error_energy[j][samples.clone()], &mut self.q_hat[j][samples.clone()], &mut self.p_hat[j][samples.clone()]);
                 let mode = ErrorMode { inverse_omega: 1.0 / self.scale[2 * j], lambda, kappa, m };
                 mode.series(dq, dp, qj, pj, [energy, q_hat, p_hat], [norm2, v, deflection]);
-                for (sensor, pair) in outputs.chunks_exact_mut(2).enumerate() {
+                for (sensor, (y, y_hat)) in self.y.iter_mut().zip(self.y_hat.iter_mut()).enumerate() {
                     let c = c[(j, sensor)];
-                    let [y, y_hat] = pair else { unreachable!() };
-                    add_scaled(&mut y[..width], c, qj);
-                    add_scaled(&mut y_hat[..width], c, q_hat);
+                    add_scaled(&mut y[samples.clone()], c, qj);
+                    add_scaled(&mut y_hat[samples.clone()], c, &self.q_hat[j][samples.clone()]);
                 }
-                self.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
-                self.mode_error_energy[j].extend_from_slice(energy);
-                self.q_hat[j].extend_from_slice(q_hat);
-                self.p_hat[j].extend_from_slice(p_hat);
+                self.finite &= finite(&self.mode_error_energy[j][samples.clone()]) && finite(&self.q_hat[j][samples.clone()]) && finite(&self.p_hat[j][samples.clone()]);
             }
-            self.finite &= finite(norm2) && finite(v) && finite(deflection);
-            self.error_norm2.extend_from_slice(norm2);
-            self.lyapunov.extend_from_slice(v);
-            self.deflection_error2.extend_from_slice(deflection);
-            for (sensor, pair) in outputs.chunks_exact(2).enumerate() {
-                self.finite &= finite(&pair[0][..width]) && finite(&pair[1][..width]);
-                self.y[sensor].extend_from_slice(&pair[0][..width]);
-                self.y_hat[sensor].extend_from_slice(&pair[1][..width]);
+            self.finite &= finite(&self.error_norm2[samples.clone()]) && finite(&self.lyapunov[samples.clone()]) && finite(&self.deflection_error2[samples.clone()]);
+            for (y, y_hat) in self.y.iter().zip(self.y_hat.iter()) {
+                self.finite &= finite(&y[samples.clone()]) && finite(&y_hat[samples.clone()]);
             }
         }
+        self.done = range.end;
     }
 }
 

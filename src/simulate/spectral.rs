@@ -38,7 +38,7 @@ use crate::numeric::kernel::multiply_columns;
 use crate::scenario::Signal;
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::series::{initial_error, time_grid};
-use crate::simulate::{Loop, Run};
+use crate::simulate::{Loop, Rows, Run};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -53,8 +53,8 @@ pub const MAX_AMPLIFICATION: f64 = 1e6;
 /// [mode][sample]) and the error in balanced coordinates (samples x 2N,
 /// one column per state).
 pub struct States {
-    pub q: Vec<Vec<f64>>,
-    pub p: Vec<Vec<f64>>,
+    pub q: Rows,
+    pub p: Rows,
     pub errors: DMatrix<f64>,
 }
 
@@ -287,8 +287,8 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
     let growth: Vec<C64> = chosen.iter().map(|l| (l * h).exp()).collect();
     let mut z = coefficients;
     let stored = if all { total } else { 0 };
-    let mut q = vec![vec![0.0; samples]; stored];
-    let mut p = vec![vec![0.0; samples]; stored];
+    let mut q = Rows::zeros(stored, samples);
+    let mut p = Rows::zeros(stored, samples);
     let mut errors = DMatrix::zeros(samples, 2 * n);
     let mut block = vec![0.0; width * BLOCK];
     let mut states = vec![0.0; rows * BLOCK];

@@ -1,0 +1,168 @@
+//! Series of equal length stored one after another in one buffer: the
+//! per-mode, per-sensor and per-frame series of a simulation (and the mode
+//! shapes). A host copies each kind in one piece (the wasm layer makes one
+//! Float64Array of all of it, its rows views of that), and the simulation
+//! writes each row's chunk of samples in place as it is computed.
+
+use serde::ser::{Serialize, SerializeSeq, Serializer};
+use std::ops::{Index, IndexMut};
+
+/// `count` rows of `width` values each, row-major.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Rows {
+    values: Vec<f64>,
+    count: usize,
+    width: usize,
+}
+
+impl Rows {
+    /// `count` rows of `width` zeros.
+    pub fn zeros(count: usize, width: usize) -> Rows {
+        Rows { values: vec![0.0; count * width], count, width }
+    }
+
+    /// The rows of `values` (row-major, `width` each; a length that is not a
+    /// multiple of `width` is a caller's error).
+    pub fn from_values(values: Vec<f64>, width: usize) -> Rows {
+        let count = values.len().checked_div(width).unwrap_or(0);
+        assert_eq!(count * width, values.len(), "whole rows of {width} values");
+        Rows { values, count, width }
+    }
+
+    /// Rows of equal length, copied into one buffer.
+    pub fn from_rows<R: AsRef<[f64]>>(rows: &[R]) -> Rows {
+        let width = rows.first().map_or(0, |r| r.as_ref().len());
+        let mut values = Vec::with_capacity(rows.len() * width);
+        for row in rows {
+            assert_eq!(row.as_ref().len(), width, "rows of equal length");
+            values.extend_from_slice(row.as_ref());
+        }
+        Rows { values, count: rows.len(), width }
+    }
+
+    /// How many rows.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The length of each row.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Every value, row after row.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The rows in order.
+    pub fn iter(&self) -> RowIter<'_> {
+        RowIter { rows: self, next: 0, end: self.count }
+    }
+
+    /// The rows in order, mutably.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut [f64]> {
+        // rows of no values have no chunks: they are empty slices
+        let count = self.count;
+        self.values.chunks_mut(self.width.max(1)).chain(std::iter::repeat_with(|| &mut [][..])).take(count)
+    }
+}
+
+/// The rows of [`Rows`] in order.
+pub struct RowIter<'a> {
+    rows: &'a Rows,
+    next: usize,
+    end: usize,
+}
+
+impl<'a> Iterator for RowIter<'a> {
+    type Item = &'a [f64];
+    fn next(&mut self) -> Option<&'a [f64]> {
+        (self.next < self.end).then(|| {
+            self.next += 1;
+            &self.rows[self.next - 1]
+        })
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.end - self.next, Some(self.end - self.next))
+    }
+}
+
+impl ExactSizeIterator for RowIter<'_> {}
+
+impl DoubleEndedIterator for RowIter<'_> {
+    fn next_back(&mut self) -> Option<Self::Item> {
+        (self.next < self.end).then(|| {
+            self.end -= 1;
+            &self.rows[self.end]
+        })
+    }
+}
+
+impl<'a> IntoIterator for &'a Rows {
+    type Item = &'a [f64];
+    type IntoIter = RowIter<'a>;
+    fn into_iter(self) -> RowIter<'a> {
+        self.iter()
+    }
+}
+
+impl Index<usize> for Rows {
+    type Output = [f64];
+    fn index(&self, i: usize) -> &[f64] {
+        assert!(i < self.count, "row {i} of {}", self.count);
+        &self.values[i * self.width..(i + 1) * self.width]
+    }
+}
+
+impl IndexMut<usize> for Rows {
+    fn index_mut(&mut self, i: usize) -> &mut [f64] {
+        assert!(i < self.count, "row {i} of {}", self.count);
+        &mut self.values[i * self.width..(i + 1) * self.width]
+    }
+}
+
+/// As an array of arrays (the JSON of contract.md).
+impl Serialize for Rows {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut seq = serializer.serialize_seq(Some(self.count))?;
+        for row in self.iter() {
+            seq.serialize_element(row)?;
+        }
+        seq.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rows;
+
+    #[test]
+    fn rows_are_the_rows_they_were_made_of() {
+        let rows = vec![vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]];
+        let r = Rows::from_rows(&rows);
+        assert_eq!((r.len(), r.width()), (2, 3));
+        assert_eq!(&r[1], &[4.0, 5.0, 6.0]);
+        assert_eq!(r.iter().collect::<Vec<_>>(), vec![&rows[0][..], &rows[1][..]]);
+        assert_eq!(r.iter().next_back(), Some(&rows[1][..]));
+        assert_eq!((&r).into_iter().len(), 2);
+        assert_eq!(serde_json::to_string(&r).unwrap(), serde_json::to_string(&rows).unwrap());
+        assert_eq!(Rows::from_values(vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0], 3), Rows::from_rows(&[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]));
+        // no rows, and rows of no values, serialise as their arrays
+        assert_eq!(serde_json::to_string(&Rows::default()).unwrap(), "[]");
+        let empty = Rows::from_rows(&[Vec::<f64>::new(), Vec::new()]);
+        assert_eq!(serde_json::to_string(&empty).unwrap(), "[[],[]]");
+        let mut empty = empty;
+        assert_eq!(empty.iter_mut().count(), 2);
+        let mut z = Rows::zeros(2, 2);
+        z[1][0] = 7.0;
+        for row in z.iter_mut() {
+            row[1] += 1.0;
+        }
+        assert_eq!(z.as_slice(), &[0.0, 1.0, 7.0, 1.0]);
+    }
+}
