@@ -10,7 +10,8 @@
 // of 2000 modes without feedback over 2001 samples (the error by the
 // eigenvectors at K = 0). Last the verdict heard first and the whole
 // analysis of the largest loops the work model takes (N = 20 and 60 with a
-// 2000-mode plant).
+// 2000-mode plant). Last of all the long simulation, N = 20 over 20001
+// samples, the builds interleaved run by run.
 // Usage: node benches/loop.mjs   (after scripts/build.sh)
 import { readFileSync } from "node:fs";
 import os from "node:os";
@@ -126,4 +127,27 @@ for (const [label, dir] of builds) {
   }
   const med = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
   glues.forEach(([label], i) => console.log(`${`${label}: N = 20, plant 400: feedback (LQR and the loop's spectrum)`.padEnd(66)} median ${med(spectra[i]).toFixed(2).padStart(8)} ms; the verdict ${med(verdicts[i]).toFixed(2)} ms  (40 runs)`));
+}
+
+// The long simulation: N = 20 over 20001 samples (the paper's beam, its
+// default input), the whole analysis with its conversion to JS, the builds
+// interleaved run by run (60 runs each, the order alternating), medians and
+// minima. In node the runs are bimodal by sitting: some get fresh pages
+// for the JS arrays (thousands of minor faults, see BENCHMARKS.md).
+{
+  const glues = [];
+  for (const [label, dir] of builds) glues.push([label, await load(dir)]);
+  const s = { modes: 20, simulation: { samples: 20001 } };
+  for (const [, glue] of glues) for (let i = 0; i < 5; i++) glue.analyze(s);
+  const times = glues.map(() => []);
+  for (let run = 0; run < 60; run++) {
+    for (let k = 0; k < glues.length; k++) {
+      const i = (k + run) % glues.length;
+      const t = performance.now();
+      glues[i][1].analyze(s);
+      times[i].push(performance.now() - t);
+    }
+  }
+  const med = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
+  glues.forEach(([label], i) => console.log(`${`${label}: N = 20, 20001 samples: the whole analysis`.padEnd(66)} median ${med(times[i]).toFixed(2).padStart(8)} ms; min ${Math.min(...times[i]).toFixed(2)} ms  (60 runs)`));
 }
