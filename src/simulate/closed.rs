@@ -6,7 +6,7 @@ use crate::model::balanced;
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::observed::error_response;
 use crate::simulate::plant::PlantResponse;
-use crate::simulate::propagate::propagate;
+use crate::simulate::propagate::{System, propagate};
 use crate::simulate::spectral::{self, States};
 use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Rows, Run};
@@ -127,12 +127,12 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
         let exo_states = exo.states(h, samples);
         let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.column(r).iter().map(|x| x / error_scale[r]).collect()).collect();
         let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), Some((np, &known)), None);
+        let states = propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(np + nh), ..System::new(&mz, &scale) }, &x0, h, samples, Some((np, &known)));
         (states, errors)
     } else {
         x0.rows_mut(np, nh).copy_from(&e0);
         x0.rows_mut(np + nh, exo.dimension).copy_from_slice(&exo.initial);
-        let states = propagate(&mz, &scale, &rotations, &x0, h, samples, &exo.onsets_at(np + nh), None, None);
+        let states = propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(np + nh), ..System::new(&mz, &scale) }, &x0, h, samples, None);
         let errors = states.rows(np, nh).transpose();
         (states, errors)
     };

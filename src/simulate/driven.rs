@@ -167,7 +167,7 @@ mod tests {
     use super::{Oscillator, propagate_driven};
     use crate::simulate::exosystem::Onset;
     use crate::simulate::propagate::tests::driven_system;
-    use crate::simulate::propagate::{balance, propagate, propagate_rows};
+    use crate::simulate::propagate::{System, balance, propagate, propagate_rows};
     use nalgebra::DVector;
 
     /// The oscillator driven by its known exosystem, swept along the series
@@ -178,11 +178,11 @@ mod tests {
         let x0 = DVector::from_vec(vec![0.01, -0.3, 0.0, 1.0, 0.0]);
         for samples in [2, 50, 1000, 1500] {
             let h = 1.0 / samples as f64;
-            let whole = propagate(&m, &scale, &rotations, &x0, h, samples, &onsets, None, None);
+            let whole = propagate(&System { rotations: &rotations, onsets: &onsets, ..System::new(&m, &scale) }, &x0, h, samples, None);
             // the exosystem alone, then the oscillator driven by it
             let exo = m.view((2, 2), (3, 3)).clone_owned();
             let exo_onsets: Vec<Onset> = onsets.iter().map(|o| Onset { state: o.state - 2, ..*o }).collect();
-            let known = propagate_rows(&exo, &[1.0; 3], &[(0, 7.0, 0.0)], &x0.rows(2, 3).clone_owned(), h, samples, &exo_onsets, None);
+            let known = propagate_rows(&System { rotations: &[(0, 7.0, 0.0)], onsets: &exo_onsets, ..System::new(&exo, &[1.0; 3]) }, &x0.rows(2, 3).clone_owned(), h, samples);
             let known: Vec<&[f64]> = (0..3).map(|i| &known.as_slice()[i * samples..(i + 1) * samples]).collect();
             let balanced = balance(&m, &scale);
             let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };

@@ -18,7 +18,7 @@ use crate::scenario::{Initial, Input};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::plant::PlantResponse;
 use crate::numeric::expm::Propagator;
-use crate::simulate::propagate::{propagate, propagate_chunks, propagate_rows};
+use crate::simulate::propagate::{System, propagate, propagate_chunks, propagate_rows};
 use crate::simulate::series::{ErrorSeries, Simulation, assemble, finish, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run, spectral};
 use nalgebra::{DMatrix, DVector};
@@ -85,7 +85,7 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         let exo_states = exo.states(h, samples);
         let known: Vec<&[f64]> =
             (n..plant_modes).flat_map(|j| [&q[j], &p[j]]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&mx, &scale, &rotations, &e0, h, samples, &exo.onsets_at(ne + nr), Some((ne, &known)), None);
+        let states = propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(ne + nr), ..System::new(&mx, &scale) }, &e0, h, samples, Some((ne, &known)));
         assemble(lp, spec, t, &states.rows(0, ne).transpose(), &scale, q, p)
     };
     verify(&simulation, plant_finite && built_finite, plant, observer, input, initial, n)?;
@@ -113,14 +113,14 @@ fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<DMatrix<f64>> {
 /// observer's modes.
 pub fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize) -> DMatrix<f64> {
     let (matrix, scale, modal) = error_system(model, observer);
-    propagate_rows(&matrix, &scale, &[], e0, h, samples, &[], modal.as_ref().map(|m| m as &dyn Propagator))
+    propagate_rows(&System { exact: modal.as_ref().map(|m| m as &dyn Propagator), ..System::new(&matrix, &scale) }, e0, h, samples)
 }
 
 /// [`error_response`] chunk by chunk ([`propagate_chunks`]'s `consume`),
 /// without the whole matrix.
 fn error_chunks(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize, consume: impl FnMut(Range<usize>, &[f64], usize, usize)) {
     let (matrix, scale, modal) = error_system(model, observer);
-    propagate_chunks(&matrix, &scale, &[], e0, h, samples, &[], modal.as_ref().map(|m| m as &dyn Propagator), consume);
+    propagate_chunks(&System { exact: modal.as_ref().map(|m| m as &dyn Propagator), ..System::new(&matrix, &scale) }, e0, h, samples, consume);
 }
 
 /// A - FC of the observer's n modes, its balance and its closed-form

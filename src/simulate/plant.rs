@@ -7,7 +7,7 @@ use crate::model::galerkin::Galerkin;
 use crate::scenario::{Initial, Input, SimulationSpec};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::driven::{Oscillator, propagate_driven};
-use crate::simulate::propagate::{balance, propagate_rows};
+use crate::simulate::propagate::{System, balance, propagate_rows};
 use crate::simulate::Rows;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
@@ -38,7 +38,8 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     let mut me = DMatrix::zeros(e, e);
     exo.write(&mut me, 0);
     let rotations: Vec<_> = exo.rotations_at(0).collect();
-    let states = propagate_rows(&me, &vec![1.0; e], &rotations, &DVector::from_column_slice(&exo.initial), h, samples, &exo.onsets_at(0), None);
+    let unit = vec![1.0; e];
+    let states = propagate_rows(&System { rotations: &rotations, onsets: &exo.onsets_at(0), ..System::new(&me, &unit) }, &DVector::from_column_slice(&exo.initial), h, samples);
     let known: Vec<&[f64]> = (0..e).map(|i| &states.as_slice()[i * samples..(i + 1) * samples]).collect();
     let d = 2 + e;
     let oscillators: Vec<Oscillator> = (0..plant_modes)

@@ -16,7 +16,32 @@ use std::ops::Range;
 /// Samples per block of the blocked propagation (a power of two).
 pub(super) const BLOCK: usize = 32;
 
-/// x' = M x on t_k = k h, k < samples, exactly: column k of the result is
+/// A system x' = M x to propagate: M (unbalanced), the scale that balances
+/// it (scale_i x_i), its free oscillator blocks, its onsets (unbalanced
+/// amplitudes), and its closed-form propagator where it has one (as
+/// [`propagate`] describes them).
+#[derive(Clone, Copy)]
+pub struct System<'a> {
+    pub m: &'a DMatrix<f64>,
+    pub scale: &'a [f64],
+    pub rotations: &'a [(usize, f64, f64)],
+    pub onsets: &'a [Onset],
+    pub exact: Option<&'a dyn Propagator>,
+}
+
+impl<'a> System<'a> {
+    /// M with its scale, no free oscillators, onsets or closed form.
+    pub fn new(m: &'a DMatrix<f64>, scale: &'a [f64]) -> System<'a> {
+        System { m, scale, rotations: &[], onsets: &[], exact: None }
+    }
+
+    /// M and the onsets' amplitudes in the balanced coordinates scale_i x_i.
+    fn balanced(&self) -> (DMatrix<f64>, Vec<Onset>) {
+        (balance(self.m, self.scale), self.onsets.iter().map(|o| Onset { amplitude: o.amplitude * self.scale[o.state], ..*o }).collect())
+    }
+}
+
+/// The [`System`] x' = M x on t_k = k h, k < samples, exactly: column k of the result is
 /// x(t_k) in balanced coordinates, scale_i x_i (omega_j q_j beside p_j),
 /// where an oscillator block is a rotation of norm omega_j instead of a
 /// matrix of norm lambda_j, so exp(M h) keeps full accuracy for high modes;
@@ -26,7 +51,7 @@ pub(super) const BLOCK: usize = 32;
 /// x_{k-B..k} (one matrix product each, few roundings per sample); an
 /// interval holding onsets is split at them.
 ///
-/// `rotations` lists the diagonal 2 x 2 blocks (first index, omega, d) of a
+/// The system's `rotations` list the diagonal 2 x 2 blocks (first index, omega, d) of a
 /// block upper triangular M that are free oscillators, [[0, omega],
 /// [-omega, -d]] once balanced: their block of exp(M t) is set to its closed
 /// form (the exact rotation undamped, the damped oscillator's block with
@@ -40,20 +65,10 @@ pub(super) const BLOCK: usize = 32;
 /// first r rows are propagated, each product taking the first r rows of
 /// exp(M t) times the whole state, and x0 holds those r rows' initial state
 /// (all d rows without `known`).
-#[allow(clippy::too_many_arguments)]
-pub fn propagate(
-    m: &DMatrix<f64>,
-    scale: &[f64],
-    rotations: &[(usize, f64, f64)],
-    x0: &DVector<f64>,
-    h: f64,
-    samples: usize,
-    onsets: &[Onset],
-    known: Option<(usize, &[&[f64]])>,
-    exact: Option<&dyn Propagator>,
-) -> DMatrix<f64> {
-    let d = m.nrows();
-    let (m, onsets) = balanced(m, scale, onsets);
+pub fn propagate(system: &System, x0: &DVector<f64>, h: f64, samples: usize, known: Option<(usize, &[&[f64]])>) -> DMatrix<f64> {
+    let System { scale, rotations, exact, .. } = *system;
+    let d = system.m.nrows();
+    let (m, onsets) = system.balanced();
     let m = &m;
     let mut out = DMatrix::zeros(d, samples);
     let computed = match known {
@@ -205,11 +220,6 @@ pub(super) fn balance(m: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
     DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j])
 }
 
-/// M and the onsets' amplitudes in the balanced coordinates scale_i x_i.
-fn balanced(m: &DMatrix<f64>, scale: &[f64], onsets: &[Onset]) -> (DMatrix<f64>, Vec<Onset>) {
-    (balance(m, scale), onsets.iter().map(|o| Onset { amplitude: o.amplitude * scale[o.state], ..*o }).collect())
-}
-
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
 /// x0, and rows from `computed` on hold the known states.
 fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
@@ -252,12 +262,11 @@ fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &m
 /// x d: each state's series contiguous, as the series are read), each step
 /// of the same schedule and the same sums as [`propagate`]'s
 /// ([`advance_rows`]); [`propagate_chunks`] into one matrix.
-#[allow(clippy::too_many_arguments)]
-pub fn propagate_rows(m: &DMatrix<f64>, scale: &[f64], rotations: &[(usize, f64, f64)], x0: &DVector<f64>, h: f64, samples: usize, onsets: &[Onset], exact: Option<&dyn Propagator>) -> DMatrix<f64> {
-    let d = m.nrows();
+pub fn propagate_rows(system: &System, x0: &DVector<f64>, h: f64, samples: usize) -> DMatrix<f64> {
+    let d = system.m.nrows();
     let mut out = DMatrix::zeros(samples, d);
     let all = out.as_mut_slice();
-    propagate_chunks(m, scale, rotations, x0, h, samples, onsets, exact, |range, window, stride, offset| {
+    propagate_chunks(system, x0, h, samples, |range, window, stride, offset| {
         for i in 0..d {
             all[i * samples + range.start..i * samples + range.end].copy_from_slice(&window[i * stride + offset..][..range.len()]);
         }
@@ -296,20 +305,10 @@ pub(super) fn groups(steps: &[Step], first_sample: usize, target: usize) -> Vec<
 /// stride, offset)` reads each chunk's samples `range` as they are done:
 /// state i's at `window[i * stride + offset..][..range.len()]` (sample 0
 /// alone first), while they are in cache.
-#[allow(clippy::too_many_arguments)]
-pub fn propagate_chunks(
-    m: &DMatrix<f64>,
-    scale: &[f64],
-    rotations: &[(usize, f64, f64)],
-    x0: &DVector<f64>,
-    h: f64,
-    samples: usize,
-    onsets: &[Onset],
-    exact: Option<&dyn Propagator>,
-    mut consume: impl FnMut(Range<usize>, &[f64], usize, usize),
-) {
-    let d = m.nrows();
-    let (m, onsets) = balanced(m, scale, onsets);
+pub fn propagate_chunks(system: &System, x0: &DVector<f64>, h: f64, samples: usize, mut consume: impl FnMut(Range<usize>, &[f64], usize, usize)) {
+    let System { scale, rotations, exact, .. } = *system;
+    let d = system.m.nrows();
+    let (m, onsets) = system.balanced();
     // off a power of two (1024 doubles), so that one column of the rows
     // falls in different cache sets
     let stride = BLOCK + CHUNK_TARGET + BLOCK + 8;
@@ -385,17 +384,17 @@ pub fn oscillator(omega: f64, d: f64, t: f64) -> [[f64; 2]; 2] {
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use super::{oscillator, propagate, propagate_rows};
+    use super::{System, oscillator, propagate, propagate_rows};
     use crate::simulate::exosystem::Onset;
     use nalgebra::{DMatrix, DVector};
 
     /// An unbalanced M, its scale, its free rotations and its onsets.
-    type System = (DMatrix<f64>, Vec<f64>, Vec<(usize, f64, f64)>, Vec<Onset>);
+    type Parts = (DMatrix<f64>, Vec<f64>, Vec<(usize, f64, f64)>, Vec<Onset>);
 
     /// A driven, damped oscillator [q, p] (omega 30, d 0.4) with the
     /// exosystem of a sine (nu 7) and a step switching on mid-grid (and one
     /// between two samples' onsets).
-    pub(crate) fn driven_system() -> System {
+    pub(crate) fn driven_system() -> Parts {
         let (omega, d, nu) = (30.0f64, 0.4, 7.0);
         let mut m = DMatrix::zeros(5, 5);
         m[(0, 1)] = 1.0;
@@ -418,8 +417,9 @@ pub(crate) mod tests {
         let (m, scale, rotations, onsets) = driven_system();
         let x0 = DVector::from_vec(vec![0.01, -0.3, 0.0, 1.0, 0.0]);
         let (h, samples) = (1e-3, 1000);
-        let columns = propagate(&m, &scale, &rotations, &x0, h, samples, &onsets, None, None);
-        let rows = propagate_rows(&m, &scale, &rotations, &x0, h, samples, &onsets, None);
+        let system = System { rotations: &rotations, onsets: &onsets, ..System::new(&m, &scale) };
+        let columns = propagate(&system, &x0, h, samples, None);
+        let rows = propagate_rows(&system, &x0, h, samples);
         let size = columns.amax();
         for k in 0..samples {
             for i in 0..5 {
