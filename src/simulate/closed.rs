@@ -136,9 +136,14 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
         let errors = states.rows(np, nh).transpose();
         (states, errors)
     };
-    // unbalanced plant coordinates
-    let row = |r: usize| -> Vec<f64> { states.row(r).iter().map(|x| x / scale[r]).collect() };
-    let q = Rows::from_rows(&(0..total).map(|j| row(2 * j)).collect::<Vec<_>>());
-    let p = Rows::from_rows(&(0..total).map(|j| row(2 * j + 1)).collect::<Vec<_>>());
+    // unbalanced plant coordinates, one row per mode
+    let rows = |first: usize| {
+        let mut values = Vec::with_capacity(total * samples);
+        for r in (first..2 * total).step_by(2) {
+            values.extend(states.row(r).iter().map(|x| x / scale[r]));
+        }
+        Rows::from_values(values, samples)
+    };
+    let (q, p) = (rows(0), rows(1));
     Ok(States { q, p, errors })
 }

@@ -46,8 +46,10 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
     let mut all_finite = true;
     for (i, series) in out.iter_mut().enumerate() {
         for (row, o) in series.iter_mut().zip(oscillators) {
-            row[0] = o.z0[i] * o.unscale[i];
-            all_finite &= row[0].is_finite();
+            if let Some(first) = row.first_mut() {
+                *first = o.z0[i] * o.unscale[i];
+                all_finite &= first.is_finite();
+            }
         }
     }
     if samples < 2 {

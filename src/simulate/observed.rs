@@ -112,23 +112,23 @@ fn error_by_eigenvectors(lp: &Loop, run: &Run) -> Option<DMatrix<f64>> {
 /// to parallel (near critical damping). `model` holds (at least) the
 /// observer's modes.
 pub fn error_response(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize) -> DMatrix<f64> {
-    let (matrix, scale, modal) = error_system(model, observer);
-    propagate_rows(&System { exact: modal.as_ref().map(|m| m as &dyn Propagator), ..System::new(&matrix, &scale) }, e0, h, samples)
+    with_error_system(model, observer, |system| propagate_rows(system, e0, h, samples))
 }
 
 /// [`error_response`] chunk by chunk ([`propagate_chunks`]'s `consume`),
 /// without the whole matrix.
 fn error_chunks(model: &Galerkin, observer: &Observer, e0: &DVector<f64>, h: f64, samples: usize, consume: impl FnMut(Range<usize>, &[f64], usize, usize)) {
-    let (matrix, scale, modal) = error_system(model, observer);
-    propagate_chunks(&System { exact: modal.as_ref().map(|m| m as &dyn Propagator), ..System::new(&matrix, &scale) }, e0, h, samples, consume);
+    with_error_system(model, observer, |system| propagate_chunks(system, e0, h, samples, consume));
 }
 
-/// A - FC of the observer's n modes, its balance and its closed-form
-/// propagator (None where the error's modes are too close to parallel).
-fn error_system(model: &Galerkin, observer: &Observer) -> (DMatrix<f64>, Vec<f64>, Option<Modal>) {
+/// `propagate` run on the error's system: A - FC of the observer's n
+/// modes, its balance, and its closed-form propagator (none where the
+/// error's modes are too close to parallel).
+fn with_error_system<R>(model: &Galerkin, observer: &Observer, propagate: impl FnOnce(&System) -> R) -> R {
     let n = observer.f.nrows();
     let model = model.truncated(n);
-    (error_matrix(&model, &observer.f), balanced::scale(&model.lambda, 0), Modal::new(&observer.spectrum))
+    let (matrix, scale, modal) = (error_matrix(&model, &observer.f), balanced::scale(&model.lambda, 0), Modal::new(&observer.spectrum));
+    propagate(&System { exact: modal.as_ref().map(|m| m as &dyn Propagator), ..System::new(&matrix, &scale) })
 }
 
 /// What the theory guarantees of a simulation, checked before it is

@@ -270,12 +270,13 @@ impl<'a> ErrorSeries<'a> {
                 let (energy, q_hat, p_hat) = (&mut self.mode_error_energy[j][samples.clone()], &mut self.q_hat[j][samples.clone()], &mut self.p_hat[j][samples.clone()]);
                 let mode = ErrorMode { inverse_omega: 1.0 / self.scale[2 * j], lambda, kappa, m };
                 mode.series(dq, dp, qj, pj, [energy, q_hat, p_hat], [norm2, v, deflection]);
+                let (energy, q_hat, p_hat) = (&self.mode_error_energy[j][samples.clone()], &self.q_hat[j][samples.clone()], &self.p_hat[j][samples.clone()]);
                 for (sensor, (y, y_hat)) in self.y.iter_mut().zip(self.y_hat.iter_mut()).enumerate() {
                     let c = c[(j, sensor)];
                     add_scaled(&mut y[samples.clone()], c, qj);
-                    add_scaled(&mut y_hat[samples.clone()], c, &self.q_hat[j][samples.clone()]);
+                    add_scaled(&mut y_hat[samples.clone()], c, q_hat);
                 }
-                self.finite &= finite(&self.mode_error_energy[j][samples.clone()]) && finite(&self.q_hat[j][samples.clone()]) && finite(&self.p_hat[j][samples.clone()]);
+                self.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
             }
             self.finite &= finite(&self.error_norm2[samples.clone()]) && finite(&self.lyapunov[samples.clone()]) && finite(&self.deflection_error2[samples.clone()]);
             for (y, y_hat) in self.y.iter().zip(self.y_hat.iter()) {
