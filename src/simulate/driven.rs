@@ -8,7 +8,7 @@
 
 use crate::numeric::kernel::finite;
 use crate::simulate::exosystem::Onset;
-use crate::simulate::Rows;
+use crate::simulate::{Filling, Rows};
 use crate::simulate::propagate::{BLOCK, Exponential, Step, doubling, groups, schedule};
 use nalgebra::{DMatrix, DVector};
 
@@ -42,18 +42,17 @@ const GROUP: usize = 512;
 /// group by group, in cache).
 pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onsets: &[Onset], known: &[&[f64]]) -> ([Rows; 2], bool) {
     let d = 2 + known.len();
-    let mut out = [Rows::zeros(oscillators.len(), samples), Rows::zeros(oscillators.len(), samples)];
+    // each row written sample 0 first, then group by group
+    let mut out = [Filling::new(oscillators.len(), samples), Filling::new(oscillators.len(), samples)];
     let mut all_finite = true;
     for (i, series) in out.iter_mut().enumerate() {
-        for (row, o) in series.iter_mut().zip(oscillators) {
-            if let Some(first) = row.first_mut() {
-                *first = o.z0[i] * o.unscale[i];
-                all_finite &= first.is_finite();
-            }
+        for (j, o) in oscillators.iter().enumerate() {
+            series.extend(j, samples.min(1), |_| o.z0[i] * o.unscale[i]);
+            all_finite &= finite(series.written(j));
         }
     }
     if samples < 2 {
-        return (out, all_finite);
+        return (out.map(Filling::rows), all_finite);
     }
     let exponentials: Vec<Exponential> = oscillators.iter().map(|o| Exponential { m: &o.m, rotations: &o.rotations, exact: None }).collect();
     // the two rows of each power, row-major
@@ -105,17 +104,14 @@ pub fn propagate_driven(oscillators: &[Oscillator], h: f64, samples: usize, onse
                 }
             }
             for (i, (series, w)) in out.iter_mut().zip([&*wq, &*wp]).enumerate() {
-                let unscale = oscillator.unscale[i];
-                let row = &mut series[j][base..end];
-                for (y, z) in row.iter_mut().zip(&w[at(base)..at(end)]) {
-                    *y = z * unscale;
-                }
-                all_finite &= finite(row);
+                let (unscale, z) = (oscillator.unscale[i], &w[at(base)..at(end)]);
+                series.extend(j, z.len(), |k| z[k] * unscale);
+                all_finite &= finite(&series.written(j)[base..end]);
                 tails[j][i].copy_from_slice(&w[at(end) - BLOCK..at(end)]);
             }
         }
     }
-    (out, all_finite)
+    (out.map(Filling::rows), all_finite)
 }
 
 /// One step of a driven oscillator: y_i = rows[i] . [a; b; w] for both of

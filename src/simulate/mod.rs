@@ -31,7 +31,7 @@ use crate::scenario::{Initial, Input, SimulationSpec};
 use nalgebra::{Complex, DMatrix};
 
 pub use plant::{PlantResponse, plant_response};
-pub use rows::Rows;
+pub use rows::{Filling, Rows};
 pub use series::{ControlSeries, DeflectionField, Simulation};
 
 /// The system simulated: a plant of `plant.modes()` modes, Theorem 1's

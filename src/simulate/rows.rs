@@ -2,7 +2,8 @@
 //! per-mode, per-sensor and per-frame series of a simulation (and the mode
 //! shapes). A host copies each kind in one piece (the wasm layer makes one
 //! Float64Array of all of it, its rows views of that), and the simulation
-//! writes each row's chunk of samples in place as it is computed.
+//! writes each row's chunk of samples in place as it is computed
+//! ([`Filling`]: without zeroing the buffer first).
 
 use serde::ser::{Serialize, SerializeSeq, Serializer};
 use std::ops::{Index, IndexMut};
@@ -69,6 +70,73 @@ impl Rows {
         // rows of no values have no chunks: they are empty slices
         let count = self.count;
         self.values.chunks_mut(self.width.max(1)).chain(std::iter::repeat_with(|| &mut [][..])).take(count)
+    }
+}
+
+/// [`Rows`] being written, each row from its first value on, a stretch at
+/// a time, without being zeroed first (a simulation's rows are megabytes:
+/// zeroing them costs a pass over memory as long as writing them). Every
+/// value is written once, by [`Filling::extend`], before it can be read;
+/// [`Filling::rows`] requires every row full.
+pub struct Filling {
+    /// capacity count * width, length 0: row j's first `filled[j]` values
+    /// (at j * width) are written, the rest is not
+    values: Vec<f64>,
+    width: usize,
+    filled: Vec<usize>,
+}
+
+impl Filling {
+    /// `count` rows of `width` values, none written yet.
+    pub fn new(count: usize, width: usize) -> Filling {
+        Filling { values: Vec::with_capacity(count * width), width, filled: vec![0; count] }
+    }
+
+    /// Writes the next `len` values of row `j`, the i-th of them `value(i)`.
+    #[inline]
+    pub fn extend(&mut self, j: usize, len: usize, mut value: impl FnMut(usize) -> f64) {
+        Filling::extend_each([self], j, len, |i| [value(i)]);
+    }
+
+    /// Writes the next `len` values of row `j` of each of `fillings` in one
+    /// pass, the i-th of them `values(i)` (one per filling, in order).
+    #[inline]
+    pub fn extend_each<const K: usize>(fillings: [&mut Filling; K], j: usize, len: usize, mut values: impl FnMut(usize) -> [f64; K]) {
+        let mut slots = fillings.map(|f| {
+            let start = f.filled[j];
+            assert!(len <= f.width - start, "row {j} has {} of {} values written: no room for {len} more", start, f.width);
+            f.filled[j] = start + len;
+            &mut f.values.spare_capacity_mut()[j * f.width + start..][..len]
+        });
+        for i in 0..len {
+            let v = values(i);
+            for (slots, v) in slots.iter_mut().zip(v) {
+                slots[i].write(v);
+            }
+        }
+    }
+
+    /// The values of row `j` written so far.
+    pub fn written(&self, j: usize) -> &[f64] {
+        let filled = self.filled[j];
+        // SAFETY: row j's first `filled` values, at j * width within the
+        // allocation's capacity, were each written by `extend` (and the
+        // vector's length stays 0, so nothing else aliases or frees them
+        // while this borrow of self lives)
+        unsafe { std::slice::from_raw_parts(self.values.as_ptr().add(j * self.width), filled) }
+    }
+
+    /// The rows, every one of them written in full (else a caller's error:
+    /// it panics).
+    pub fn rows(mut self) -> Rows {
+        let count = self.filled.len();
+        for (j, &filled) in self.filled.iter().enumerate() {
+            assert_eq!(filled, self.width, "row {j} of {count} has {filled} of {} values written", self.width);
+        }
+        // SAFETY: every row's `width` values, count * width in all (the
+        // capacity), were written by `extend`
+        unsafe { self.values.set_len(count * self.width) };
+        Rows { values: self.values, count, width: self.width }
     }
 }
 
@@ -139,7 +207,40 @@ impl Serialize for Rows {
 
 #[cfg(test)]
 mod tests {
-    use super::Rows;
+    use super::{Filling, Rows};
+
+    /// Rows filled a stretch at a time, in any order of the rows, are the
+    /// rows of those values; reading a row sees what was written so far.
+    #[test]
+    fn filled_rows_are_what_was_written() {
+        let mut f = Filling::new(3, 5);
+        for (start, len) in [(0, 2), (2, 0), (2, 3)] {
+            for j in [2, 0, 1] {
+                f.extend(j, len, |i| (10 * j + start + i) as f64);
+                assert_eq!(f.written(j), (0..start + len).map(|k| (10 * j + k) as f64).collect::<Vec<_>>());
+            }
+        }
+        let rows = f.rows();
+        assert_eq!(rows, Rows::from_rows(&[[0.0, 1.0, 2.0, 3.0, 4.0], [10.0, 11.0, 12.0, 13.0, 14.0], [20.0, 21.0, 22.0, 23.0, 24.0]]));
+        assert_eq!(Filling::new(2, 0).rows(), Rows::from_rows(&[Vec::<f64>::new(), Vec::new()]));
+    }
+
+    #[test]
+    #[should_panic(expected = "row 1 of 2 has 2 of 3 values written")]
+    fn a_row_not_filled_is_refused() {
+        let mut f = Filling::new(2, 3);
+        f.extend(0, 3, |i| i as f64);
+        f.extend(1, 2, |i| i as f64);
+        f.rows();
+    }
+
+    #[test]
+    #[should_panic(expected = "no room for 2 more")]
+    fn a_row_is_not_written_past_its_end() {
+        let mut f = Filling::new(1, 3);
+        f.extend(0, 2, |i| i as f64);
+        f.extend(0, 2, |i| i as f64);
+    }
 
     #[test]
     fn rows_are_the_rows_they_were_made_of() {

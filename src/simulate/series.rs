@@ -7,7 +7,7 @@ use crate::error::InputError;
 use crate::model::modes::Mode;
 use crate::numeric::kernel::{block_product, finite};
 use crate::scenario::{Initial, SimulationSpec};
-use crate::simulate::{Loop, Rows};
+use crate::simulate::{Filling, Loop, Rows};
 use nalgebra::DMatrix;
 use serde::Serialize;
 use std::ops::Range;
@@ -124,6 +124,7 @@ pub fn assemble(lp: &Loop, spec: &SimulationSpec, t: Vec<f64>, errors: &DMatrix<
 pub fn finish(series: ErrorSeries, spec: &SimulationSpec, t: Vec<f64>) -> (Simulation, bool) {
     let ErrorSeries { lp, q, p, error_norm2, lyapunov, mut deflection_error2, mode_error_energy, q_hat, p_hat, mut y, y_hat, finite: built, done, .. } = series;
     debug_assert_eq!(done, t.len());
+    let (mode_error_energy, q_hat, p_hat) = (mode_error_energy.rows(), q_hat.rows(), p_hat.rows());
     let (plant, modes, n) = (lp.plant, lp.modes, lp.n());
     // the plant's modes beyond the observer's
     for (j, row) in q.iter().enumerate().skip(n) {
@@ -189,8 +190,9 @@ fn deflection_field(
 /// delta_j) in balanced coordinates (omega_j Delta_j, delta_j) and the
 /// plant's q_j, p_j, built chunk by chunk of samples in order
 /// ([`ErrorSeries::extend`]: from a whole matrix, or from a propagation's
-/// chunks while they are in cache), each written in place, then made a
-/// [`Simulation`] by [`finish`].
+/// chunks while they are in cache), each written in place (the per-mode
+/// ones without being zeroed first), then made a [`Simulation`] by
+/// [`finish`].
 pub struct ErrorSeries<'a> {
     lp: &'a Loop<'a>,
     scale: &'a [f64],
@@ -200,9 +202,9 @@ pub struct ErrorSeries<'a> {
     lyapunov: Vec<f64>,
     /// sum_j Delta_j^2 (the plant's modes beyond n are added by `finish`)
     deflection_error2: Vec<f64>,
-    mode_error_energy: Rows,
-    q_hat: Rows,
-    p_hat: Rows,
+    mode_error_energy: Filling,
+    q_hat: Filling,
+    p_hat: Filling,
     /// per sensor, sum_{j<n} c_sj q_j (the plant's modes beyond n are added
     /// by `finish`), and y_hat = sum_{j<n} c_sj q_hat_j
     y: Rows,
@@ -230,9 +232,9 @@ impl<'a> ErrorSeries<'a> {
             error_norm2: vec![0.0; samples],
             lyapunov: vec![0.0; samples],
             deflection_error2: vec![0.0; samples],
-            mode_error_energy: Rows::zeros(n, samples),
-            q_hat: Rows::zeros(n, samples),
-            p_hat: Rows::zeros(n, samples),
+            mode_error_energy: Filling::new(n, samples),
+            q_hat: Filling::new(n, samples),
+            p_hat: Filling::new(n, samples),
             y: Rows::zeros(sensors, samples),
             y_hat: Rows::zeros(sensors, samples),
             finite: true,
@@ -267,10 +269,9 @@ impl<'a> ErrorSeries<'a> {
             for (j, &lambda) in lambda.iter().enumerate() {
                 let (dq, dp) = (column(2 * j), column(2 * j + 1));
                 let (qj, pj) = (&self.q[j][samples.clone()], &self.p[j][samples.clone()]);
-                let (energy, q_hat, p_hat) = (&mut self.mode_error_energy[j][samples.clone()], &mut self.q_hat[j][samples.clone()], &mut self.p_hat[j][samples.clone()]);
                 let mode = ErrorMode { inverse_omega: 1.0 / self.scale[2 * j], lambda, kappa, m };
-                mode.series(dq, dp, qj, pj, [energy, q_hat, p_hat], [norm2, v, deflection]);
-                let (energy, q_hat, p_hat) = (&self.mode_error_energy[j][samples.clone()], &self.q_hat[j][samples.clone()], &self.p_hat[j][samples.clone()]);
+                mode.series(j, dq, dp, qj, pj, [&mut self.mode_error_energy, &mut self.q_hat, &mut self.p_hat], [norm2, v, deflection]);
+                let (energy, q_hat, p_hat) = (&self.mode_error_energy.written(j)[samples.clone()], &self.q_hat.written(j)[samples.clone()], &self.p_hat.written(j)[samples.clone()]);
                 for (sensor, (y, y_hat)) in self.y.iter_mut().zip(self.y_hat.iter_mut()).enumerate() {
                     let c = c[(j, sensor)];
                     add_scaled(&mut y[samples.clone()], c, qj);
@@ -304,28 +305,26 @@ struct ErrorMode {
 }
 
 impl ErrorMode {
-    /// One pass over a chunk of samples (slices as arguments, so that it
-    /// vectorises without checks of overlap): from the balanced error
+    /// Mode `j`'s next chunk of samples (slices as arguments, so that the
+    /// passes vectorise without checks of overlap): from the balanced error
     /// (omega Delta, delta) and the plant's q, p, the mode's error energy
-    /// and estimate (q_hat, p_hat) into `out`, its shares added to the
-    /// totals (error_norm2, V, the deflection error), each value the
-    /// expression of the series' definition.
+    /// and estimate (q_hat, p_hat) appended to its rows of `out`, its
+    /// shares added to the totals (error_norm2, V, the deflection error),
+    /// each value the expression of the series' definition.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn series(&self, dq: &[f64], dp: &[f64], q: &[f64], p: &[f64], out: [&mut [f64]; 3], totals: [&mut [f64]; 3]) {
+    fn series(&self, j: usize, dq: &[f64], dp: &[f64], q: &[f64], p: &[f64], out: [&mut Filling; 3], totals: [&mut [f64]; 3]) {
         let [energy, q_hat, p_hat] = out;
         let [norm2, v, deflection] = totals;
-        let n = dq.len();
-        let (dp, q, p, energy, q_hat, p_hat, norm2, v, deflection) = (&dp[..n], &q[..n], &p[..n], &mut energy[..n], &mut q_hat[..n], &mut p_hat[..n], &mut norm2[..n], &mut v[..n], &mut deflection[..n]);
-        for k in 0..n {
-            let (dq, dp) = (dq[k] * self.inverse_omega, dp[k]);
+        let (n, io) = (dq.len(), self.inverse_omega);
+        let (dp, q, p, norm2, v, deflection) = (&dp[..n], &q[..n], &p[..n], &mut norm2[..n], &mut v[..n], &mut deflection[..n]);
+        Filling::extend_each([energy, q_hat, p_hat], j, n, |k| {
+            let (dq, dp) = (dq[k] * io, dp[k]);
             let e = error_energy(self.kappa, self.m, dq, dp);
-            energy[k] = e;
             norm2[k] += e;
             v[k] += 0.5 * (dp * dp + self.lambda * dq * dq);
             deflection[k] += dq * dq;
-            q_hat[k] = q[k] - dq;
-            p_hat[k] = p[k] - dp;
-        }
+            [e, q[k] - dq, p[k] - dp]
+        });
     }
 }

@@ -38,7 +38,7 @@ use crate::numeric::kernel::multiply_columns;
 use crate::scenario::Signal;
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::series::{initial_error, time_grid};
-use crate::simulate::{Loop, Rows, Run};
+use crate::simulate::{Filling, Loop, Rows, Run};
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -287,8 +287,8 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
     let growth: Vec<C64> = chosen.iter().map(|l| (l * h).exp()).collect();
     let mut z = coefficients;
     let stored = if all { total } else { 0 };
-    let mut q = Rows::zeros(stored, samples);
-    let mut p = Rows::zeros(stored, samples);
+    let mut q = Filling::new(stored, samples);
+    let mut p = Filling::new(stored, samples);
     let mut errors = DMatrix::zeros(samples, 2 * n);
     let mut block = vec![0.0; width * BLOCK];
     let mut states = vec![0.0; rows * BLOCK];
@@ -319,25 +319,19 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, wanted: Wanted) -> Op
             }
         }
         multiply_columns(v_read, &block[..width * count], &mut states[..rows * count]);
-        for b in 0..count {
-            let k = start + b;
-            let x = &states[b * rows..(b + 1) * rows];
-            if !all {
-                for (r, x) in x.iter().enumerate() {
-                    errors[(k, r)] = *x;
-                }
-                continue;
-            }
-            for j in 0..total {
-                let row = if j < n { 2 * j } else { 4 * n + 2 * (j - n) };
-                q[j][k] = x[row] * inverse_omega[j];
-                p[j][k] = x[row + 1];
-            }
-            for (r, x) in x[2 * n..4 * n].iter().enumerate() {
-                errors[(k, r)] = *x;
+        let states = &states[..rows * count];
+        for (j, &inverse_omega) in inverse_omega.iter().enumerate().take(stored) {
+            let row = if j < n { 2 * j } else { 4 * n + 2 * (j - n) };
+            q.extend(j, count, |b| states[b * rows + row] * inverse_omega);
+            p.extend(j, count, |b| states[b * rows + row + 1]);
+        }
+        let first_error = if all { 2 * n } else { 0 };
+        for (b, x) in states.chunks_exact(rows).enumerate() {
+            for (r, x) in x[first_error..first_error + 2 * n].iter().enumerate() {
+                errors[(start + b, r)] = *x;
             }
         }
         start += count;
     }
-    Some(States { q, p, errors })
+    Some(States { q: q.rows(), p: p.rows(), errors })
 }
