@@ -76,7 +76,8 @@ impl Rows {
 /// [`Rows`] being written, each row from its first value on, a stretch at
 /// a time, without being zeroed first (a simulation's rows are megabytes:
 /// zeroing them costs a pass over memory as long as writing them). Every
-/// value is written once, by [`Filling::extend`], before it can be read;
+/// value is written once, by [`Filling::extend`] or
+/// [`Filling::extend_each`], before it can be read;
 /// [`Filling::rows`] requires every row full.
 pub struct Filling {
     /// capacity count * width, length 0: row j's first `filled[j]` values
@@ -102,17 +103,21 @@ impl Filling {
     /// pass, the i-th of them `values(i)` (one per filling, in order).
     #[inline]
     pub fn extend_each<const K: usize>(fillings: [&mut Filling; K], j: usize, len: usize, mut values: impl FnMut(usize) -> [f64; K]) {
-        let mut slots = fillings.map(|f| {
-            let start = f.filled[j];
-            assert!(len <= f.width - start, "row {j} has {} of {} values written: no room for {len} more", start, f.width);
-            f.filled[j] = start + len;
-            &mut f.values.spare_capacity_mut()[j * f.width + start..][..len]
+        let mut rows = fillings.map(|f| {
+            let Filling { values, width, filled } = f;
+            let start = filled[j];
+            assert!(len <= *width - start, "row {j} has {start} of {width} values written: no room for {len} more");
+            (&mut values.spare_capacity_mut()[j * *width + start..][..len], &mut filled[j])
         });
         for i in 0..len {
             let v = values(i);
-            for (slots, v) in slots.iter_mut().zip(v) {
+            for ((slots, _), v) in rows.iter_mut().zip(v) {
                 slots[i].write(v);
             }
+        }
+        // counted as written once they are (not if `values` panics)
+        for (_, filled) in rows {
+            *filled += len;
         }
     }
 
@@ -120,7 +125,7 @@ impl Filling {
     pub fn written(&self, j: usize) -> &[f64] {
         let filled = self.filled[j];
         // SAFETY: row j's first `filled` values, at j * width within the
-        // allocation's capacity, were each written by `extend` (and the
+        // allocation's capacity, were each written by `extend_each` (and the
         // vector's length stays 0, so nothing else aliases or frees them
         // while this borrow of self lives)
         unsafe { std::slice::from_raw_parts(self.values.as_ptr().add(j * self.width), filled) }
@@ -133,8 +138,8 @@ impl Filling {
         for (j, &filled) in self.filled.iter().enumerate() {
             assert_eq!(filled, self.width, "row {j} of {count} has {filled} of {} values written", self.width);
         }
-        // SAFETY: every row's `width` values, count * width in all (the
-        // capacity), were written by `extend`
+        // SAFETY: every row's `width` values, count * width in all (within
+        // the capacity), were written by `extend_each`
         unsafe { self.values.set_len(count * self.width) };
         Rows { values: self.values, count, width: self.width }
     }
@@ -223,6 +228,23 @@ mod tests {
         let rows = f.rows();
         assert_eq!(rows, Rows::from_rows(&[[0.0, 1.0, 2.0, 3.0, 4.0], [10.0, 11.0, 12.0, 13.0, 14.0], [20.0, 21.0, 22.0, 23.0, 24.0]]));
         assert_eq!(Filling::new(2, 0).rows(), Rows::from_rows(&[Vec::<f64>::new(), Vec::new()]));
+    }
+
+    /// Rows filled together get their own values; a pass that panics
+    /// leaves its stretch unwritten.
+    #[test]
+    fn rows_filled_together_are_each_their_own() {
+        let (mut a, mut b) = (Filling::new(2, 4), Filling::new(2, 4));
+        for j in 0..2 {
+            Filling::extend_each([&mut a, &mut b], j, 4, |i| [(j * 4 + i) as f64, -((j * 4 + i) as f64)]);
+        }
+        assert_eq!(a.rows().as_slice(), &[0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        assert_eq!(b.rows().as_slice(), &[-0.0, -1.0, -2.0, -3.0, -4.0, -5.0, -6.0, -7.0]);
+        let mut c = Filling::new(1, 4);
+        c.extend(0, 1, |_| 9.0);
+        let unwound = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| c.extend(0, 3, |i| if i < 2 { 1.0 } else { panic!("the third value") })));
+        assert!(unwound.is_err());
+        assert_eq!(c.written(0), &[9.0]);
     }
 
     #[test]
