@@ -211,7 +211,8 @@ pub struct ErrorSeries<'a> {
     y_hat: Rows,
     /// every value above is finite (y: its sum over the first n modes)
     finite: bool,
-    /// the samples written so far (each series is zero beyond them)
+    /// the samples written so far (the totals and outputs are zero beyond
+    /// them, the per-mode rows end there)
     done: usize,
 }
 
