@@ -129,3 +129,28 @@ fn numbers_are_read_exactly_and_null_means_the_default() {
     let default = outcome(r#"{"simulation": false}"#).expect("defaults");
     assert_eq!(with_null.eigenvalues, default.eigenvalues);
 }
+
+/// Issue 34, 5: a strain patch three ulps wide read c_1 = 0 and c_3 75 %
+/// off, the difference of two nearly equal slopes. Its coefficient is the
+/// integral of W'' over the patch: W''(mid) (to - from) to rounding, and a
+/// wide patch's is the slopes' difference, which does not cancel there.
+#[test]
+fn a_narrow_patch_reads_the_integral_of_the_curvature_over_it() {
+    let (from, to) = (0.19033363487103294_f64, 0.19033363487103297_f64);
+    let text = format!(r#"{{"sensors": [{{"kind": "displacement"}}, {{"kind": "strain_patch", "from": {from}, "to": {to}}}], "actuators": [{{"kind": "piezo_patch", "from": {from}, "to": {to}}}], "simulation": false}}"#);
+    let a = outcome(&text).expect("a narrow patch");
+    let model = beam_observer::Model::new(&common::scenario(&text).beam, 6);
+    for (j, mode) in model.modes.iter().enumerate() {
+        let reference = mode.shape(0.5 * (from + to)).ddw * (to - from);
+        assert!(common::relative(a.modes[j].c[1], reference) < 1e-12, "mode {}: c = {:e}, W'' d = {reference:e}", j + 1, a.modes[j].c[1]);
+        assert!(common::relative(a.modes[j].b[1], reference) < 1e-12, "mode {}: b = {:e}", j + 1, a.modes[j].b[1]);
+    }
+    // wide patches, on one side of l0 and across it: the slopes' difference
+    for (from, to) in [(0.2, 0.4), (1.0, 1.8), (0.0, 1.875), (1.3, 1.5)] {
+        for mode in &model.modes {
+            let direct = mode.shape(to).dw - mode.shape(from).dw;
+            let scale = mode.amplitude * mode.wavenumber();
+            assert!((mode.slope_difference(from, to) - direct).abs() < 1e-13 * scale, "[{from}, {to}], mode {}", mode.index);
+        }
+    }
+}

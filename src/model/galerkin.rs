@@ -56,7 +56,7 @@ pub fn sensor_coefficient(mode: &Mode, sensor: &Sensor, l0: f64) -> f64 {
     match *sensor {
         Sensor::Displacement { at } => displacement(mode, at, l0),
         Sensor::Strain { at } => mode.shape(at).ddw,
-        Sensor::StrainPatch { from, to } => mode.shape(to).dw - mode.shape(from).dw,
+        Sensor::StrainPatch { from, to } => mode.slope_difference(from, to),
     }
 }
 
@@ -80,7 +80,7 @@ pub fn input_coefficients(mode: &Mode, l0: f64, actuators: &[Actuator]) -> Vec<f
     b.push(displacement(mode, l0, l0));
     for actuator in actuators {
         match *actuator {
-            Actuator::PiezoPatch { from, to } => b.push(mode.shape(to).dw - mode.shape(from).dw),
+            Actuator::PiezoPatch { from, to } => b.push(mode.slope_difference(from, to)),
         }
     }
     b

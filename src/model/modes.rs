@@ -80,9 +80,16 @@ struct Green {
 impl Green {
     /// (s, s1, t, t1): s1 = ds/dxi / theta, t1 = dt/dxi / theta.
     fn parts(&self, x: f64) -> (f64, f64, f64, f64) {
+        self.parts_on(x, x <= self.l0)
+    }
+
+    /// [`Green::parts`] by the formula of one side of l0 (`left`: x <= l0),
+    /// wherever x is: s1 and t1 are each discontinuous at l0, s1 - t1 is
+    /// not.
+    fn parts_on(&self, x: f64, left: bool) -> (f64, f64, f64, f64) {
         let th = self.theta;
         let (sx, cx) = (sin_n_pi(self.n, x, self.l), cos_n_pi(self.n, x, self.l));
-        if x <= self.l0 {
+        if left {
             // sin, cos(theta x / l) from n pi x / l (reduced) and delta x / l
             let (sd, cd) = (self.delta * (x / self.l)).sin_cos();
             let (sin_u, cos_u) = (sx * cd + cx * sd, cx * cd - sx * sd);
@@ -107,6 +114,26 @@ impl Green {
             let t1 = -decay * self.one_a * (1.0 + e2v) / self.two_one_l;
             (s, s1, t, t1)
         }
+    }
+}
+
+impl Green {
+    /// W'(to) - W'(from) with from and to on one side of l0
+    /// ([`Mode::slope_difference`]): with k = theta / l, d = to - from and
+    /// s, t the parts at the midpoint, Delta s1 = -2 s sin(k d / 2) and
+    /// Delta t1 = 2 t sinh(k d / 2) on either side; a patch wider than 1 / k
+    /// takes the hyperbolic part's difference directly (its two ends differ
+    /// by more than a factor e^(1/2) there, and sinh(k d / 2) would
+    /// overflow for the high modes).
+    fn slope_difference(&self, from: f64, to: f64) -> f64 {
+        let k = self.theta / self.l;
+        let half = 0.5 * k * (to - from);
+        let mid = 0.5 * (from + to);
+        let left = mid <= self.l0;
+        let (s, _, t, _) = self.parts_on(mid, left);
+        let ds1 = -2.0 * s * half.sin();
+        let dt1 = if half < 0.5 { 2.0 * t * half.sinh() } else { self.parts_on(to, left).3 - self.parts_on(from, left).3 };
+        self.scale * k * (ds1 - dt1)
     }
 }
 
@@ -169,6 +196,33 @@ impl Mode {
                 let (s, s1, t, t1) = g.parts(x);
                 let k = g.theta / g.l;
                 Shape { w: g.scale * (s - t), dw: g.scale * k * (s1 - t1), ddw: -g.scale * k * k * (s + t) }
+            }
+        }
+    }
+
+    /// W_j'(to) - W_j'(from) for from <= to, the integral of W_j'' over a
+    /// patch, without the cancellation of two nearly equal slopes: on each
+    /// side of l0 (W' is continuous there, W''' is not) the trigonometric
+    /// part's difference is cos a - cos b = -2 sin((a + b)/2) sin((a - b)/2)
+    /// and the hyperbolic part's cosh a - cosh b = 2 sinh((a + b)/2)
+    /// sinh((a - b)/2), the midpoint's sine read off the mode's own reduced
+    /// shape. A patch of width d has it to the relative accuracy of
+    /// W''(mid) d, however small d is.
+    pub fn slope_difference(&self, from: f64, to: f64) -> f64 {
+        debug_assert!(from <= to);
+        match &self.form {
+            Form::Sine { n, amplitude, l } => {
+                let k = *n as f64 * std::f64::consts::PI / l;
+                // W' = A k cos(k x): -2 A k sin(k mid) sin(k d / 2)
+                let mid = 0.5 * (from + to);
+                -2.0 * k * amplitude * sin_n_pi(*n, mid, *l) * (0.5 * k * (to - from)).sin()
+            }
+            Form::Green(g) => {
+                if from < g.l0 && g.l0 < to {
+                    g.slope_difference(g.l0, to) + g.slope_difference(from, g.l0)
+                } else {
+                    g.slope_difference(from, to)
+                }
             }
         }
     }

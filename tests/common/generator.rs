@@ -190,7 +190,30 @@ pub fn legal(r: &mut Rng) -> Value {
         let from = r.log(1e-3, 1e4);
         s.insert("frequency".into(), json!({"from": from, "to": from * r.log(2.0, 1e5), "points": r.int(2, 300)}));
     }
+    // drawn after everything else (issue 34, 5): a strain patch and a piezo
+    // patch a few ulps to 1e-6 of l wide, where the coefficient is the
+    // difference of two nearly equal slopes
+    if r.chance(0.1) {
+        let patch = narrow_patch(r, l);
+        let sensors = s.entry("sensors").or_insert_with(|| json!([{"kind": "displacement"}]));
+        sensors.as_array_mut().expect("sensors").push(json!({"kind": "strain_patch", "from": patch.0, "to": patch.1}));
+        if let Some(gamma) = s["observer"]["gamma"].as_array_mut() {
+            gamma.push(json!(r.log(1e-3, 1e6)));
+        }
+    }
+    if r.chance(0.1) && s.get("control").is_none_or(|c| c["kind"] == "lqr") {
+        let patch = narrow_patch(r, l);
+        let actuators = s.entry("actuators").or_insert_with(|| json!([]));
+        actuators.as_array_mut().expect("actuators").push(json!({"kind": "piezo_patch", "from": patch.0, "to": patch.1}));
+    }
     Value::Object(s)
+}
+
+/// A patch [from, to] on [0, l] a few ulps to 1e-6 of l wide.
+fn narrow_patch(r: &mut Rng, l: f64) -> (f64, f64) {
+    let from = position(r, l, true).min(0.999 * l);
+    let to = if r.chance(0.5) { ulps(from, r.int(1, 64) as i64) } else { from + l * r.log(1e-15, 1e-6) };
+    (from, to.min(l))
 }
 
 /// Rayleigh damping (issue 21): zeta of 1e-4 to 2e-2 at the first modes,

@@ -116,6 +116,7 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             return Err("a closed-loop response without feedback, or none with it".into());
         }
     }
+    patches_against_quadrature(text, a)?;
     // every number finite: serde writes a NaN or an infinity as null, and
     // null is legitimate only where the documentation says so
     let value = serde_json::to_value(a).map_err(|e| e.to_string())?;
@@ -203,6 +204,49 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
         match best {
             Some(i) if (reference[i] - z).norm() <= 1e-7 * size => free[i] = false,
             _ => return Err(format!("the loop eigenvalue {z} has no dense twin within {:.1e} (counted twice, or not an eigenvalue)", 1e-7 * size)),
+        }
+    }
+    Ok(())
+}
+
+/// A patch's coefficient W_j'(to) - W_j'(from) is the integral of W_j''
+/// over the patch: for the narrow patches (k d < 1e-2, where two nearly equal
+/// slopes cancel) against Simpson's rule on W'' (split at l0, where W'''
+/// jumps), to 1e-9 of the coefficient's scale W'' d (issue 34, 5: a patch
+/// 3 ulps wide had c_1 = 0 and c_3 75 % off).
+fn patches_against_quadrature(text: &str, a: &Analysis) -> Result<(), String> {
+    use beam_observer::model::galerkin::{Actuator, Sensor};
+    let scenario = beam_observer::scenario::Scenario::from_text(text).map_err(|e| e.to_string())?;
+    let mut patches: Vec<(String, usize, f64, f64)> = Vec::new();
+    for (s, sensor) in scenario.sensors.iter().enumerate() {
+        if let Sensor::StrainPatch { from, to } = *sensor {
+            patches.push((format!("c[{s}]"), s, from, to));
+        }
+    }
+    for (i, Actuator::PiezoPatch { from, to }) in scenario.actuators.iter().enumerate() {
+        patches.push((format!("b[{}]", i + 1), i + 1, *from, *to));
+    }
+    let count = a.modes.len().min(12);
+    if patches.is_empty() || count == 0 {
+        return Ok(());
+    }
+    let model = beam_observer::Model::new(&scenario.beam, count);
+    let l0 = scenario.beam.l0;
+    for (name, index, from, to) in patches {
+        for (j, mode) in model.modes.iter().enumerate() {
+            let k = mode.wavenumber();
+            let d = to - from;
+            if !(k * d < 1e-2) {
+                continue;
+            }
+            let ddw = |x: f64| mode.shape(x).ddw;
+            let integral = |a: f64, b: f64| if b > a { super::simpson(ddw, a, b, 8) } else { 0.0 };
+            let reference = if from < l0 && l0 < to { integral(from, l0) + integral(l0, to) } else { integral(from, to) };
+            let reported = if name.starts_with('c') { a.modes[j].c[index] } else { a.modes[j].b[index] };
+            let scale = mode.amplitude * k * k * d;
+            if !((reported - reference).abs() <= 1e-9 * scale) {
+                return Err(format!("mode {}: {name} = {reported:e} for a patch [{from}, {to}], its integral of W'' {reference:e}", j + 1));
+            }
         }
     }
     Ok(())
