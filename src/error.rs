@@ -25,3 +25,11 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// A number as a message prints it: the shortest decimal that reads back
+/// as the same double, in exponent form outside [1e-5, 1e16) (so that
+/// 1e-300 and 1e308 are not 300 digits long).
+pub fn short(x: f64) -> String {
+    let size = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&size) { format!("{x}") } else { format!("{x:e}") }
+}

@@ -268,3 +268,34 @@ fn a_zero_next_to_a_frequency_of_the_bare_beam_is_found_once() {
     let pinned = Beam { l: 9.571362590771521, l0: 6.2384605832659945, ..Beam::paper() }.pinned_eigenvalue(51).sqrt();
     assert!((pinned - z).abs() < 0.5, "the bare beam's 51st frequency {pinned} is next to it");
 }
+
+/// The loop's response from u_ext to y (docs/scenario.md: C_l (i omega I -
+/// M)^-1 B_l of the dense loop over plant_modes) against mpmath's 60-digit
+/// solve of that loop (tests/fixtures/closed_loop_reference.py) on and next
+/// to the plant's resonances, where T(s) is infinite or huge, and next to
+/// the paper observer's slow poles (issue 34, 1: NaN for whole pairs;
+/// issue 40, 2: off near resonances): each value within 1e-9 of the
+/// largest of its sensor's row at that frequency (the rounding of the
+/// model's numbers, moved by the loop's conditioning), never NaN.
+#[test]
+fn the_closed_loop_response_agrees_with_a_high_precision_solve_next_to_resonances() {
+    let fixture: Value = serde_json::from_str(include_str!("fixtures/closed-loop-reference.json")).expect("fixture");
+    let mut worst = 0.0f64;
+    for case in fixture["cases"].as_array().expect("cases") {
+        let text = case["scenario"].to_string();
+        let f = run(&text).frequency.expect("frequency");
+        for (k, point) in case["response"].as_array().expect("response").iter().enumerate() {
+            for (s, row) in point.as_array().expect("sensors").iter().enumerate() {
+                let reference: Vec<C64> = row.as_array().expect("inputs").iter().map(|z| C64::new(z[0].as_f64().unwrap(), z[1].as_f64().unwrap())).collect();
+                let largest = reference.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                for (i, want) in reference.iter().enumerate() {
+                    let got = value(&f, "closed_loop", s, i, k);
+                    let error = (got - want).norm() / largest.max(f64::MIN_POSITIVE);
+                    worst = worst.max(error);
+                    assert!(error <= 1e-9, "{text}\n  omega {}: y[{s}][{i}] = {got}, the 60-digit solve's {want} ({error:e} of {largest:e})", f.omega[k]);
+                }
+            }
+        }
+    }
+    eprintln!("closed loop: worst error {worst:e} of the row's largest");
+}

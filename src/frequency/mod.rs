@@ -175,7 +175,9 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
             }
         }
         if let (Some(response), Some(closed)) = (&response, closed.as_mut()) {
-            let t = response.at(s);
+            let Some(t) = response.at(s) else {
+                return Err(InputError::new("frequency", format!("the closed loop has a pole on the imaginary axis at omega = {} rad/s, on the grid: its response is infinite there; move frequency.from or frequency.to, or add damping", crate::error::short(w))));
+            };
             for si in 0..count {
                 for ii in 0..m {
                     closed[si][ii].re.push(t[(si, ii)].re);
@@ -190,50 +192,194 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
     Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed, searched_to })
 }
 
-/// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin model.
+/// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin
+/// model (a mode neither moved nor seen adds nothing, on its pole too).
 fn modal(model: &Galerkin, sensor: usize, input: usize, s: C64, count: usize) -> C64 {
-    (0..count).map(|j| (s * s + model.damping[j] * s + model.lambda[j]).inv() * (model.c[(j, sensor)] * model.b[(j, input)])).sum()
+    (0..count).map(|j| (model.c[(j, sensor)] * model.b[(j, input)], j)).filter(|(cb, _)| *cb != 0.0).map(|(cb, j)| oscillator(s, model.damping[j], model.lambda[j]).inv() * cb).sum()
 }
 
-/// The loop's response from u_ext to y (sensors x inputs): the plant's
-/// T(s) (plant_modes modes), the observer z_hat = (sI - M)^-1 (B u + F y)
-/// of the first N, M = A - FC, u = u_ext - K z_hat: y = T (I + K X)^-1 u_ext
-/// with X = (sI - M)^-1 (B + F T). M is brought to Hessenberg form once, so
-/// that each frequency costs O(N^2) ([`Shifted`]).
+/// s^2 + d s + lambda, its real part lambda - Im(s)^2 + Re(s) (Re(s) + d)
+/// with lambda - Im(s)^2 rounded once (a fused multiply-add): next to a
+/// resonance it is the small difference of two large numbers, and on the
+/// grid s = i omega it is then correctly rounded (1e-12 off omega_j, the
+/// plain sum kept 4 of its digits).
+pub(crate) fn oscillator(s: C64, d: f64, lambda: f64) -> C64 {
+    C64::new(s.re.mul_add(s.re + d, (-s.im).mul_add(s.im, lambda)), s.im * (2.0 * s.re + d))
+}
+
+/// The loop's response from u_ext to y (sensors x inputs), C_l (sI -
+/// M_loop)^-1 B_l of the dense loop over plant_modes (docs/scenario.md),
+/// evaluated in the coordinates where nothing in it is large:
+///
+/// - the observer's error e = x_N - z_hat, in the balanced coordinates
+///   (omega_j e_q, e_p) of `model::balanced` (an entry of size lambda_j
+///   would make sI - M singular to working precision), obeys e' = M e -
+///   F y_R: only the residual modes' output y_R = sum_(j >= N) c_j q_j
+///   drives it, so without spillover e = 0 and (sI - M)^-1 is never
+///   formed at the observer's slow poles (the loop does not see them from
+///   u_ext);
+/// - u = u_ext - K x_N + K e, and each plant mode q_j = b_j^T u / d_j(s),
+///   d_j(s) = s^2 + d_j s + lambda_j;
+/// - the modes next to their resonance (|d_j(s)| < lambda_j / 2) stay
+///   unknowns of a small bordered system (d_j q_j - b_j^T u = 0) instead of
+///   being divided by d_j(s), so that a resonance on the grid, undamped or
+///   lightly damped, gives the loop's finite value without cancellation;
+///   the others are summed into T(s) and K's share of them.
+///
+/// M = A - FC is brought to Hessenberg form once, so that each frequency
+/// costs O(N^2) per column ([`Shifted`]) and a sum over the plant's modes.
 struct LoopResponse<'a> {
     parts: &'a LoopParts<'a>,
-    shifted: Shifted,
-    /// Q^T B and Q^T F (B in the p rows, F in the q rows)
-    qb: DMatrix<f64>,
+    /// the observer's modes N
+    n: usize,
+    /// the error matrix in balanced coordinates, reduced; None without
+    /// spillover (e = 0)
+    shifted: Option<Shifted>,
+    /// Q^T F_x (F_x = D F: omega_j f_j in the q rows)
     qf: DMatrix<f64>,
+    /// K_x = K D^-1 (inputs x 2N)
+    k_x: DMatrix<f64>,
 }
 
 impl<'a> LoopResponse<'a> {
     fn new(parts: &'a LoopParts<'a>) -> Self {
         let plant = parts.plant;
         let n = parts.observer.f.nrows();
-        let model = plant.truncated(n);
-        let shifted = Shifted::new(crate::estimate::observer::error_matrix(&model, &parts.observer.f));
-        let b = DMatrix::from_fn(2 * n, plant.inputs(), |r, i| if r % 2 == 1 { model.b[(r / 2, i)] } else { 0.0 });
-        let f = DMatrix::from_fn(2 * n, plant.sensors(), |r, a| if r % 2 == 0 { parts.observer.f[(r / 2, a)] } else { 0.0 });
-        let (qb, qf) = (shifted.reduce(&b), shifted.reduce(&f));
-        LoopResponse { parts, shifted, qb, qf }
+        let omega: Vec<f64> = plant.lambda[..n].iter().map(|l| l.sqrt()).collect();
+        let k_x = DMatrix::from_fn(plant.inputs(), 2 * n, |i, col| if col % 2 == 0 { parts.gain[(i, col)] / omega[col / 2] } else { parts.gain[(i, col)] });
+        let f_x = DMatrix::from_fn(2 * n, plant.sensors(), |r, a| if r % 2 == 0 { omega[r / 2] * parts.observer.f[(r / 2, a)] } else { 0.0 });
+        let spillover = plant.modes() > n;
+        let (shifted, qf) = if spillover {
+            let model = plant.truncated(n);
+            let shifted = Shifted::new(balanced_error_matrix(&model, &parts.observer.f, &omega));
+            let qf = shifted.reduce(&f_x);
+            (Some(shifted), qf)
+        } else {
+            (None, f_x)
+        };
+        LoopResponse { parts, n, shifted, qf, k_x }
     }
 
-    fn at(&self, s: C64) -> DMatrix<C64> {
+    /// The response at s; None where the loop itself is singular there (a
+    /// pole of the closed loop on the grid).
+    fn at(&self, s: C64) -> Option<DMatrix<C64>> {
         let plant = self.parts.plant;
-        let (sensors, inputs) = (plant.sensors(), plant.inputs());
-        let t = DMatrix::from_fn(sensors, inputs, |a, b| modal(plant, a, b, s, plant.modes()));
-        let rhs = self.qb.map(|v| C64::new(v, 0.0)) + self.qf.map(|v| C64::new(v, 0.0)) * &t;
-        let Some(y) = self.shifted.solve(s, rhs) else { return DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)) };
-        let x = self.shifted.expand(&y);
-        let mut inner = self.parts.gain.map(|v| C64::new(v, 0.0)) * x;
-        for i in 0..inputs {
-            inner[(i, i)] += C64::new(1.0, 0.0);
+        let gain = self.parts.gain;
+        let (sensors, inputs, n) = (plant.sensors(), plant.inputs(), self.n);
+        let zero = C64::new(0.0, 0.0);
+        // T over the modes divided out, T_R its residual part, G = K's share
+        let mut t = DMatrix::from_element(sensors, inputs, zero);
+        let mut t_r = DMatrix::from_element(sensors, inputs, zero);
+        let mut g = DMatrix::from_element(inputs, inputs, zero);
+        let mut kept: Vec<(usize, C64)> = Vec::new();
+        for j in 0..plant.modes() {
+            let driven = (0..inputs).any(|i| plant.b[(j, i)] != 0.0);
+            let seen = j < n || (0..sensors).any(|a| plant.c[(j, a)] != 0.0);
+            if !(driven && seen) {
+                continue;
+            }
+            let d = oscillator(s, plant.damping[j], plant.lambda[j]);
+            if d.norm() < 0.5 * plant.lambda[j] {
+                kept.push((j, d));
+                continue;
+            }
+            let inverse = d.inv();
+            for i in 0..inputs {
+                let bi = inverse * plant.b[(j, i)];
+                for a in 0..sensors {
+                    let term = bi * plant.c[(j, a)];
+                    t[(a, i)] += term;
+                    if j >= n {
+                        t_r[(a, i)] += term;
+                    }
+                }
+                if j < n {
+                    for r in 0..inputs {
+                        g[(r, i)] += bi * (gain[(r, 2 * j)] + s * gain[(r, 2 * j + 1)]);
+                    }
+                }
+            }
         }
-        match inner.lu().try_inverse() {
-            Some(inverse) => t * inverse,
-            None => DMatrix::from_element(sensors, inputs, C64::new(f64::NAN, 0.0)),
+        // e = -(sI - M)^-1 F_x (T_R u + sum over the kept residual modes of c_j q_j)
+        let residual_kept: Vec<usize> = (0..kept.len()).filter(|&k| kept[k].0 >= n).collect();
+        let mut ke_u = DMatrix::from_element(inputs, inputs, zero);
+        let mut ke_q = DMatrix::from_element(inputs, kept.len(), zero);
+        if let Some(shifted) = &self.shifted {
+            let columns = inputs + residual_kept.len();
+            let mut y = DMatrix::from_element(sensors, columns, zero);
+            y.columns_mut(0, inputs).copy_from(&t_r);
+            for (c, &k) in residual_kept.iter().enumerate() {
+                for a in 0..sensors {
+                    y[(a, inputs + c)] = C64::new(plant.c[(kept[k].0, a)], 0.0);
+                }
+            }
+            let rhs = self.qf.map(|v| C64::new(v, 0.0)) * y;
+            let e = shifted.expand(&shifted.solve(s, rhs)?);
+            // K_x e = -K_x (sI - M)^-1 F_x (...)
+            let ke = -(self.k_x.map(|v| C64::new(v, 0.0)) * e);
+            ke_u.copy_from(&ke.columns(0, inputs));
+            for (c, &k) in residual_kept.iter().enumerate() {
+                ke_q.set_column(k, &ke.column(inputs + c));
+            }
+        }
+        // the bordered system in (u, q_kept): u + K x_N - K e = u_ext and
+        // d_j q_j - b_j^T u = 0, each row scaled to its largest entry
+        let size = inputs + kept.len();
+        let mut m = DMatrix::from_element(size, size, zero);
+        let mut rhs = DMatrix::from_element(size, inputs, zero);
+        for r in 0..inputs {
+            for i in 0..inputs {
+                m[(r, i)] = g[(r, i)] - ke_u[(r, i)];
+            }
+            m[(r, r)] += C64::new(1.0, 0.0);
+            rhs[(r, r)] = C64::new(1.0, 0.0);
+        }
+        for (k, &(j, d)) in kept.iter().enumerate() {
+            for r in 0..inputs {
+                m[(r, inputs + k)] = if j < n { gain[(r, 2 * j)] + s * gain[(r, 2 * j + 1)] } else { zero } - ke_q[(r, k)];
+                m[(inputs + k, r)] = C64::new(-plant.b[(j, r)], 0.0);
+            }
+            m[(inputs + k, inputs + k)] = d;
+        }
+        for row in 0..size {
+            let largest = (0..size).map(|c| m[(row, c)].norm()).fold(0.0, f64::max);
+            if largest > 0.0 {
+                let scale = 1.0 / largest;
+                for c in 0..size {
+                    m[(row, c)] *= scale;
+                }
+                for c in 0..inputs {
+                    rhs[(row, c)] *= scale;
+                }
+            }
+        }
+        let x = m.lu().solve(&rhs)?;
+        let mut y = &t * x.rows(0, inputs);
+        for (k, &(j, _)) in kept.iter().enumerate() {
+            for a in 0..sensors {
+                for i in 0..inputs {
+                    y[(a, i)] += x[(inputs + k, i)] * plant.c[(j, a)];
+                }
+            }
+        }
+        y.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(y)
+    }
+}
+
+/// A - FC of the observer's N modes in the balanced coordinates (omega_j
+/// e_q, e_p): [[0, omega_j], [-omega_j, -d_j]] per mode, -omega_j (f_j .
+/// c_k) / omega_k in the q rows.
+fn balanced_error_matrix(model: &Galerkin, f: &DMatrix<f64>, omega: &[f64]) -> DMatrix<f64> {
+    let n = model.modes();
+    let mut m = DMatrix::zeros(2 * n, 2 * n);
+    for j in 0..n {
+        m[(2 * j, 2 * j + 1)] = omega[j];
+        m[(2 * j + 1, 2 * j)] = -omega[j];
+        m[(2 * j + 1, 2 * j + 1)] = -model.damping[j];
+        for k in 0..n {
+            let fc: f64 = (0..model.sensors()).map(|a| f[(j, a)] * model.c[(k, a)]).sum();
+            m[(2 * j, 2 * k)] -= omega[j] * fc / omega[k];
         }
     }
+    m
 }

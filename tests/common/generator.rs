@@ -334,6 +334,30 @@ pub fn feedback(r: &mut Rng) -> Value {
         let scale = r.log(1e-4, 1e6);
         json!({"kind": "gain", "K": (0..=patches).map(|_| (0..2 * modes).map(|_| scale * r.uniform(-1.0, 1.0)).collect::<Vec<f64>>()).collect::<Vec<_>>()})
     };
+    // drawn last (issue 34, 1): short stiff beams with a stiff, light body,
+    // whose lambda_j reach 1e16 (the loop's response was NaN for every
+    // point), and grids next to a bare-beam resonance, where the plant's
+    // T(s) is huge
+    if r.chance(0.25) {
+        let l = r.log(1e-2, 1e-1);
+        s["beam"] = json!({"l": l, "l0": position(r, l, true), "E": r.log(1e8, 1e11), "I": r.log(1e-6, 1e-5), "rho": r.log(1e-2, 1.0), "m": r.log(1e-7, 1e-4), "kappa": r.log(1e10, 1e15)});
+        s["simulation"] = json!(false);
+        s.as_object_mut().expect("object").remove("actuators");
+        s.as_object_mut().expect("object").remove("input");
+        if s["control"]["kind"] == "gain" {
+            s["control"] = json!({"kind": "lqr", "input_weight": r.log(1e-2, 1e3)});
+        }
+        s["frequency"] = json!(true);
+    }
+    if r.chance(0.2) && s.get("frequency").is_some_and(|f| f != &json!(true)) {
+        let beam = &s["beam"];
+        let value = |key: &str, default: f64| beam[key].as_f64().unwrap_or(default);
+        let (l, e, i, rho) = (value("l", 1.875), value("E", 7.1e10), value("I", 1.6875e-10), value("rho", 0.5985));
+        let n = r.int(1, 2 * modes) as f64;
+        let omega = (e * i / rho).sqrt() * (n * std::f64::consts::PI / l).powi(2);
+        let offset = r.log(1e-12, 1e-4);
+        s["frequency"] = json!({"from": omega * (1.0 - offset), "to": omega * (1.0 + offset), "points": r.int(2, 5)});
+    }
     s
 }
 
