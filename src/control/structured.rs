@@ -85,6 +85,8 @@ struct Evaluator<'a> {
     cb: Vec<f64>,
     /// 1 / d_j(s) over the residual modes (real parts, then imaginary)
     scratch: std::cell::RefCell<Vec<f64>>,
+    /// the core's eigenvalues (H's poles)
+    core_eigenvalues: Vec<C64>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -98,7 +100,7 @@ impl<'a> Evaluator<'a> {
         let plant = s.plant;
         let (sensors, inputs) = (plant.sensors(), plant.inputs());
         let cb = (0..inputs).flat_map(|k| (0..sensors).flat_map(move |a| (s.n..plant.modes()).map(move |j| plant.c[(j, a)] * plant.b[(j, k)]))).collect();
-        Evaluator { plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles, cb, scratch: Default::default() }
+        Evaluator { plant, n: s.n, scale, shifted, p_reduced, q_reduced, poles, cb, scratch: Default::default(), core_eigenvalues: s.core_eigenvalues.clone() }
     }
 
     /// H(s) = Q (sI - L_core)^-1 P (inputs x sensors); None where sI - L_core is singular.
@@ -184,7 +186,12 @@ impl<'a> Evaluator<'a> {
 /// anchor itself to working precision (a core eigenvalue the residual
 /// modes do not move: H is singular there). `f0`: f(x0) where the caller
 /// has it already (each evaluation costs a sum over the residual modes).
-fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, f0: Option<C64>, x1: C64, floor: f64, zero: f64) -> Option<C64> {
+///
+/// `max_step` bounds each step (a trust region: infinite for the anchored
+/// roots, the distance to the next singular point of f for a root sought
+/// again with its twin divided out, where f is flat and an unbounded step
+/// would leave for infinity).
+fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, f0: Option<C64>, x1: C64, floor: f64, zero: f64, max_step: f64) -> Option<C64> {
     let at = |x: C64| -> Result<C64, ()> { f(x).ok_or(()) };
     let (mut a, mut b) = (x0, x1);
     let (mut fa, mut fb) = (match f0 {
@@ -197,7 +204,10 @@ fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, f0: Option<C64>, x1: C64, flo
         if fb == C64::new(0.0, 0.0) {
             return Some(b);
         }
-        let step = fb / ((fb - fa) / (b - a));
+        let mut step = fb / ((fb - fa) / (b - a));
+        if step.norm() > max_step {
+            step *= max_step / step.norm();
+        }
         if !(step.re.is_finite() && step.im.is_finite()) {
             return (best.0 <= 1e-8 * fa.norm().max(fb.norm())).then_some(best.1);
         }
@@ -256,8 +266,13 @@ pub fn loop_roots(s: &Structure) -> Option<Vec<C64>> {
     // repeated)
     let upper_or_real: Vec<C64> = s.core_eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect();
     let mut kept = vec![false; roots.len()];
+    let mut core: Vec<(C64, C64)> = Vec::with_capacity(upper_or_real.len());
     for mu in upper_or_real {
-        let root = solve_core(&evaluator, mu, tiny)?;
+        let root = solve_core(&evaluator, mu, tiny, &[])?;
+        core.push((mu, root));
+    }
+    separate_twins(&evaluator, &mut core, tiny)?;
+    for (mu, root) in core {
         let unmoved = root == mu;
         roots.push(root);
         kept.push(unmoved);
@@ -279,11 +294,37 @@ fn solve_residual(e: &Evaluator, j: usize, pole: C64, other: C64, tiny: f64) -> 
     }
     // Newton's first step with the pole factor's slope alone
     let first = -start / (pole - other);
-    let tau = secant(f, C64::new(0.0, 0.0), Some(start), first, 1e-3 * tiny, 0.0)?;
+    let tau = secant(f, C64::new(0.0, 0.0), Some(start), first, 1e-3 * tiny, 0.0, f64::INFINITY)?;
     Some(pole + if real { C64::new(tau.re, 0.0) } else { tau })
 }
 
-fn solve_core(e: &Evaluator, mu: C64, tiny: f64) -> Option<C64> {
+/// Two anchors the coupling moved far onto one root (real core
+/// eigenvalues carried past each other, as in an over-damped loop): the
+/// anchor farther from it solves its equation again with that root divided
+/// out, so that it cannot settle there twice, until no two moved roots
+/// coincide (a few rounds at most; None beyond, for the dense fallback).
+fn separate_twins(e: &Evaluator, core: &mut [(C64, C64)], tiny: f64) -> Option<()> {
+    let mut deflated: Vec<Vec<C64>> = vec![Vec::new(); core.len()];
+    for _ in 0..4 * core.len().min(8) {
+        let twins = (0..core.len()).flat_map(|a| (a + 1..core.len()).map(move |b| (a, b))).find(|&(a, b)| {
+            let ((mu_a, ra), (mu_b, rb)) = (core[a], core[b]);
+            let unmoved = ra == mu_a && rb == mu_b;
+            !unmoved && (ra - rb).norm() <= 1e-8 * ra.norm().max(rb.norm()).max(f64::MIN_POSITIVE)
+        });
+        let Some((a, b)) = twins else { return Some(()) };
+        let root = core[a].1;
+        let farther = if (root - core[a].0).norm() >= (root - core[b].0).norm() { a } else { b };
+        deflated[farther].push(root);
+        let mu = core[farther].0;
+        core[farther].1 = solve_core(e, mu, tiny, &deflated[farther])?;
+    }
+    None
+}
+
+/// A core eigenvalue from its anchor mu; the roots `deflated` (found
+/// already) divided out of its equation, so that the iteration cannot
+/// settle on them again.
+fn solve_core(e: &Evaluator, mu: C64, tiny: f64, deflated: &[C64]) -> Option<C64> {
     let real = mu.im == 0.0;
     // within this of mu, sI - L_core is singular to working precision: an
     // offset below it is mu itself to what the core's rounding holds
@@ -291,9 +332,20 @@ fn solve_core(e: &Evaluator, mu: C64, tiny: f64) -> Option<C64> {
     // two points off the pole of H at mu (it is singular there)
     let delta = (1e-7 * mu.norm()).max(10.0 * rounding).max(tiny);
     let d = if real { C64::new(delta, 0.0) } else { C64::new(delta, delta) };
-    let f = |sigma: C64| e.core(mu, if real { C64::new(sigma.re, 0.0) } else { sigma });
+    let f = |sigma: C64| {
+        let sigma = if real { C64::new(sigma.re, 0.0) } else { sigma };
+        let value = e.core(mu, sigma)?;
+        Some(deflated.iter().fold(value, |v, &r| v / (mu + sigma - r)))
+    };
     // s = mu + sigma holds sigma to rounding of |mu|
-    let sigma = secant(f, d, None, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), rounding)?;
+    // a root sought again steps at most a quarter of the way to the
+    // nearest other core eigenvalue (a pole of f) at a time
+    let max_step = if deflated.is_empty() {
+        f64::INFINITY
+    } else {
+        0.25 * e.core_eigenvalues.iter().filter(|&&z| z != mu).map(|&z| (z - mu).norm()).fold(f64::INFINITY, f64::min).min(mu.norm().max(tiny))
+    };
+    let sigma = secant(f, d, None, 2.0 * d, 4.0 * f64::EPSILON * mu.norm(), rounding, max_step)?;
     // below what s = mu + sigma can hold (or where the core is singular
     // to working precision and nothing moved it further): mu itself
     if sigma.norm() <= 4.0 * f64::EPSILON * mu.norm() {
