@@ -137,6 +137,7 @@ impl Model {
         let all = &self.modes[..Model::modes_needed(scenario)];
         let observed = &all[..n];
         let plant = Galerkin::new(all, beam.l0, &scenario.sensors, &scenario.actuators).damped(&beam.damping);
+        plant.computable()?;
         let galerkin = plant.truncated(n);
         let amplitude = (2.0 / (beam.rho * beam.l)).sqrt();
         let observability = estimate::observability::observability(&galerkin, observed, &scenario.sensors, amplitude);

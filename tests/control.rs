@@ -305,8 +305,13 @@ fn a_large_given_gain_gives_the_closed_form_loop_or_is_refused_naming_control_k(
                     exact += 1;
                 }
                 Err(e) => {
-                    assert_eq!(e.field, "control.K", "k = {k:e}: {e}");
-                    assert!(e.message.contains("slowest mode"), "{e}");
+                    // beyond 1e100 an entry is refused where it is read
+                    if k.abs() > beam_observer::scenario::limits::MAX_MAGNITUDE {
+                        assert!(e.field.starts_with("control.K[") && e.message.contains("at most 1e100"), "k = {k:e}: {e}");
+                    } else {
+                        assert_eq!(e.field, "control.K", "k = {k:e}: {e}");
+                        assert!(e.message.contains("slowest mode"), "{e}");
+                    }
                     assert!(k.abs() > 1e11, "k = {k:e} is well within double precision: {e}");
                     refused += 1;
                 }

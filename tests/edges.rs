@@ -112,7 +112,16 @@ fn v_never_increases_without_spillover_at_any_gain_or_spacing() {
 
 #[test]
 fn the_body_and_the_filter_beyond_double_precision_are_refused_by_name() {
-    assert_eq!(refused(r#"{"beam": {"m": 1e-300, "kappa": 1e300}}"#).field, "beam.m");
+    assert_eq!(refused(r#"{"beam": {"m": 1e-300, "kappa": 1e100}}"#).field, "beam.m");
+    // a value beyond the core's range is refused as itself (issue 41, 4)
+    for (text, field) in [(r#"{"beam": {"m": 1e308}}"#, "beam.m"), (r#"{"initial": {"q": 1e308}}"#, "initial.q"), (r#"{"initial": {"p_hat": 1e308}}"#, "initial.p_hat"), (r#"{"frequency": {"to": 1e308}}"#, "frequency.to")] {
+        let e = refused(text);
+        assert_eq!(e.field, field, "{e}");
+        assert!(e.message.contains("(got 1e308)"), "{e}");
+    }
+    // numbers in short form, control characters escaped
+    assert!(refused(r#"{"beam": {"E": -1e-300}}"#).message.contains("(got -1e-300)"));
+    assert_eq!(refused("{\"a\\u0000b\": 1}").field, "a\\u{0}b");
     for process in ["1e30", "1e100"] {
         assert_eq!(refused(&format!(r#"{{"design": {{"kalman": {{"process": {process}}}}}}}"#)).field, "design.kalman");
     }
@@ -153,4 +162,28 @@ fn a_narrow_patch_reads_the_integral_of_the_curvature_over_it() {
             assert!((mode.slope_difference(from, to) - direct).abs() < 1e-13 * scale, "[{from}, {to}], mode {}", mode.index);
         }
     }
+}
+
+/// Issues 34, 2 and 41, 1: l0 a hair off 2l/3, a node of modes 3, 6 and 9,
+/// was refused from N = 10 at every gain as "beyond double precision (the
+/// Schur iteration did not converge)": the root beside mode 9's pole was
+/// found on the pole, twice (its regularised D vanishes there to working
+/// precision, the residue being 1e-20), and the second's shape was 0/0.
+/// Each interval (n pi, (n + 1) pi) holds one root: mode 10 lies in (9 pi,
+/// 10 pi), and the scenario is analysed at any gain.
+#[test]
+fn a_hair_off_a_node_of_several_modes_each_interval_keeps_its_own_root() {
+    let beam = r#""beam": {"l": 2.787785171962345, "E": 2471208201.7089252, "I": 1.792105891083297e-06, "rho": 22.292464925793386, "l0": 1.8585234498478487, "m": 123.54834878169889, "kappa": 26.968787061043923}"#;
+    for gamma in ["1e-12", "1e-3", "1", "1e8"] {
+        let text = format!(r#"{{"modes": 10, {beam}, "observer": {{"gamma": {gamma}}}, "simulation": false}}"#);
+        let a = outcome(&text).unwrap_or_else(|e| panic!("gamma {gamma}: {e}"));
+        let theta: Vec<f64> = beam_observer::Model::new(&common::scenario(&text).beam, 10).modes.iter().map(|m| m.theta).collect();
+        let pi = std::f64::consts::PI;
+        assert!(theta[9] > 9.0 * pi && theta[9] < 10.0 * pi, "mode 10 at theta = {}", theta[9]);
+        assert!(a.eigenvalues.windows(2).all(|w| w[1] > w[0]));
+        assert!(a.observer.slowest_decay_rate > 0.0, "gamma {gamma}: {}", a.observer.slowest_decay_rate);
+    }
+    // a beam whose modes double precision cannot hold is refused as the beam's
+    let e = refused(r#"{"beam": {"l": 1e40}}"#);
+    assert_eq!(e.field, "beam", "{e}");
 }

@@ -161,8 +161,9 @@ fn an_overflowing_simulation_is_refused_not_returned_as_nan() {
     // response that really overflows
     for (json, start) in [
         (r#"{"simulation": {"horizon": 1e300}}"#, "simulation.horizon: "),
-        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e300, "omega": 1e300}}}"#, "input.force.omega: "),
-        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e308, "omega": 27.697158224616203}}, "simulation": {"horizon": 1e6, "samples": 200001}, "output": {"modal_series": false}}"#, "input: the response exceeds double precision"),
+        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e80, "omega": 1e80}}}"#, "input.force.omega: "),
+        // beyond the core's range the value itself is refused (issue 41, 4)
+        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e308, "omega": 27.697158224616203}}, "simulation": {"horizon": 1e6, "samples": 200001}, "output": {"modal_series": false}}"#, "input.force.amplitude: must be at most 1e100"),
     ] {
         let message = beam_observer::analyze_text(json).map(|_| ()).expect_err(json).to_string();
         assert!(message.starts_with(start), "{json}: {message}");

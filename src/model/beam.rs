@@ -7,7 +7,7 @@
 //! A [`Beam`] is always valid: it is built only by [`Beam::new`], which checks
 //! every parameter and names the offending field on failure.
 
-use crate::error::InputError;
+use crate::error::{InputError, short};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -104,13 +104,13 @@ impl Beam {
         if !(b.l0 > 0.0 && b.l0 < b.l) {
             return Err(InputError::new(
                 "beam.l0",
-                format!("must lie strictly between 0 and l (got {}; l = {})", b.l0, b.l),
+                format!("must lie strictly between 0 and l (got {}; l = {})", short(b.l0), short(b.l)),
             ));
         }
         if b.m > 0.0 && !(b.kappa / b.m).is_finite() {
             return Err(InputError::new(
                 "beam.m",
-                format!("kappa / m = {} / {} overflows: the body's own frequency is beyond the numbers this tool computes in", b.kappa, b.m),
+                format!("kappa / m = {} / {} overflows: the body's own frequency is beyond the numbers this tool computes in", short(b.kappa), short(b.m)),
             ));
         }
         let beam = b;
@@ -319,7 +319,7 @@ fn finite(field: &str, v: f64) -> Result<(), InputError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(InputError::new(field, format!("must be a finite number (got {v})")))
+        Err(InputError::new(field, format!("must be a finite number (got {})", short(v))))
     }
 }
 
@@ -329,7 +329,7 @@ pub fn positive(field: &str, v: f64) -> Result<(), InputError> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(InputError::new(field, format!("must be positive (got {v})")))
+        Err(InputError::new(field, format!("must be positive (got {})", short(v))))
     }
 }
 
@@ -339,7 +339,7 @@ pub fn non_negative(field: &str, v: f64) -> Result<(), InputError> {
     if v >= 0.0 {
         Ok(())
     } else {
-        Err(InputError::new(field, format!("must not be negative (got {v})")))
+        Err(InputError::new(field, format!("must not be negative (got {})", short(v))))
     }
 }
 

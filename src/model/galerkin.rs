@@ -145,6 +145,24 @@ impl Galerkin {
         self.input_margin[j] > MARGIN_TOLERANCE
     }
 
+    /// Refuses, naming the beam, a model whose eigenvalues or mode
+    /// coefficients are not finite numbers: a beam whose parameters lie
+    /// beyond what double precision computes its modes with (l = 1e40 gives
+    /// lambda_1 = 2e-157 and shapes of 0/0), which the wings would
+    /// otherwise refuse in their own terms (a gain, an iteration).
+    pub fn computable(&self) -> Result<(), crate::error::InputError> {
+        for j in 0..self.modes() {
+            let finite = self.b.row(j).iter().chain(self.c.row(j).iter()).all(|x| x.is_finite());
+            if !(self.lambda[j].is_finite() && self.lambda[j] > 0.0 && finite) {
+                return Err(crate::error::InputError::new(
+                    "beam",
+                    format!("mode {}'s shape is not a finite number in double precision (lambda = {}): the beam's parameters lie beyond the range the modes can be computed in", j + 1, crate::error::short(self.lambda[j])),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The model of the first n modes (the observer's, when the plant has more).
     pub fn truncated(&self, n: usize) -> Galerkin {
         Galerkin {

@@ -201,6 +201,22 @@ pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
     found
 }
 
+/// True when `pole` (an end of an interval `width` wide; `side` +1 for the
+/// lower end, -1 for the upper) is a bare-beam pole n pi of so small a
+/// residue that its near root, at delta* = -F(0) / F'(0) in the reduced
+/// F = sin(delta) D (module doc: F(0) is minus the residue, exactly; F'(0)
+/// the rest of D), lies within 1e-9 of the width and on the other side:
+/// the root of this interval is then away from the pole.
+fn near_root_beyond(beam: &Beam, pole: Pole, width: f64, side: f64) -> bool {
+    let Some(n) = pole.pinned else { return false };
+    if pole.residue >= 1e-12 * width {
+        return false;
+    }
+    let (f, df) = Reduced::new(beam, n, true, false).regularised(0.0);
+    let near = -f / df;
+    near.is_finite() && near.abs() < 1e-9 * width && near * side < 0.0
+}
+
 fn body_residue(theta_b: f64, m_body: f64) -> f64 {
     if theta_b == 0.0 { 1.0 / m_body } else { 1.0 / (4.0 * m_body * theta_b.powi(3)) }
 }
@@ -210,21 +226,28 @@ fn body_residue(theta_b: f64, m_body: f64) -> f64 {
 fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
     let (a0, b0) = (lo.theta, hi.theta);
     let width = b0 - a0;
-    let order = if a0 == 0.0 { 4 } else { 1 };
-    // F = (theta - a0)^order (b0 - theta) D(theta): smooth on [a0, b0],
-    // same sign as D inside, with these end values
+    // an end pole whose residue is so small (l0 a hair off a node of its
+    // mode) that its root lies within rounding of it, on the other side:
+    // regularised by (theta - pole) that end would look like a root (F
+    // vanishes there to working precision), so it is left as it is (D is
+    // the rest of D there, but for a layer no double resolves)
+    let (far_lo, far_hi) = (near_root_beyond(beam, lo, width, 1.0), near_root_beyond(beam, hi, width, -1.0));
+    let order = if a0 == 0.0 { 4 } else if far_lo { 0 } else { 1 };
+    let right_order = if far_hi { 0 } else { 1 };
+    // F = (theta - a0)^order (b0 - theta)^right_order D(theta): smooth on
+    // [a0, b0], same sign as D inside, with these end values
     let f_lo = if order == 4 { -lo.residue * b0 } else { -lo.residue * width };
     let f_hi = hi.residue * if order == 4 { b0.powi(4) } else { width };
     let eval = |theta: f64| -> (f64, f64) {
         let (d, dd) = characteristic(beam, theta);
         let left = (theta - a0).powi(order);
-        let d_left = order as f64 * (theta - a0).powi(order - 1);
-        let right = b0 - theta;
-        (left * right * d, (d_left * right - left) * d + left * right * dd)
+        let d_left = if order == 0 { 0.0 } else { order as f64 * (theta - a0).powi(order - 1) };
+        let (right, d_right) = if right_order == 0 { (1.0, 0.0) } else { (b0 - theta, -1.0) };
+        (left * right * d, (d_left * right + left * d_right) * d + left * right * dd)
     };
     let mut a = a0;
     let mut b = b0;
-    let guess = a0 + width * (-f_lo / (f_hi - f_lo));
+    let guess = if far_lo || far_hi { 0.5 * (a0 + b0) } else { a0 + width * (-f_lo / (f_hi - f_lo)) };
     let mut x = if guess > a0 && guess < b0 { guess } else { 0.5 * (a0 + b0) };
     let mut last_step = width;
     for _ in 0..200 {
@@ -238,11 +261,13 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
             b = x;
         }
         let newton = x - f / df;
-        if df.is_finite() && (newton - x).abs() <= 2.0 * f64::EPSILON * x {
-            // converged: the Newton step is below rounding
-            if newton > a && newton < b {
-                x = newton;
-            }
+        // converged where the Newton step is below rounding and stays in
+        // the bracket: one that leaves it points at an end pole whose
+        // residue is so small (l0 a hair off a node) that F nearly
+        // vanishes there, and the root is elsewhere in the interval (the
+        // bisection goes on)
+        if df.is_finite() && (newton - x).abs() <= 2.0 * f64::EPSILON * x && newton > a && newton < b {
+            x = newton;
             break;
         }
         let next = if df.is_finite() && newton > a && newton < b && (newton - x).abs() < 0.5 * last_step {

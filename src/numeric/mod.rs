@@ -1,6 +1,6 @@
 //! The numerical tools, one per file, none of which knows the beam: the
 //! dense kernels of the propagation, the matrix exponential, dense
-//! eigenvalues, Aberth's simultaneous iteration, the secular equation of a
+//! eigenvalues (Francis's iteration with exceptional shifts beside nalgebra's Schur), Aberth's simultaneous iteration, the secular equation of a
 //! skew matrix minus a low-rank update (the observer's error spectrum), the
 //! Riccati equations of undamped modal systems, dense inverses, shifted Hessenberg solves
 //! (the loop's frequency response), and transfer functions as sums over
@@ -11,6 +11,7 @@ pub mod aberth;
 pub mod bordered;
 pub mod eigen;
 pub mod expm;
+pub mod francis;
 pub mod hessenberg;
 pub mod inverse;
 pub mod kernel;

@@ -3,7 +3,8 @@
 //! infinities that JS can send, so that the scenario reader can refuse them
 //! by name, and a cursor that knows the dotted path of every value it reads.
 
-use crate::error::InputError;
+use crate::error::{InputError, short};
+use crate::scenario::limits::MAX_MAGNITUDE;
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
@@ -19,6 +20,18 @@ pub enum Json {
 }
 
 impl Json {
+    /// The first number (in the text's order) larger in size than the
+    /// core's range, refused naming its path before anything else is read:
+    /// the field at fault, whatever a reader checks first (issue 41, 4).
+    pub fn within_range(&self, path: &str) -> Result<(), InputError> {
+        match self {
+            Json::Number(v) if v.is_finite() && v.abs() > MAX_MAGNITUDE => Err(InputError::new(path, beyond_range(*v))),
+            Json::Array(items) => items.iter().enumerate().try_for_each(|(i, item)| item.within_range(&index(path, i))),
+            Json::Object(entries) => entries.iter().try_for_each(|(key, value)| value.within_range(&join(path, key))),
+            _ => Ok(()),
+        }
+    }
+
     /// Parses JSON text.
     pub fn parse(text: &str) -> Result<Json, InputError> {
         serde_json::from_str(text)
@@ -114,8 +127,9 @@ impl<'a> Field<'a> {
     /// A finite number.
     pub fn number(&self) -> Result<f64, InputError> {
         match self.value {
-            Json::Number(v) if v.is_finite() => Ok(*v),
-            Json::Number(v) => Err(self.error(format!("must be a finite number (got {v})"))),
+            Json::Number(v) if v.is_finite() && v.abs() <= MAX_MAGNITUDE => Ok(*v),
+            Json::Number(v) if v.is_finite() => Err(self.error(beyond_range(*v))),
+            Json::Number(v) => Err(self.error(format!("must be a finite number (got {})", short(*v)))),
             _ => Err(self.wrong_type("a number")),
         }
     }
@@ -127,10 +141,10 @@ impl<'a> Field<'a> {
             _ => return Err(self.wrong_type("an integer")),
         };
         if !(v.is_finite() && v.fract() == 0.0) {
-            return Err(self.error(format!("must be an integer (got {v})")));
+            return Err(self.error(format!("must be an integer (got {})", short(v))));
         }
         if v < lo as f64 || v > hi as f64 {
-            return Err(self.error(format!("must be between {lo} and {hi} (got {v})")));
+            return Err(self.error(format!("must be between {lo} and {hi} (got {})", short(v))));
         }
         Ok(v as usize)
     }
@@ -175,9 +189,24 @@ impl<'a> Field<'a> {
     }
 }
 
+fn beyond_range(v: f64) -> String {
+    format!("must be at most {} in size (got {}): beyond the range the core computes with", short(MAX_MAGNITUDE), short(v))
+}
+
 /// `parent.key`, or `key` at the top level.
 pub fn join(parent: &str, key: &str) -> String {
-    if parent.is_empty() { key.to_owned() } else { format!("{parent}.{key}") }
+    let key = printable(key);
+    if parent.is_empty() { key } else { format!("{parent}.{key}") }
+}
+
+/// A key or a kind as a message may echo it: control characters (a NUL
+/// byte, a newline) escaped as \u{..}, and no longer than 80 characters.
+pub fn printable(text: &str) -> String {
+    let mut out: String = text.chars().take(80).flat_map(|c| if c.is_control() { c.escape_unicode().collect::<Vec<_>>() } else { vec![c] }).collect();
+    if text.chars().count() > 80 {
+        out.push_str("...");
+    }
+    out
 }
 
 /// `parent[index]`.

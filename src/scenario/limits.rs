@@ -56,3 +56,10 @@ pub const MEANINGFUL_RESIDUAL: f64 = 1e-6;
 /// loop's eigenvalues then come from the gain itself, not from the
 /// Riccati equation's roots (which belong to the exact optimum).
 pub const TRUSTED_RESIDUAL: f64 = 1e-9;
+
+/// The largest size of any number a scenario gives (a length, a stiffness,
+/// a gain, an amplitude, an initial value): beyond it products of a few
+/// such numbers overflow, and a value of 1e308 was refused in the terms of
+/// whatever broke first (a gain, the inputs, the sample spacing). Refused
+/// where it is read, naming its field.
+pub const MAX_MAGNITUDE: f64 = 1e100;

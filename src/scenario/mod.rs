@@ -277,6 +277,7 @@ impl Scenario {
                 ));
             }
         };
+        value.within_range("")?;
         let field = |key: &'static str| get(entries, key).map(|v| (key, v));
 
         let beam = read_beam(field("beam"))?;

@@ -4,7 +4,8 @@
 
 use super::*;
 use crate::model::beam::positive;
-use crate::scenario::json::{Field, Json, get, index, join};
+use crate::error::short;
+use crate::scenario::json::{Field, Json, get, index, join, printable};
 use crate::scenario::limits::{MAX_ACTUATORS, MAX_DESIGN_POINTS, MAX_FIELD_POINTS, MAX_KALMAN_MODES, MAX_SENSORS};
 
 /// `design.tuning` / `design.placement`: `true` or an object of settings.
@@ -31,7 +32,7 @@ pub(super) fn read_design(value: Option<(&str, &Json)>, modes: usize, sensors: u
             }
         }
         if spec.from >= spec.to {
-            return Err(InputError::new(tp, format!("needs from < to (got {} and {})", spec.from, spec.to)));
+            return Err(InputError::new(tp, format!("needs from < to (got {} and {})", short(spec.from), short(spec.to))));
         }
         if let Some(v) = get(&entries, "points") {
             let p = join(&tp, "points");
@@ -169,7 +170,7 @@ pub(super) fn read_beam(value: Option<(&str, &Json)>) -> Result<Beam, InputError
 pub(super) fn point_on_beam(f: Field, beam: &Beam) -> Result<f64, InputError> {
     let x = f.number()?;
     if !(0.0..=beam.l).contains(&x) {
-        return Err(f.error(format!("must lie on the beam, 0 <= x <= l = {} (got {x})", beam.l)));
+        return Err(f.error(format!("must lie on the beam, 0 <= x <= l = {} (got {})", short(beam.l), short(x))));
     }
     Ok(x)
 }
@@ -185,7 +186,7 @@ pub(super) fn patch(path: &str, entries: &[(String, Json)], beam: &Beam) -> Resu
     if ends[0] >= ends[1] {
         return Err(InputError::new(
             join(path, "to"),
-            format!("must be greater than from = {} (got {})", ends[0], ends[1]),
+            format!("must be greater than from = {} (got {})", short(ends[0]), short(ends[1])),
         ));
     }
     Ok((ends[0], ends[1]))
@@ -209,7 +210,7 @@ pub(super) fn kind_of<'a>(
     if !kinds.contains(&kind) {
         return Err(InputError::new(
             kp,
-            format!("unknown kind \"{kind}\" (expected one of: {})", kinds.join(", ")),
+            format!("unknown kind \"{}\" (expected one of: {})", printable(kind), kinds.join(", ")),
         ));
     }
     Ok((kind, entries))
@@ -363,7 +364,7 @@ pub(super) fn read_frequency(value: Option<(&str, &Json)>) -> Result<Option<Freq
         }
     }
     if spec.from >= spec.to {
-        return Err(InputError::new("frequency.to", format!("must be greater than from = {} (got {})", spec.from, spec.to)));
+        return Err(InputError::new("frequency.to", format!("must be greater than from = {} (got {})", short(spec.from), short(spec.to))));
     }
     if let Some(v) = get(entries, "points") {
         let p = join("frequency", "points");

@@ -201,6 +201,21 @@ pub fn legal(r: &mut Rng) -> Value {
             gamma.push(json!(r.log(1e-3, 1e6)));
         }
     }
+    // drawn after everything else (issue 41, 1): l0 a hair off a node of a
+    // low mode k l / n, with enough modes to hold several of its multiples
+    // (each a pole of D with a tiny residue beside a near root)
+    if r.chance(0.1) {
+        let n = r.int(2, 6);
+        let k = r.int(1, n - 1);
+        let node = l * k as f64 / n as f64;
+        let l0 = if r.chance(0.5) { ulps(node, r.int(1, 2000) as i64 * if r.chance(0.5) { 1 } else { -1 }) } else { node * (1.0 + r.log(1e-14, 1e-8) * if r.chance(0.5) { 1.0 } else { -1.0 }) };
+        s["beam"]["l0"] = json!(l0);
+        let modes = s["modes"].as_u64().unwrap_or(6).max(3 * n as u64 + 1);
+        s.insert("modes".into(), json!(modes));
+        if let Some(plant) = s["simulation"]["plant_modes"].as_u64() {
+            s["simulation"]["plant_modes"] = json!(plant.max(modes));
+        }
+    }
     if r.chance(0.1) && s.get("control").is_none_or(|c| c["kind"] == "lqr") {
         let patch = narrow_patch(r, l);
         let actuators = s.entry("actuators").or_insert_with(|| json!([]));
@@ -232,7 +247,19 @@ fn damping(r: &mut Rng) -> Value {
 pub fn mutated(r: &mut Rng) -> Value {
     let mut s = legal(r);
     let object = s.as_object_mut().expect("an object");
-    match r.int(0, 7) {
+    match r.int(0, 8) {
+        8 => {
+            // a number beyond the core's range, or next to it
+            let value: f64 = *r.pick(&[1e308, -1e308, 1e300, 1e101, -1e150]);
+            match r.int(0, 5) {
+                0 => object["beam"]["m"] = json!(value.abs()),
+                1 => object["beam"]["l"] = json!(value.abs()),
+                2 => object.insert("initial".into(), json!({"q": value})).map_or((), |_| ()),
+                3 => object.insert("initial".into(), json!({"p_hat": value})).map_or((), |_| ()),
+                4 => object.insert("frequency".into(), json!({"to": value.abs()})).map_or((), |_| ()),
+                _ => object.insert("observer".into(), json!({"gamma": value.abs()})).map_or((), |_| ()),
+            }
+        }
         0 => {
             object.insert("modes".into(), json!(*r.pick(&[0.0, -1.0, 2.5, 2001.0, 1e300])));
         }

@@ -13,13 +13,35 @@ const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "
 /// Checks one outcome of the scenario `text`; the error says which
 /// invariant broke.
 pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), String> {
+    // a number beyond the core's range (issue 41, 4) is refused naming its
+    // own field, and a message prints numbers in short form
+    let mut huge = Vec::new();
+    if let Ok(value) = serde_json::from_str::<Value>(text) {
+        too_large("", &value, &mut huge);
+    }
+    if !huge.is_empty() {
+        match outcome {
+            Err(e) if huge.contains(&e.field) => {}
+            Err(e) => return Err(format!("{} beyond the range, refused as {e}", huge.join(", "))),
+            Ok(_) => return Err(format!("{} beyond the range, analysed", huge.join(", "))),
+        }
+    }
+    if let Err(e) = outcome {
+        let longest = e.message.split(|c: char| !c.is_ascii_digit()).map(str::len).max().unwrap_or(0);
+        if longest > 20 {
+            return Err(format!("a number of {longest} digits in the message: {e}"));
+        }
+    }
     let a = match outcome {
         Err(e) => {
             let head = e.field.split(['.', '[']).next().unwrap_or("");
             // a field of the scenario, or the unknown key it holds
-            let given = serde_json::from_str::<Value>(text).ok().and_then(|v| v.as_object().map(|o| o.contains_key(head))).unwrap_or(false);
+            let given = serde_json::from_str::<Value>(text).ok().and_then(|v| v.as_object().map(|o| o.keys().any(|k| beam_observer::scenario::json::printable(k) == head))).unwrap_or(false);
             if !(FIELDS.contains(&head) || given) || e.message.is_empty() {
                 return Err(format!("a refusal that names no field of the scenario: {e}"));
+            }
+            if e.field != "beam" {
+                spectrum_is_sound(text)?;
             }
             return same_refusal_without_feedback(text, e);
         }
@@ -29,8 +51,10 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
     if a.modes.len() != n || n == 0 {
         return Err(format!("{} modes reported for {n} eigenvalues", a.modes.len()));
     }
+    // strictly: D(theta) increases between its poles, one root in each
+    // interval, and a node mode sits on a pole no root can reach
     for (j, w) in a.eigenvalues.windows(2).enumerate() {
-        if !(w[1] >= w[0]) {
+        if !(w[1] > w[0]) {
             return Err(format!("eigenvalues out of order at {}: {} then {}", j + 1, w[0], w[1]));
         }
     }
@@ -209,6 +233,33 @@ fn loop_against_dense(text: &str, a: &Analysis) -> Result<(), String> {
     Ok(())
 }
 
+/// Behind a refusal of a readable scenario (but the beam's own, for modes
+/// beyond double precision), the spectrum itself is sound:
+/// strictly increasing eigenvalues, every mode's shape finite at l0 (issue
+/// 41, 1: with l0 a hair off a node of modes 3, 6, 9 the root beside mode
+/// 9's pole was found on the pole itself, twice, its shape 0/0, and the
+/// observer refused as beyond double precision at any gain).
+fn spectrum_is_sound(text: &str) -> Result<(), String> {
+    let Ok(scenario) = beam_observer::scenario::Scenario::from_text(text) else { return Ok(()) };
+    let count = beam_observer::Model::modes_needed(&scenario);
+    if count > 400 {
+        return Ok(());
+    }
+    let model = beam_observer::Model::new(&scenario.beam, count);
+    for pair in model.modes.windows(2) {
+        if !(pair[1].lambda > pair[0].lambda) {
+            return Err(format!("eigenvalues {} and {} out of order: {} then {}", pair[0].index, pair[1].index, pair[0].lambda, pair[1].lambda));
+        }
+    }
+    for mode in &model.modes {
+        let shape = mode.shape(scenario.beam.l0);
+        if !(shape.w.is_finite() && shape.dw.is_finite() && shape.ddw.is_finite()) {
+            return Err(format!("mode {}'s shape at l0 is not finite", mode.index));
+        }
+    }
+    Ok(())
+}
+
 /// A patch's coefficient W_j'(to) - W_j'(from) is the integral of W_j''
 /// over the patch: for the narrow patches (k d < 1e-2, where two nearly equal
 /// slopes cancel) against Simpson's rule on W'' (split at l0, where W'''
@@ -250,6 +301,17 @@ fn patches_against_quadrature(text: &str, a: &Analysis) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The paths (as the reader names them: `a.b`, `a[1]`) of the numbers
+/// larger in size than the core's range.
+fn too_large(path: &str, value: &Value, out: &mut Vec<String>) {
+    match value {
+        Value::Number(x) if x.as_f64().is_some_and(|x| x.abs() > beam_observer::scenario::limits::MAX_MAGNITUDE) => out.push(path.to_owned()),
+        Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| too_large(&format!("{path}[{i}]"), v, out)),
+        Value::Object(entries) => entries.iter().for_each(|(k, v)| too_large(&if path.is_empty() { k.clone() } else { format!("{path}.{k}") }, v, out)),
+        _ => {}
+    }
 }
 
 fn nulls(path: &str, value: &Value) -> Result<(), String> {
