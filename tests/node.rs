@@ -287,11 +287,14 @@ fn generated_scenarios_give_the_native_outcomes() {
                         let near = nl.iter().map(|n| (w[0] - n[0]).abs().max((w[1] - n[1]).abs())).fold(f64::INFINITY, f64::min);
                         assert!(near <= 1e-9 * scale, "{text}: loop eigenvalue {w:?} is {near:e} from the native ones");
                     }
+                    // one verdict on every platform, by one method (issue 40, 1)
+                    assert_eq!(get(&a, "control.loop_method").as_string(), get(&native, "loop_method").as_string(), "{text}");
+                    assert_eq!(get(&a, "control.stable").as_bool(), get(&native, "stable").as_bool(), "{text}");
                     controlled += 1;
                 }
                 compared += 1;
             }
         }
     }
-    assert!(compared >= 10 && controlled >= 1, "{compared} accepted scenarios compared, {controlled} with feedback");
+    assert!(compared >= 30 && controlled >= 15, "{compared} accepted scenarios compared, {controlled} with feedback");
 }

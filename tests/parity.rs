@@ -52,13 +52,23 @@ fn reduced(text: &str) -> Value {
             "rank": a.observability.rank,
             "lyapunov_last": a.simulation.as_ref().and_then(|s| s.lyapunov.last().copied()),
             "closed_loop": a.control.as_ref().map(|c| c.closed_loop_eigenvalues.clone()),
+            "loop_method": a.control.as_ref().map(|c| c.loop_method),
+            "stable": a.control.as_ref().map(|c| c.stable),
         }),
     }
 }
 
+/// The audit's loop whose verdict depended on the platform (issue 40, 1):
+/// the native build took the dense path (two unmoved copies of one damped
+/// mode, A - BK's and A - FC's, one ulp apart, counted as one root found
+/// twice) and said not stable, wasm the structured one and stable.
+const PLATFORM_VERDICT: &str = r#"{"modes": 35, "beam": {"l": 9.532728408150122, "E": 4792405824.942929, "I": 7.177152771929842e-12, "rho": 5.5683527901342025, "l0": 8.666116734670254, "m": 283.87451404311486, "kappa": 7.777439285125967e-06, "damping": {"alpha": 0.0, "beta": 4.354374984607176e-07}}, "actuators": [{"kind": "piezo_patch", "from": 0.6061542895032592, "to": 0.6061542895032594}], "observer": {"gamma": [73738.31342329292]}, "input": {"force": {"kind": "step", "amplitude": 1.0, "at": 0.0}, "torques": []}, "simulation": {"samples": 501, "plant_modes": 45}, "output": {"galerkin": false, "modal_series": true}, "frequency": true, "control": {"kind": "lqr"}}"#;
+
 /// tests/fixtures/generated-parity.json: 24 generated scenarios (seed 7,
-/// at most 60 modes and 5001 samples, so that the wasm test stays quick)
-/// with their native outcomes, for tests/node.rs. Regenerate with
+/// at most 60 modes and 5001 samples, so that the wasm test stays quick),
+/// 24 of the feedback stream (the loop's verdict and its method, issue 40,
+/// 1) and the audit's platform-dependent verdict, with their native
+/// outcomes, for tests/node.rs. Regenerate with
 /// `REGENERATE_PARITY=1 cargo test --release --test parity`.
 #[test]
 fn generated_parity_fixture_is_current() {
@@ -75,6 +85,11 @@ fn generated_parity_fixture_is_current() {
                 cases.push(serde_json::json!({ "scenario": text, "native": reduced(&text) }));
             }
         }
+        for i in 0..24 {
+            let text = common::generator::feedback_scenario(7, i);
+            cases.push(serde_json::json!({ "scenario": text, "native": reduced(&text) }));
+        }
+        cases.push(serde_json::json!({ "scenario": PLATFORM_VERDICT, "native": reduced(PLATFORM_VERDICT) }));
         std::fs::write(path, serde_json::to_string_pretty(&cases).expect("JSON") + "\n").expect("write the fixture");
     }
     let fixture: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).expect("fixture JSON");

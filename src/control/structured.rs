@@ -373,8 +373,13 @@ fn checked(roots: Vec<C64>, kept: &[bool], total: usize, trace: f64, size: f64) 
             if roots[b].im - roots[a].im > tolerance {
                 break;
             }
-            // two unmoved copies of a repeated core eigenvalue are both right
-            let repeated = kept[a] && kept[b] && roots[a] == roots[b];
+            // two unmoved copies of a repeated core eigenvalue are both
+            // right, each its own anchor (known to full relative accuracy):
+            // a mode neither moved nor seen is an eigenvalue of A - BK and
+            // of A - FC, computed by the two routes to within rounding of
+            // each other, not always to the same bits (the verdict took
+            // the dense path on one platform and not on the other)
+            let repeated = kept[a] && kept[b];
             if !repeated && (roots[a] - roots[b]).norm() <= tolerance {
                 return None;
             }
