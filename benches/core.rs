@@ -42,13 +42,32 @@ fn main() {
         ("analysis: paper preset, K = 2001", scenario("{}")),
         ("analysis: N = 50, K = 10^4", scenario(r#"{"modes": 50, "simulation": {"samples": 10000}}"#)),
         ("analysis: spillover N = 6, plant 30, K = 2001", scenario(r#"{"simulation": {"plant_modes": 30}}"#)),
-        ("analysis: feedback (LQR), paper preset, K = 2001", scenario(r#"{"observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 100, "input_weight": 0.01}}"#)),
-        ("analysis: feedback with spillover N = 4, plant 12, K = 2001", scenario(r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 12}}"#)),
+        (
+            "analysis: feedback (LQR), paper preset, K = 2001",
+            scenario(r#"{"observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 100, "input_weight": 0.01}}"#),
+        ),
+        (
+            "analysis: feedback with spillover N = 4, plant 12, K = 2001",
+            scenario(
+                r#"{"modes": 4, "actuators": [{"kind": "piezo_patch", "from": 0.2, "to": 0.9}], "observer": {"gamma": 3e5}, "control": {"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}, "simulation": {"plant_modes": 12}}"#,
+            ),
+        ),
         ("analysis: N = 500, no simulation, no dense matrices", scenario(r#"{"modes": 500, "simulation": false, "output": {"galerkin": false}}"#)),
         ("frequency: paper preset, no simulation, 400 points + zeros", scenario(r#"{"simulation": false, "frequency": true}"#)),
-        ("frequency: damped, strain gauge + patch (4 pairs), 400 points", scenario(r#"{"simulation": false, "beam": {"damping": {"alpha": 0.1, "beta": 2e-5}}, "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.6}], "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}], "frequency": true}"#)),
-        ("frequency: loop with spillover N = 4, plant 12, 400 points", scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}, "frequency": true}"#)),
-        ("frequency: the same loop, no frequency (for comparison)", scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}}"#)),
+        (
+            "frequency: damped, strain gauge + patch (4 pairs), 400 points",
+            scenario(
+                r#"{"simulation": false, "beam": {"damping": {"alpha": 0.1, "beta": 2e-5}}, "sensors": [{"kind": "displacement"}, {"kind": "strain", "at": 0.6}], "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}], "frequency": true}"#,
+            ),
+        ),
+        (
+            "frequency: loop with spillover N = 4, plant 12, 400 points",
+            scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}, "frequency": true}"#),
+        ),
+        (
+            "frequency: the same loop, no frequency (for comparison)",
+            scenario(r#"{"modes": 4, "simulation": {"plant_modes": 12, "samples": 2}, "control": {"kind": "lqr"}}"#),
+        ),
     ];
     let beam = Beam::paper();
     let paper = scenario(r#"{"simulation": false}"#);
@@ -125,7 +144,10 @@ fn main() {
         ("frequency: exact H per point, damped, force -> w''(0.6)", 1e4, 2, true),
     ] {
         if run(name) {
-            let beam = Beam { damping: beam_observer::model::beam::Damping { alpha: if damped { 0.1 } else { 0.0 }, beta: if damped { 2e-5 } else { 0.0 } }, ..Beam::paper() };
+            let beam = Beam {
+                damping: beam_observer::model::beam::Damping { alpha: if damped { 0.1 } else { 0.0 }, beta: if damped { 2e-5 } else { 0.0 } },
+                ..Beam::paper()
+            };
             let omega: Vec<f64> = (0..400).map(|k| to.powf(k as f64 / 399.0)).collect();
             let at = if order == 0 { beam.l0 } else { 0.6 };
             let start = Instant::now();

@@ -22,8 +22,8 @@
 //! panic (a trap) [`bo_panic_ptr`] holds its message.
 
 use crate::Model;
-use crate::scenario::json::Json;
 use crate::scenario::Scenario;
+use crate::scenario::json::Json;
 use serde_json::{Map, Value};
 use std::cell::RefCell;
 

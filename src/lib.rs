@@ -25,6 +25,8 @@ pub mod control;
 pub mod design;
 pub mod error;
 pub mod estimate;
+#[cfg(feature = "ffi")]
+pub mod ffi;
 pub mod frequency;
 mod memo;
 pub mod model;
@@ -33,19 +35,17 @@ pub mod progress;
 pub mod report;
 pub mod scenario;
 pub mod simulate;
-#[cfg(feature = "ffi")]
-pub mod ffi;
 #[cfg(all(target_arch = "wasm32", not(feature = "ffi")))]
 pub mod wasm;
 
 use error::InputError;
+use memo::Memo;
 use model::beam::Beam;
 use model::galerkin::Galerkin;
 use model::modes::Mode;
 use report::{Analysis, Parts};
 use scenario::Scenario;
 use simulate::{Loop, PlantResponse, Run};
-use memo::Memo;
 
 /// The solved spectral problem of one beam: eigenvalues and normalised modes,
 /// and the last plant response simulated on it (reused while only sensors
@@ -97,7 +97,14 @@ impl Model {
     /// Solves the `spectral` problem for the `count` lowest modes.
     pub fn new(beam: &Beam, count: usize) -> Model {
         let eigenvalues = model::spectrum::eigenvalues(beam, count);
-        Model { beam: beam.clone(), modes: model::modes::modes(beam, &eigenvalues), plant_cache: Memo::default(), continuum_cache: Memo::default(), tuning_cache: Memo::default(), placement_cache: Memo::default() }
+        Model {
+            beam: beam.clone(),
+            modes: model::modes::modes(beam, &eigenvalues),
+            plant_cache: Memo::default(),
+            continuum_cache: Memo::default(),
+            tuning_cache: Memo::default(),
+            placement_cache: Memo::default(),
+        }
     }
 
     /// The number of modes a scenario needs: the observer's, or the plant's
@@ -167,7 +174,11 @@ impl Model {
             }
             None => None,
         };
-        let placement = scenario.design.placement.as_ref().map(|spec| self.placement_cache.value((n, spec.clone()), || design::placement(observed, beam.l0, amplitude, spec)));
+        let placement = scenario
+            .design
+            .placement
+            .as_ref()
+            .map(|spec| self.placement_cache.value((n, spec.clone()), || design::placement(observed, beam.l0, amplitude, spec)));
         let frequency = match &scenario.frequency {
             Some(spec) => {
                 let parts = feedback.as_ref().map(|f| frequency::LoopParts { plant: &plant, observer: &observer, gain: &f.gain });
@@ -200,8 +211,17 @@ impl Model {
                 progress::stage(simulated, middle);
                 let response = self.plant_response(&plant, scenario, spec);
                 progress::stage(middle, 1.0);
-                let eigenvalues: Vec<nalgebra::Complex<f64>> = feedback.as_ref().map_or_else(Vec::new, |f| f.report.closed_loop_eigenvalues.iter().map(|z| nalgebra::Complex::new(z[0], z[1])).collect());
-                let lp = Loop { plant: &plant, modes: all, observer: &observer, gain: feedback.as_ref().map(|f| &f.gain), eigenvalues: &eigenvalues, kappa: beam.kappa, m: beam.m };
+                let eigenvalues: Vec<nalgebra::Complex<f64>> =
+                    feedback.as_ref().map_or_else(Vec::new, |f| f.report.closed_loop_eigenvalues.iter().map(|z| nalgebra::Complex::new(z[0], z[1])).collect());
+                let lp = Loop {
+                    plant: &plant,
+                    modes: all,
+                    observer: &observer,
+                    gain: feedback.as_ref().map(|f| &f.gain),
+                    eigenvalues: &eigenvalues,
+                    kappa: beam.kappa,
+                    m: beam.m,
+                };
                 let run = Run { input: &scenario.input, initial: &scenario.initial, spec };
                 Some(simulate::simulate(&lp, &run, &response)?)
             }
@@ -211,7 +231,19 @@ impl Model {
             Some(spec) => Some(design::kalman(&galerkin, &observer.f, scenario, spec)?),
             None => None,
         };
-        Ok(report::analysis(Parts { scenario, modes: observed, galerkin: &galerkin, observability, observer: &observer, feedback, simulation, kalman, tuning, placement, frequency }))
+        Ok(report::analysis(Parts {
+            scenario,
+            modes: observed,
+            galerkin: &galerkin,
+            observability,
+            observer: &observer,
+            feedback,
+            simulation,
+            kalman,
+            tuning,
+            placement,
+            frequency,
+        }))
     }
 
     /// The continuum's frequency response for `scenario`, from the cache

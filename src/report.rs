@@ -106,12 +106,7 @@ pub struct ObservabilityReport {
 
 impl From<&Observability> for ObservabilityReport {
     fn from(o: &Observability) -> ObservabilityReport {
-        let (weakest_mode, weakest_margin) = o
-            .margin
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.total_cmp(b.1))
-            .map_or((0, 0.0), |(j, &m)| (j + 1, m));
+        let (weakest_mode, weakest_margin) = o.margin.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or((0, 0.0), |(j, &m)| (j + 1, m));
         ObservabilityReport {
             observable: o.observable,
             rank: o.rank,
@@ -147,12 +142,7 @@ impl ObserverReport {
             f.push(row.iter().copied().collect());
             f.push(vec![0.0; sensors]);
         }
-        let slowest_mode = o
-            .decay_rate
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.total_cmp(b.1))
-            .map_or(0, |(j, _)| j + 1);
+        let slowest_mode = o.decay_rate.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(j, _)| j + 1);
         ObserverReport {
             F: f,
             gamma: gamma.to_vec(),

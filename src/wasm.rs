@@ -8,10 +8,10 @@
 //!   change of gains, inputs, initial state or horizon does not solve the
 //!   eigenproblem again.
 
-use crate::report::Analysis;
 use crate::error::InputError;
-use crate::scenario::json::Json;
+use crate::report::Analysis;
 use crate::scenario::Scenario;
+use crate::scenario::json::Json;
 use crate::simulate::{Rows, Simulation};
 use crate::{Model, analyze as analyze_scenario};
 use js_sys::{Array, Float64Array, Object, Reflect};
@@ -153,15 +153,9 @@ fn simulation_object(s: &Simulation) -> Result<JsValue, JsError> {
     set(&o, "error_norm2", &series(&s.error_norm2))?;
     set(&o, "lyapunov", &series(&s.lyapunov))?;
     set(&o, "deflection_error2", &series(&s.deflection_error2))?;
-    for (key, rows) in [
-        ("mode_error_energy", &s.mode_error_energy),
-        ("q", &s.q),
-        ("p", &s.p),
-        ("q_hat", &s.q_hat),
-        ("p_hat", &s.p_hat),
-        ("y", &s.y),
-        ("y_hat", &s.y_hat),
-    ] {
+    for (key, rows) in
+        [("mode_error_energy", &s.mode_error_energy), ("q", &s.q), ("p", &s.p), ("q_hat", &s.q_hat), ("p_hat", &s.p_hat), ("y", &s.y), ("y_hat", &s.y_hat)]
+    {
         set(&o, key, &series_list(rows))?;
     }
     if let Some(field) = &s.field {
@@ -279,7 +273,9 @@ impl Analyzer {
         early: Option<js_sys::Function>,
     ) -> Result<JsValue, JsError> {
         match progress {
-            Some(callback) => crate::progress::with_hook(move |x| drop(callback.call1(&JsValue::NULL, &JsValue::from_f64(x))), || self.analyze_now(scenario, early)),
+            Some(callback) => {
+                crate::progress::with_hook(move |x| drop(callback.call1(&JsValue::NULL, &JsValue::from_f64(x))), || self.analyze_now(scenario, early))
+            }
             None => self.analyze_now(scenario, early),
         }
     }

@@ -147,7 +147,9 @@ fn loop_ode(l: &Loop, omega: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
 fn the_loops_simulation_agrees_with_runge_kutta() {
     for json in [
         format!(r#"{{"actuators": {PATCH}, "control": {{"kind": "lqr"}}, "simulation": {{"horizon": 4, "samples": 401}}}}"#),
-        format!(r#"{{"modes": 4, "actuators": {PATCH}, "observer": {{"gamma": 3e3}}, "control": {{"kind": "lqr", "state_weight": 10, "input_weight": 0.1}}, "simulation": {{"plant_modes": 8, "horizon": 2, "samples": 201}}}}"#),
+        format!(
+            r#"{{"modes": 4, "actuators": {PATCH}, "observer": {{"gamma": 3e3}}, "control": {{"kind": "lqr", "state_weight": 10, "input_weight": 0.1}}, "simulation": {{"plant_modes": 8, "horizon": 2, "samples": 201}}}}"#
+        ),
     ] {
         let a = run(&json);
         let l = Loop::of(&json, &a);
@@ -454,7 +456,9 @@ fn a_mode_whose_input_coefficient_is_rounding_is_not_controlled() {
     }
     // and a patch whose coefficient is a rounding of zero counts the same:
     // symmetric about the node of mode 2 (l/2), margin of rounding size
-    let a = run(r#"{"beam": {"l0": 0.9375}, "modes": 2, "actuators": [{"kind": "piezo_patch", "from": 0.5, "to": 1.375}], "simulation": false, "control": {"kind": "lqr"}}"#);
+    let a = run(
+        r#"{"beam": {"l0": 0.9375}, "modes": 2, "actuators": [{"kind": "piezo_patch", "from": 0.5, "to": 1.375}], "simulation": false, "control": {"kind": "lqr"}}"#,
+    );
     let control = a.control.as_ref().expect("control");
     assert!(a.modes[0].b.iter().all(|b| b.abs() < 1e-12), "{:?}", a.modes[0].b);
     assert_eq!(control.uncontrollable_modes, vec![1]);
@@ -489,7 +493,8 @@ fn the_loops_eigenvalues_come_in_one_documented_order() {
     let c = a.control.expect("control").closed_loop_eigenvalues;
     for w in c.windows(2) {
         let (x, y) = (w[0], w[1]);
-        let before = x[1].abs() < y[1].abs() - 1e-9 * y[1].abs().max(1.0) || ((x[1].abs() - y[1].abs()).abs() <= 1e-9 * y[1].abs().max(1.0) && (x[1] >= 0.0 || y[1] < 0.0));
+        let before = x[1].abs() < y[1].abs() - 1e-9 * y[1].abs().max(1.0)
+            || ((x[1].abs() - y[1].abs()).abs() <= 1e-9 * y[1].abs().max(1.0) && (x[1] >= 0.0 || y[1] < 0.0));
         assert!(before, "{x:?} before {y:?}");
     }
 }

@@ -44,14 +44,24 @@ fn each_mode_gets_its_rayleigh_damping() {
 
 #[test]
 fn theorem_1_holds_with_damping_with_the_dissipation_of_each_mode() {
-    let text = format!(r#"{{{DAMPED}, "sensors": [{{"kind": "displacement"}}, {{"kind": "strain", "at": 0.6}}], "observer": {{"gamma": [3e4, 1e-2]}}, "simulation": false}}"#);
+    let text = format!(
+        r#"{{{DAMPED}, "sensors": [{{"kind": "displacement"}}, {{"kind": "strain", "at": 0.6}}], "observer": {{"gamma": [3e4, 1e-2]}}, "simulation": false}}"#
+    );
     let a = run(&text);
     let g = a.galerkin.as_ref().expect("dense model");
     let (am, c, f) = (matrix(&g.A), matrix(&g.C), matrix(&a.observer.F));
     let error = &am - &f * &c;
     let n = a.modes.len();
     // P = diag(lambda_j, 1): V = e^T P e / 2
-    let p = DMatrix::from_fn(2 * n, 2 * n, |i, j| if i != j { 0.0 } else if i % 2 == 0 { a.modes[i / 2].lambda } else { 1.0 });
+    let p = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
+        if i != j {
+            0.0
+        } else if i % 2 == 0 {
+            a.modes[i / 2].lambda
+        } else {
+            1.0
+        }
+    });
     let mut rng = generator::Rng::new(5);
     for _ in 0..20 {
         let e = nalgebra::DVector::from_fn(2 * n, |_, _| rng.uniform(-1.0, 1.0));
@@ -83,7 +93,8 @@ fn the_damped_error_spectrum_is_that_of_a_minus_fc() {
         let mut free = vec![true; reference.len()];
         for z in &a.observer.error_eigenvalues {
             let z = C64::new(z[0], z[1]);
-            let (i, distance) = (0..reference.len()).filter(|&i| free[i]).map(|i| (i, (reference[i] - z).norm())).min_by(|x, y| x.1.total_cmp(&y.1)).expect("a twin");
+            let (i, distance) =
+                (0..reference.len()).filter(|&i| free[i]).map(|i| (i, (reference[i] - z).norm())).min_by(|x, y| x.1.total_cmp(&y.1)).expect("a twin");
             assert!(distance <= 1e-11 * scale, "{text}: {z} is {distance:e} from {}", reference[i]);
             free[i] = false;
             assert!(z.re < 0.0, "damped: every error eigenvalue decays");
@@ -172,7 +183,9 @@ fn the_damped_lqr_agrees_with_scipys_riccati_solver_and_the_loop_with_a_dense_on
         assert!(error < 1e-8, "K differs by {error:e}");
     }
     // the loop with spillover, damped, against its dense eigenvalues
-    let json = format!(r#"{{{DAMPED}, "modes": 3, "actuators": [{{"kind": "piezo_patch", "from": 0.2, "to": 0.9}}], "observer": {{"gamma": 3e5}}, "control": {{"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}}, "simulation": {{"samples": 11, "plant_modes": 10}}}}"#);
+    let json = format!(
+        r#"{{{DAMPED}, "modes": 3, "actuators": [{{"kind": "piezo_patch", "from": 0.2, "to": 0.9}}], "observer": {{"gamma": 3e5}}, "control": {{"kind": "lqr", "state_weight": 1e4, "input_weight": 1e-4}}, "simulation": {{"samples": 11, "plant_modes": 10}}}}"#
+    );
     let outcome = analyze_text(&json);
     invariants::check(&json, &outcome).expect("the loop's eigenvalues have their dense twins");
     assert!(outcome.expect("analysis").control.expect("control").stable);

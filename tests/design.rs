@@ -43,8 +43,8 @@ fn the_slow_paper_observer_is_explained_by_mode_4_near_a_node() {
 
 #[test]
 fn placement_margin_is_the_bare_beam_sine_and_vanishes_at_nodes() {
-    let a = analyze(&scenario(r#"{"beam": {"m": 0, "kappa": 0}, "modes": 12, "simulation": false, "design": {"placement": {"points": 61}}}"#))
-        .expect("analysis");
+    let a =
+        analyze(&scenario(r#"{"beam": {"m": 0, "kappa": 0}, "modes": 12, "simulation": false, "design": {"placement": {"points": 61}}}"#)).expect("analysis");
     let p = a.placement.expect("placement");
     let l = 1.875;
     for n in 1..=12 {

@@ -35,7 +35,8 @@ fn l0_next_to_a_hinge_gives_its_modes_at_once() {
 
 #[test]
 fn work_beyond_the_budget_is_refused_naming_its_field() {
-    let sensors = |count: usize| (0..count).map(|i| format!(r#"{{"kind": "strain", "at": {}}}"#, 0.01 + 1.8 * i as f64 / count as f64)).collect::<Vec<_>>().join(",");
+    let sensors =
+        |count: usize| (0..count).map(|i| format!(r#"{{"kind": "strain", "at": {}}}"#, 0.01 + 1.8 * i as f64 / count as f64)).collect::<Vec<_>>().join(",");
     for (text, field) in [
         (r#"{"modes": 200, "design": {"tuning": {"points": 2000, "from": 1e3, "to": 1e12}}, "simulation": false}"#.to_string(), "design.tuning.points"),
         (format!(r#"{{"sensors": [{}], "simulation": {{"samples": 200001, "plant_modes": 400}}}}"#, sensors(400)), "simulation.samples"),
@@ -45,7 +46,8 @@ fn work_beyond_the_budget_is_refused_naming_its_field() {
         assert!(e.message.contains("limit"), "{e}");
     }
     // 100 step torques on a 400-mode plant: each step splits every group's propagation
-    let patches = (0..100).map(|i| format!(r#"{{"kind": "piezo_patch", "from": {}, "to": {}}}"#, 0.01 * i as f64, 0.01 * i as f64 + 0.005)).collect::<Vec<_>>().join(",");
+    let patches =
+        (0..100).map(|i| format!(r#"{{"kind": "piezo_patch", "from": {}, "to": {}}}"#, 0.01 * i as f64, 0.01 * i as f64 + 0.005)).collect::<Vec<_>>().join(",");
     let steps = (0..100).map(|i| format!(r#"{{"kind": "step", "amplitude": 1, "at": {}}}"#, 0.1 * i as f64)).collect::<Vec<_>>().join(",");
     let e = refused(&format!(r#"{{"actuators": [{patches}], "input": {{"torques": [{steps}]}}, "simulation": {{"plant_modes": 400}}}}"#));
     assert_eq!(e.field, "input", "{e}");
@@ -114,7 +116,12 @@ fn v_never_increases_without_spillover_at_any_gain_or_spacing() {
 fn the_body_and_the_filter_beyond_double_precision_are_refused_by_name() {
     assert_eq!(refused(r#"{"beam": {"m": 1e-300, "kappa": 1e100}}"#).field, "beam.m");
     // a value beyond the core's range is refused as itself (issue 41, 4)
-    for (text, field) in [(r#"{"beam": {"m": 1e308}}"#, "beam.m"), (r#"{"initial": {"q": 1e308}}"#, "initial.q"), (r#"{"initial": {"p_hat": 1e308}}"#, "initial.p_hat"), (r#"{"frequency": {"to": 1e308}}"#, "frequency.to")] {
+    for (text, field) in [
+        (r#"{"beam": {"m": 1e308}}"#, "beam.m"),
+        (r#"{"initial": {"q": 1e308}}"#, "initial.q"),
+        (r#"{"initial": {"p_hat": 1e308}}"#, "initial.p_hat"),
+        (r#"{"frequency": {"to": 1e308}}"#, "frequency.to"),
+    ] {
         let e = refused(text);
         assert_eq!(e.field, field, "{e}");
         assert!(e.message.contains("(got 1e308)"), "{e}");
@@ -146,7 +153,9 @@ fn numbers_are_read_exactly_and_null_means_the_default() {
 #[test]
 fn a_narrow_patch_reads_the_integral_of_the_curvature_over_it() {
     let (from, to) = (0.19033363487103294_f64, 0.19033363487103297_f64);
-    let text = format!(r#"{{"sensors": [{{"kind": "displacement"}}, {{"kind": "strain_patch", "from": {from}, "to": {to}}}], "actuators": [{{"kind": "piezo_patch", "from": {from}, "to": {to}}}], "simulation": false}}"#);
+    let text = format!(
+        r#"{{"sensors": [{{"kind": "displacement"}}, {{"kind": "strain_patch", "from": {from}, "to": {to}}}], "actuators": [{{"kind": "piezo_patch", "from": {from}, "to": {to}}}], "simulation": false}}"#
+    );
     let a = outcome(&text).expect("a narrow patch");
     let model = beam_observer::Model::new(&common::scenario(&text).beam, 6);
     for (j, mode) in model.modes.iter().enumerate() {

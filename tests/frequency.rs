@@ -57,7 +57,11 @@ fn the_continuum_agrees_with_a_direct_solution_of_the_boundary_value_problem() {
 #[test]
 fn the_modal_sums_converge_to_the_continuum_fast_for_force_to_displacement_slowly_for_patch_to_strain() {
     // undamped, between the resonances: the N-mode model's error against the exact
-    let scenario = |n: usize| format!(r#"{{"modes": {n}, "sensors": [{{"kind": "displacement"}}, {{"kind": "strain", "at": 0.6}}], "actuators": [{{"kind": "piezo_patch", "from": 0.3, "to": 0.9}}], "frequency": {{"from": 10, "to": 1000, "points": 41}}, "simulation": false, "output": {{"galerkin": false}}}}"#);
+    let scenario = |n: usize| {
+        format!(
+            r#"{{"modes": {n}, "sensors": [{{"kind": "displacement"}}, {{"kind": "strain", "at": 0.6}}], "actuators": [{{"kind": "piezo_patch", "from": 0.3, "to": 0.9}}], "frequency": {{"from": 10, "to": 1000, "points": 41}}, "simulation": false, "output": {{"galerkin": false}}}}"#
+        )
+    };
     let error = |a: &Analysis, s: usize, i: usize| -> f64 {
         let f = a.frequency.as_ref().expect("frequency");
         (0..f.omega.len()).map(|k| (value(f, "exact", s, i, k) - value(f, "galerkin", s, i, k)).norm() / value(f, "exact", s, i, k).norm()).fold(0.0, f64::max)
@@ -104,9 +108,15 @@ fn the_collocated_pairs_zeros_are_the_frequencies_of_the_beam_pinned_at_l0() {
 
 #[test]
 fn the_models_response_is_its_dense_transfer_function() {
-    let a = run(r#"{"modes": 8, "beam": {"damping": {"alpha": 0.5, "beta": 2e-5}}, "sensors": [{"kind": "displacement"}, {"kind": "strain_patch", "from": 0.2, "to": 0.4}], "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}], "frequency": {"from": 1, "to": 1e4, "points": 30}, "simulation": false}"#);
+    let a = run(
+        r#"{"modes": 8, "beam": {"damping": {"alpha": 0.5, "beta": 2e-5}}, "sensors": [{"kind": "displacement"}, {"kind": "strain_patch", "from": 0.2, "to": 0.4}], "actuators": [{"kind": "piezo_patch", "from": 0.3, "to": 0.9}], "frequency": {"from": 1, "to": 1e4, "points": 30}, "simulation": false}"#,
+    );
     let g = a.galerkin.as_ref().expect("dense model");
-    let (am, b, c) = (DMatrix::from_fn(16, 16, |i, j| C64::new(g.A[i][j], 0.0)), DMatrix::from_fn(16, 2, |i, j| C64::new(g.B[i][j], 0.0)), DMatrix::from_fn(2, 16, |i, j| C64::new(g.C[i][j], 0.0)));
+    let (am, b, c) = (
+        DMatrix::from_fn(16, 16, |i, j| C64::new(g.A[i][j], 0.0)),
+        DMatrix::from_fn(16, 2, |i, j| C64::new(g.B[i][j], 0.0)),
+        DMatrix::from_fn(2, 16, |i, j| C64::new(g.C[i][j], 0.0)),
+    );
     let f = a.frequency.as_ref().expect("frequency");
     for (k, &w) in f.omega.iter().enumerate() {
         let mut m = -&am;
@@ -136,7 +146,17 @@ fn the_loops_response_is_that_of_the_whole_loop_solved_densely() {
     let k = DMatrix::from_fn(2, nn, |i, j| a.control.as_ref().unwrap().K[i][j]);
     let f = DMatrix::from_fn(nn, 1, |i, j| a.observer.F[i][j]);
     let abc = |modes: usize| {
-        let am = DMatrix::from_fn(2 * modes, 2 * modes, |i, j| if i % 2 == 0 && j == i + 1 { 1.0 } else if i % 2 == 1 && j + 1 == i { -plant.lambda[i / 2] } else if i % 2 == 1 && j == i { -plant.damping[i / 2] } else { 0.0 });
+        let am = DMatrix::from_fn(2 * modes, 2 * modes, |i, j| {
+            if i % 2 == 0 && j == i + 1 {
+                1.0
+            } else if i % 2 == 1 && j + 1 == i {
+                -plant.lambda[i / 2]
+            } else if i % 2 == 1 && j == i {
+                -plant.damping[i / 2]
+            } else {
+                0.0
+            }
+        });
         let b = DMatrix::from_fn(2 * modes, 2, |i, u| if i % 2 == 1 { plant.b[(i / 2, u)] } else { 0.0 });
         let c = DMatrix::from_fn(1, 2 * modes, |_, j| if j % 2 == 0 { plant.c[(j / 2, 0)] } else { 0.0 });
         (am, b, c)
@@ -217,7 +237,9 @@ fn a_pair_whose_reading_cancels_to_rounding_reports_no_zeros() {
     // hundreds of "zeros" (and other ones on another platform); a patch
     // 0.03 m wide at the same place has its few real ones
     let zeros = |from: f64, to: f64| -> Vec<f64> {
-        let json = format!(r#"{{"sensors": [{{"kind": "strain_patch", "from": {from}, "to": {to}}}], "frequency": {{"from": 2, "to": 1e4, "points": 5}}, "simulation": false}}"#);
+        let json = format!(
+            r#"{{"sensors": [{{"kind": "strain_patch", "from": {from}, "to": {to}}}], "frequency": {{"from": 2, "to": 1e4, "points": 5}}, "simulation": false}}"#
+        );
         run(&json).frequency.expect("frequency").zeros[0][0].clone()
     };
     let l: f64 = 1.875;
@@ -232,7 +254,9 @@ fn above_the_2000th_mode_no_pole_or_zero_is_claimed_and_a_note_says_where_they_e
     // poles are the spectrum's and interlace the collocated zeros, above it
     // nothing is listed (a partial search would depend on rounding)
     // (l0 a little off 5l/6, where every sixth mode has a node: their zeros lie a hair from their poles)
-    let a = run(r#"{"beam": {"l": 159.68920275374632, "l0": 133.0}, "actuators": [{"kind": "piezo_patch", "from": 52.5, "to": 97.6}], "frequency": {"from": 1000, "to": 12000, "points": 20}, "simulation": false}"#);
+    let a = run(
+        r#"{"beam": {"l": 159.68920275374632, "l0": 133.0}, "actuators": [{"kind": "piezo_patch", "from": 52.5, "to": 97.6}], "frequency": {"from": 1000, "to": 12000, "points": 20}, "simulation": false}"#,
+    );
     let f = a.frequency.as_ref().expect("frequency");
     let note = a.notes.iter().find(|n| n.starts_with("frequency: poles and zeros are listed up to ")).expect("a note");
     let known: f64 = note["frequency: poles and zeros are listed up to ".len()..].split(' ').next().unwrap().parse().unwrap();

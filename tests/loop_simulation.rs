@@ -9,8 +9,8 @@
 mod common;
 use beam_observer::analyze;
 use beam_observer::report::Analysis;
-use common::loops::Loop;
 use common::generator::Rng;
+use common::loops::Loop;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 
@@ -68,9 +68,11 @@ fn the_loop_by_its_eigenvectors_is_the_dense_exponential() {
             .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.unit()) })
             .collect();
         let from = 0.05 + 1.2 * rng.unit();
-        let actuators = if rng.unit() < 0.7 { format!(r#"[{{"kind": "piezo_patch", "from": {from}, "to": {}}}]"#, from + 0.1 + 0.5 * rng.unit()) } else { "[]".into() };
+        let actuators =
+            if rng.unit() < 0.7 { format!(r#"[{{"kind": "piezo_patch", "from": {from}, "to": {}}}]"#, from + 0.1 + 0.5 * rng.unit()) } else { "[]".into() };
         let torques = if actuators == "[]" { "[]" } else { r#"[{"kind": "zero"}]"# };
-        let damping = if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
+        let damping =
+            if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
         let horizon = 0.5 + 2.5 * rng.unit();
         let force = if rng.unit() < 0.6 {
             serde_json::json!({"kind": "sine", "amplitude": rng.log(0.1, 3.0), "omega": rng.log(1.0, 60.0), "phase": 6.0 * rng.unit()})
@@ -131,8 +133,22 @@ fn the_loop_by_its_eigenvectors_is_the_dense_exponential() {
         for (x, &k) in states.iter().zip(&times) {
             for j in 0..o.plant_modes {
                 let (q, p) = (sim.q[j][k] * o.scale[2 * j], sim.p[j][k]);
-                assert!((q - x[2 * j]).abs() <= 1e-8 * size, "case {case} ({}), q_{} at t = {}: {q} vs {}\n{json}", series.propagation, j + 1, sim.t[k], x[2 * j]);
-                assert!((p - x[2 * j + 1]).abs() <= 1e-8 * size, "case {case} ({}), p_{} at t = {}: {p} vs {}\n{json}", series.propagation, j + 1, sim.t[k], x[2 * j + 1]);
+                assert!(
+                    (q - x[2 * j]).abs() <= 1e-8 * size,
+                    "case {case} ({}), q_{} at t = {}: {q} vs {}\n{json}",
+                    series.propagation,
+                    j + 1,
+                    sim.t[k],
+                    x[2 * j]
+                );
+                assert!(
+                    (p - x[2 * j + 1]).abs() <= 1e-8 * size,
+                    "case {case} ({}), p_{} at t = {}: {p} vs {}\n{json}",
+                    series.propagation,
+                    j + 1,
+                    sim.t[k],
+                    x[2 * j + 1]
+                );
             }
             let np = 2 * o.plant_modes;
             for j in 0..o.n {

@@ -9,8 +9,8 @@
 //! shaker's sensor as the reference's W(l0) decides it.
 
 use beam_observer::Model;
-use beam_observer::model::beam::Beam;
 use beam_observer::estimate::observability::MARGIN_TOLERANCE;
+use beam_observer::model::beam::Beam;
 use beam_observer::scenario::Scenario;
 use serde_json::Value;
 
@@ -75,7 +75,13 @@ fn mode_shapes_match_the_100_digit_reference_next_to_nodes_and_coincident_poles(
             let unseen = number(&reference["w_l0_over_amplitude"]).abs() < 0.1 * MARGIN_TOLERANCE;
             let observed = analysis.modes[j - 1].observed;
             if seen || unseen {
-                assert_eq!(observed, seen, "{name}, mode {j}: W(l0)/amplitude = {}, reported margin {}", number(&reference["w_l0_over_amplitude"]), analysis.modes[j - 1].margin);
+                assert_eq!(
+                    observed,
+                    seen,
+                    "{name}, mode {j}: W(l0)/amplitude = {}, reported margin {}",
+                    number(&reference["w_l0_over_amplitude"]),
+                    analysis.modes[j - 1].margin
+                );
             }
         }
     }

@@ -71,9 +71,7 @@ fn bad_input_throws_an_error_naming_the_field() {
 
 #[wasm_bindgen_test]
 fn node_modes_at_half_length_are_unobservable() {
-    let analysis = analyze(js(r#"{"beam": {"l0": 0.9375}, "modes": 10, "simulation": false}"#))
-        .map_err(JsValue::from)
-        .expect("analysis");
+    let analysis = analyze(js(r#"{"beam": {"l0": 0.9375}, "modes": 10, "simulation": false}"#)).map_err(JsValue::from).expect("analysis");
     let unobservable = numbers(&get(&analysis, "observability.unobservable_modes"));
     assert_eq!(unobservable.len(), 5);
     let modes = Array::from(&get(&analysis, "modes"));
@@ -232,7 +230,8 @@ fn null_undefined_proxies_and_typed_arrays_read_as_documented() {
     let proxied = analyze(build("return new Proxy({modes: 3, simulation: false}, {});")).map_err(JsValue::from).expect("analysis");
     assert_eq!(numbers(&get(&proxied, "eigenvalues")).len(), 3);
     // a typed array is an array of numbers
-    let typed = analyze(build("return {modes: 2, initial: {q: new Float64Array([0.1, 0.2])}, simulation: {samples: 11}};")).map_err(JsValue::from).expect("analysis");
+    let typed =
+        analyze(build("return {modes: 2, initial: {q: new Float64Array([0.1, 0.2])}, simulation: {samples: 11}};")).map_err(JsValue::from).expect("analysis");
     assert_eq!(numbers(&get(&typed, "eigenvalues")).len(), 2);
 }
 

@@ -5,10 +5,10 @@
 mod common;
 use beam_observer::Model;
 use beam_observer::analyze;
-use beam_observer::model::beam::Beam;
-use beam_observer::model::galerkin::Galerkin;
 use beam_observer::estimate::observability::observability;
 use beam_observer::estimate::observer::{error_matrix, observer};
+use beam_observer::model::beam::Beam;
+use beam_observer::model::galerkin::Galerkin;
 use beam_observer::scenario::Sensor;
 use common::*;
 

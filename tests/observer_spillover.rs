@@ -14,8 +14,8 @@
 
 mod common;
 use beam_observer::analyze;
-use common::loops::Loop;
 use common::generator::Rng;
+use common::loops::Loop;
 use common::*;
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -33,7 +33,9 @@ fn error_closed_form(json: &str, t: &[f64]) -> Vec<DVector<f64>> {
     let f = &l.f;
     let ae = &an - f * &cn;
     let aec = ae.map(|v| C64::new(v, 0.0));
-    let e0 = DVector::from_fn(2 * n, |r, _| if r % 2 == 0 { s.initial.q.value(r / 2) - s.initial.q_hat.value(r / 2) } else { s.initial.p.value(r / 2) - s.initial.p_hat.value(r / 2) });
+    let e0 = DVector::from_fn(2 * n, |r, _| {
+        if r % 2 == 0 { s.initial.q.value(r / 2) - s.initial.q_hat.value(r / 2) } else { s.initial.p.value(r / 2) - s.initial.p_hat.value(r / 2) }
+    });
     // the particular parts: one per residual pole
     let mut parts: Vec<(C64, DVector<C64>)> = Vec::new();
     for j in n..total {
@@ -80,7 +82,13 @@ fn check(json: &str, label: &str) -> Option<()> {
         for i in 0..n {
             let (delta, small_delta) = (sim.q[i][k] - sim.q_hat[i][k], sim.p[i][k] - sim.p_hat[i][k]);
             assert!(omega[i] * (delta - e[2 * i]).abs() <= 1e-8 * size, "{label}: Delta_{} at t = {}: {delta} vs {}\n{json}", i + 1, sim.t[k], e[2 * i]);
-            assert!((small_delta - e[2 * i + 1]).abs() <= 1e-8 * size, "{label}: delta_{} at t = {}: {small_delta} vs {}\n{json}", i + 1, sim.t[k], e[2 * i + 1]);
+            assert!(
+                (small_delta - e[2 * i + 1]).abs() <= 1e-8 * size,
+                "{label}: delta_{} at t = {}: {small_delta} vs {}\n{json}",
+                i + 1,
+                sim.t[k],
+                e[2 * i + 1]
+            );
         }
     }
     Some(())
@@ -97,7 +105,8 @@ fn the_error_with_spillover_is_its_closed_form() {
         let sensors: Vec<String> = (0..1 + rng.int(0, 2))
             .map(|i| if i == 0 { r#"{"kind": "displacement"}"#.to_string() } else { format!(r#"{{"kind": "strain", "at": {}}}"#, 0.1 + 1.6 * rng.unit()) })
             .collect();
-        let damping = if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
+        let damping =
+            if rng.unit() < 0.4 { format!(r#", "damping": {{"alpha": {}, "beta": {}}}"#, rng.log(1e-3, 0.5), rng.log(1e-7, 1e-4)) } else { String::new() };
         let json = format!(
             r#"{{"beam": {{"l0": {l0}{damping}}}, "modes": {n}, "sensors": [{sensors}], "actuators": [],
                 "observer": {{"gamma": {gamma}}}, "input": {{"force": {{"kind": "zero"}}, "torques": []}},

@@ -69,10 +69,7 @@ fn every_kind_of_bad_input_is_refused_with_the_field_name() {
 #[test]
 fn nan_from_a_non_json_source_is_refused() {
     use beam_observer::scenario::json::Json;
-    let value = Json::Object(vec![(
-        "beam".into(),
-        Json::Object(vec![("l0".into(), Json::Number(f64::NAN))]),
-    )]);
+    let value = Json::Object(vec![("beam".into(), Json::Object(vec![("l0".into(), Json::Number(f64::NAN))]))]);
     let message = Scenario::from_json(&value).map(|_| ()).expect_err("NaN refused").to_string();
     assert!(message.starts_with("beam.l0"), "{message}");
 }
@@ -163,7 +160,10 @@ fn an_overflowing_simulation_is_refused_not_returned_as_nan() {
         (r#"{"simulation": {"horizon": 1e300}}"#, "simulation.horizon: "),
         (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e80, "omega": 1e80}}}"#, "input.force.omega: "),
         // beyond the core's range the value itself is refused (issue 41, 4)
-        (r#"{"input": {"force": {"kind": "sine", "amplitude": 1e308, "omega": 27.697158224616203}}, "simulation": {"horizon": 1e6, "samples": 200001}, "output": {"modal_series": false}}"#, "input.force.amplitude: must be at most 1e100"),
+        (
+            r#"{"input": {"force": {"kind": "sine", "amplitude": 1e308, "omega": 27.697158224616203}}, "simulation": {"horizon": 1e6, "samples": 200001}, "output": {"modal_series": false}}"#,
+            "input.force.amplitude: must be at most 1e100",
+        ),
     ] {
         let message = beam_observer::analyze_text(json).map(|_| ()).expect_err(json).to_string();
         assert!(message.starts_with(start), "{json}: {message}");

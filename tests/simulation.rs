@@ -3,9 +3,9 @@
 //! spacing independence, Theorem 1 over a long horizon, conservation laws.
 
 mod common;
-use beam_observer::report::Analysis;
-use beam_observer::model::galerkin::Galerkin;
 use beam_observer::estimate::observer::observer;
+use beam_observer::model::galerkin::Galerkin;
+use beam_observer::report::Analysis;
 use beam_observer::{Model, analyze};
 use common::*;
 
@@ -193,7 +193,9 @@ fn resonant_forcing_grows_linearly_as_the_closed_form_says() {
 
 #[test]
 fn deflection_field_matches_the_modal_sum() {
-    let a = run(r#"{"simulation": {"samples": 11, "horizon": 1, "field": {"points": 5, "every": 5}}, "initial": {"q_hat": [0, 0.02, 0, 0, 0, 0.01]}, "output": {"shapes": 5}}"#);
+    let a = run(
+        r#"{"simulation": {"samples": 11, "horizon": 1, "field": {"points": 5, "every": 5}}, "initial": {"q_hat": [0, 0.02, 0, 0, 0, 0.01]}, "output": {"shapes": 5}}"#,
+    );
     let sim = a.simulation.expect("sim");
     let field = sim.field.expect("field");
     assert_eq!(field.t, vec![0.0, 0.5, 1.0]);

@@ -3,8 +3,8 @@
 //! standard error, exit status 2, nothing on standard output.
 
 use beam_observer::analyze;
-use beam_observer::scenario::json::Json;
 use beam_observer::scenario::Scenario;
+use beam_observer::scenario::json::Json;
 use std::io::{Read, Write};
 
 /// The scenario with `key: value` added at the top level when it has no
@@ -62,7 +62,9 @@ fn main() -> ExitCode {
     }
     let (flags, rest): (Vec<&String>, Vec<&String>) = args.iter().skip(1).partition(|a| a.starts_with("--"));
     let path = match (args.first().map(String::as_str), rest.as_slice()) {
-        (Some("analyze"), [path]) if flags.iter().all(|f| ["--tuning", "--placement", "--kalman", "--control", "--frequency"].contains(&f.as_str())) => path.as_str(),
+        (Some("analyze"), [path]) if flags.iter().all(|f| ["--tuning", "--placement", "--kalman", "--control", "--frequency"].contains(&f.as_str())) => {
+            path.as_str()
+        }
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);
@@ -84,16 +86,20 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let analysis = match Json::parse(&text).map(|json| {
-        let mut json = with_design(json, &design);
-        if control {
-            json = with_top(json, "control", Json::Object(vec![("kind".into(), Json::String("lqr".into()))]));
-        }
-        if frequency {
-            json = with_top(json, "frequency", Json::Bool(true));
-        }
-        json
-    }).and_then(|json| Scenario::from_json(&json)).and_then(|s| analyze(&s)) {
+    let analysis = match Json::parse(&text)
+        .map(|json| {
+            let mut json = with_design(json, &design);
+            if control {
+                json = with_top(json, "control", Json::Object(vec![("kind".into(), Json::String("lqr".into()))]));
+            }
+            if frequency {
+                json = with_top(json, "frequency", Json::Bool(true));
+            }
+            json
+        })
+        .and_then(|json| Scenario::from_json(&json))
+        .and_then(|s| analyze(&s))
+    {
         Ok(analysis) => analysis,
         Err(e) => {
             eprintln!("{e}");

@@ -35,7 +35,12 @@ impl Blocks {
         let k = DMatrix::from_fn(inputs, 2 * n, |i, c| if c % 2 == 0 { gain[(i, c)] / omega[c / 2] } else { gain[(i, c)] });
         let f = DMatrix::from_fn(2 * n, sensors, |r, s| if r % 2 == 0 { omega[r / 2] * observer.f[(r / 2, s)] } else { 0.0 });
         let bk = row_products(&plant.b, &k.transpose());
-        let fc = DMatrix::from_fn(2 * n, plant.modes(), |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[(j, s)] / omega[j]).sum::<f64>() } else { 0.0 });
+        let fc =
+            DMatrix::from_fn(
+                2 * n,
+                plant.modes(),
+                |r, j| if r % 2 == 0 { (0..sensors).map(|s| f[(r, s)] * plant.c[(j, s)] / omega[j]).sum::<f64>() } else { 0.0 },
+            );
         // J_N, then -B_N K_x in the p rows, then -F_x C_N in the x rows
         let mut a_bk = Balanced::of(&plant.truncated(n)).a();
         for j in 0..n {
@@ -75,12 +80,19 @@ pub(super) fn resolvable_size(size: f64, plant: &Galerkin, n: usize, blocks: &Bl
         if given {
             InputError::new("control.K", format!("is too large for the loop's eigenvalues to be computed: {reason}; lower K"))
         } else {
-            InputError::new("control", format!("the LQR gain of these weights is too large for the loop's eigenvalues to be computed: {reason}; lower control.state_weight or raise control.input_weight"))
+            InputError::new(
+                "control",
+                format!(
+                    "the LQR gain of these weights is too large for the loop's eigenvalues to be computed: {reason}; lower control.state_weight or raise control.input_weight"
+                ),
+            )
         }
     } else {
         InputError::new(
             "observer.gamma",
-            format!("is too large for the feedback loop with unmodelled plant modes, which is solved whole: {reason}; lower observer.gamma, or set simulation.plant_modes = modes (the loop then separates and is exact)"),
+            format!(
+                "is too large for the feedback loop with unmodelled plant modes, which is solved whole: {reason}; lower observer.gamma, or set simulation.plant_modes = modes (the loop then separates and is exact)"
+            ),
         )
     })
 }

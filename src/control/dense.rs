@@ -15,7 +15,7 @@
 //! tau, carried on its own: the spillover's shift of Re s keeps its digits
 //! and its sign however small.
 
-use crate::control::blocks::{balanced_loop, resolvable, unsolved, Blocks};
+use crate::control::blocks::{Blocks, balanced_loop, resolvable, unsolved};
 use crate::error::InputError;
 use crate::model::balanced::Balanced;
 use crate::model::galerkin::{Galerkin, row_products};
@@ -34,7 +34,9 @@ pub(super) fn loop_roots(plant: &Galerkin, n: usize, blocks: &Blocks, given: boo
     if !crate::scenario::work::dense_loop_fits(dimension) {
         return Err(InputError::new(
             "simulation.plant_modes",
-            format!("the loop's eigenvalues could not be found by its structure (a cluster of eigenvalues or one the iteration does not settle on), and a dense decomposition of its {dimension} x {dimension} matrix is beyond one analysis's work: lower simulation.plant_modes"),
+            format!(
+                "the loop's eigenvalues could not be found by its structure (a cluster of eigenvalues or one the iteration does not settle on), and a dense decomposition of its {dimension} x {dimension} matrix is beyond one analysis's work: lower simulation.plant_modes"
+            ),
         ));
     }
     let whole = balanced_loop(plant, n, blocks);

@@ -20,7 +20,7 @@
 //! simulated by the one simulator (`simulate`), given K.
 //! (`simulate`), given K.
 
-use crate::control::blocks::{balanced_loop, resolvable, resolvable_size, unsolved, Blocks};
+use crate::control::blocks::{Blocks, balanced_loop, resolvable, resolvable_size, unsolved};
 use crate::control::dense;
 use crate::control::lqr;
 use crate::control::structured;
@@ -154,7 +154,8 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
 /// of a pair first, then ascending Re.
 fn in_order(mut values: Vec<C64>) -> Vec<C64> {
     let grid = 1e-10 * values.iter().map(|z| z.norm()).fold(f64::MIN_POSITIVE, f64::max);
-    values.sort_by(|a, b| (a.im.abs() / grid).round().total_cmp(&(b.im.abs() / grid).round()).then((a.im < 0.0).cmp(&(b.im < 0.0))).then(a.re.total_cmp(&b.re)));
+    values
+        .sort_by(|a, b| (a.im.abs() / grid).round().total_cmp(&(b.im.abs() / grid).round()).then((a.im < 0.0).cmp(&(b.im < 0.0))).then(a.re.total_cmp(&b.re)));
     values
 }
 
@@ -167,7 +168,11 @@ impl Feedback {
         if growth * horizon > crate::scenario::limits::MAX_GROWTH_EXPONENT {
             return Err(InputError::new(
                 "control",
-                format!("the loop is unstable (it grows at {growth:.3e} 1/s): over {horizon} s its state would grow by e^{:.0} and its energy by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback", growth * horizon, 2.0 * growth * horizon),
+                format!(
+                    "the loop is unstable (it grows at {growth:.3e} 1/s): over {horizon} s its state would grow by e^{:.0} and its energy by e^{:.0}, beyond double precision; lower simulation.horizon or change the feedback",
+                    growth * horizon,
+                    2.0 * growth * horizon
+                ),
             ));
         }
         Ok(())
@@ -204,7 +209,9 @@ fn stabilises(model: &Balanced, regulated: &[C64], uncontrollable: &[usize], res
         worst if worst < 0.0 => Ok(()),
         worst => Err(InputError::new(
             "control",
-            format!("the control Riccati equation is solved only to a residual of {residual:.1e} for these weights in double precision, and the gain it gives does not stabilise the model (an eigenvalue of A - BK at Re = {worst:.3e}); bring control.state_weight and control.input_weight closer"),
+            format!(
+                "the control Riccati equation is solved only to a residual of {residual:.1e} for these weights in double precision, and the gain it gives does not stabilise the model (an eigenvalue of A - BK at Re = {worst:.3e}); bring control.state_weight and control.input_weight closer"
+            ),
         )),
     }
 }
@@ -212,7 +219,14 @@ fn stabilises(model: &Balanced, regulated: &[C64], uncontrollable: &[usize], res
 /// The loop's 2 plant_modes + 2N eigenvalues (module doc); `regulated`
 /// eig(A - BK) where it is known (the Riccati roots, or the check of an
 /// approximate LQR gain), else computed here from K.
-fn loop_spectrum(plant: &Galerkin, n: usize, observer: &Observer, blocks: &Blocks, regulated: Option<Vec<C64>>, given: bool) -> Result<(Vec<C64>, &'static str), InputError> {
+fn loop_spectrum(
+    plant: &Galerkin,
+    n: usize,
+    observer: &Observer,
+    blocks: &Blocks,
+    regulated: Option<Vec<C64>>,
+    given: bool,
+) -> Result<(Vec<C64>, &'static str), InputError> {
     let total = plant.modes();
     if total == n {
         // separation: eig(A - BK) and eig(A - FC)
@@ -261,18 +275,8 @@ fn structure<'a>(plant: &'a Galerkin, n: usize, observer: &Observer, blocks: &Bl
     let trace = -balanced.damping.iter().sum::<f64>() + blocks.a_hat.trace();
     let plant_part: f64 = (0..plant.modes()).map(|j| 2.0 * plant.lambda[j] + balanced.damping[j] * balanced.damping[j]).sum();
     let size = (plant_part + blocks.bk.norm_squared() + blocks.fc.norm_squared() + blocks.a_hat.norm_squared()).sqrt();
-    structured::Structure {
-        plant,
-        n,
-        core,
-        p,
-        q,
-        core_eigenvalues: regulated.iter().chain(observer.error_eigenvalues.iter()).copied().collect(),
-        trace,
-        size,
-    }
+    structured::Structure { plant, n, core, p, q, core_eigenvalues: regulated.iter().chain(observer.error_eigenvalues.iter()).copied().collect(), trace, size }
 }
-
 
 #[cfg(test)]
 mod tests {

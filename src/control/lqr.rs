@@ -38,9 +38,9 @@
 //! omega_j, which the analysis reports. With no mode any input moves, K = 0.
 
 use crate::error::InputError;
+use crate::model::balanced::Balanced;
 use crate::model::galerkin::Galerkin;
 use crate::numeric::riccati::{Secular, Weight, riccati_residual};
-use crate::model::balanced::Balanced;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;

@@ -194,10 +194,13 @@ impl<'a> Evaluator<'a> {
 fn secant(f: impl Fn(C64) -> Option<C64>, x0: C64, f0: Option<C64>, x1: C64, floor: f64, zero: f64, max_step: f64) -> Option<C64> {
     let at = |x: C64| -> Result<C64, ()> { f(x).ok_or(()) };
     let (mut a, mut b) = (x0, x1);
-    let (mut fa, mut fb) = (match f0 {
-        Some(v) => v,
-        None => at(a).ok()?,
-    }, at(b).ok()?);
+    let (mut fa, mut fb) = (
+        match f0 {
+            Some(v) => v,
+            None => at(a).ok()?,
+        },
+        at(b).ok()?,
+    );
     let mut best = (fb.norm(), b);
     let mut last_step = f64::INFINITY;
     for iteration in 0..SECANT_ITERATIONS {

@@ -95,7 +95,10 @@ pub fn kalman(galerkin: &Galerkin, f: &DMatrix<f64>, scenario: &Scenario, spec: 
         )
     };
     if !(filter.residual <= MEANINGFUL_RESIDUAL) {
-        return Err(refuse(format!("the filter Riccati equation has no solution to better than a residual of {:.1e} (at most {MEANINGFUL_RESIDUAL:.0e})", filter.residual)));
+        return Err(refuse(format!(
+            "the filter Riccati equation has no solution to better than a residual of {:.1e} (at most {MEANINGFUL_RESIDUAL:.0e})",
+            filter.residual
+        )));
     }
     if filter.error_eigenvalues.iter().any(|z| !(z.re < 0.0 && z.im.is_finite())) {
         return Err(refuse("the computed filter is not stable (an error eigenvalue with Re >= 0)".into()));
@@ -105,11 +108,7 @@ pub fn kalman(galerkin: &Galerkin, f: &DMatrix<f64>, scenario: &Scenario, spec: 
         let h = sim.horizon / (sim.samples - 1) as f64;
         let mut gaussian = Gaussian::new(spec.seed);
         // white noise of intensity R sampled every h: variance R / h
-        let noise: Vec<Vec<f64>> = spec
-            .measurement
-            .iter()
-            .map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect())
-            .collect();
+        let noise: Vec<Vec<f64>> = spec.measurement.iter().map(|r| (0..sim.samples).map(|_| (r / h).sqrt() * gaussian.normal()).collect()).collect();
         let n = galerkin.modes();
         let e0 = initial_error(&scenario.initial, n);
         let paper_gain = DMatrix::from_fn(2 * n, f.ncols(), |i, s| if i % 2 == 0 { f[(i / 2, s)] } else { 0.0 });

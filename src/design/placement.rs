@@ -35,9 +35,5 @@ pub fn placement(modes: &[Mode], l0: f64, amplitude: f64, spec: &PlacementSpec) 
             })
             .collect()
     };
-    Placement {
-        displacement: map(|at| Sensor::Displacement { at }),
-        strain: map(|at| Sensor::Strain { at }),
-        x,
-    }
+    Placement { displacement: map(|at| Sensor::Displacement { at }), strain: map(|at| Sensor::Strain { at }), x }
 }

@@ -111,8 +111,7 @@ pub fn tune(galerkin: &Galerkin, modes: &[Mode], sensors: &[Sensor], gamma: &[f6
         _ => (scale[best_index], sweep[best_index].unwrap_or((0.0, 0))),
     };
 
-    let (base_rate, base_mode) =
-        slowest(galerkin, gamma).ok_or_else(|| InputError::new("observer.gamma", "the error spectrum could not be computed"))?;
+    let (base_rate, base_mode) = slowest(galerkin, gamma).ok_or_else(|| InputError::new("observer.gamma", "the error spectrum could not be computed"))?;
     let why = explain(galerkin, modes, sensors, gamma, amplitude, base_mode, base_rate);
     Ok(Tuning {
         slowest_decay_rate: sweep.iter().map(|r| r.map(|x| x.0)).collect(),

@@ -84,12 +84,10 @@ pub fn lqe(galerkin: &Galerkin, process: f64, measurement: &[f64]) -> Result<Fil
     let rows: Vec<Vec<f64>> = (0..galerkin.modes()).map(|j| galerkin.c_row(j)).collect();
     // the secular equation is that of undamped modes (A skew); with damping
     // the sign function solves the filter equation
-    let secular = (!galerkin.is_damped()).then(|| secular_riccati(&galerkin.lambda, &rows, process, measurement)).flatten().map(|(p, error_eigenvalues)| Filter {
-        gain: balanced.gain(&p),
-        residual: balanced.residual(&p),
-        error_eigenvalues,
-        method: "secular",
-    });
+    let secular = (!galerkin.is_damped())
+        .then(|| secular_riccati(&galerkin.lambda, &rows, process, measurement))
+        .flatten()
+        .map(|(p, error_eigenvalues)| Filter { gain: balanced.gain(&p), residual: balanced.residual(&p), error_eigenvalues, method: "secular" });
     match secular {
         Some(filter) if filter.residual < SECULAR_RESIDUAL => Ok(filter),
         // a strongly coupled filter (noise ratios of 1e20): the better of the two
@@ -145,7 +143,8 @@ impl Problem {
     }
 
     fn by_sign_function(&self, galerkin: &Galerkin) -> Result<Filter, InputError> {
-        let refuse = || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
+        let refuse =
+            || InputError::new("design.kalman", "the Riccati equation has no stabilising solution for these noise intensities (is the model observable?)");
         let p = filter_riccati(&self.a, &self.c, &self.r_inv, &self.w).ok_or_else(refuse)?;
         let gain = self.gain(&p);
         let error = error_matrix_full(galerkin, &gain);

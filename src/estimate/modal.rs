@@ -132,7 +132,6 @@ impl Modal {
         out
     }
 
-
     /// True when sum_k v_k w_k^T = I and sum_k s_k v_k w_k^T = B to
     /// [`RECONSTRUCTION`] of their size.
     fn rebuilds(&self, spectrum: &ErrorSpectrum) -> bool {

@@ -83,14 +83,7 @@ pub fn observability(galerkin: &Galerkin, modes: &[Mode], sensors: &[Sensor], am
         start = end;
     }
     let unobservable_modes: Vec<usize> = (0..n).filter(|&j| unobservable[j]).map(|j| j + 1).collect();
-    Observability {
-        observable: rank == 2 * n,
-        rank,
-        dimension: 2 * n,
-        unobservable_modes,
-        distinct_eigenvalues: distinct,
-        margin,
-    }
+    Observability { observable: rank == 2 * n, rank, dimension: 2 * n, unobservable_modes, distinct_eigenvalues: distinct, margin }
 }
 
 /// Rank of the sensor columns (one column per mode, already scale-free).

@@ -28,7 +28,6 @@ use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
 
-
 /// The observer gain and the error spectrum.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Observer {
@@ -139,14 +138,21 @@ pub fn observer(galerkin: &Galerkin, gamma: &[f64]) -> Result<Observer, InputErr
             let refuse = |why: &str| {
                 InputError::new(
                     "observer.gamma",
-                    format!("the error eigenvalues of A - FC cannot be resolved in double precision for {} observed modes at this gain ({why}); lower gamma or the number of modes", seen.len()),
+                    format!(
+                        "the error eigenvalues of A - FC cannot be resolved in double precision for {} observed modes at this gain ({why}); lower gamma or the number of modes",
+                        seen.len()
+                    ),
                 )
             };
             if 2 * seen.len() > DENSE_LIMIT {
                 if galerkin.is_damped() {
                     return Err(InputError::new(
                         "beam.damping",
-                        format!("with damping the error spectrum comes from a dense decomposition, for at most {} observed modes (got {}); lower modes, or remove the damping", DENSE_LIMIT / 2, seen.len()),
+                        format!(
+                            "with damping the error spectrum comes from a dense decomposition, for at most {} observed modes (got {}); lower modes, or remove the damping",
+                            DENSE_LIMIT / 2,
+                            seen.len()
+                        ),
                     ));
                 }
                 return Err(refuse("too many modes for the dense fallback"));
@@ -183,4 +189,3 @@ fn fewer_sensors(g: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
     let r = gt.qr().r();
     (0..n).map(|j| (0..r.nrows()).map(|i| r[(i, j)]).collect()).collect()
 }
-

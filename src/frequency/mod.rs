@@ -149,7 +149,10 @@ pub fn continuum(beam: &Beam, sensors: &[Sensor], actuators: &[Actuator], spec: 
         }
     }
     if !exact.iter().flatten().all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
-        return Err(InputError::new("frequency", "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping"));
+        return Err(InputError::new(
+            "frequency",
+            "the transfer function is not finite on this grid (a frequency on a pole of the undamped beam); move frequency.from or frequency.to, or add damping",
+        ));
     }
     crate::progress::report(0.5);
     let (poles, known) = zeros::poles(beam, spec.from, spec.to);
@@ -176,7 +179,13 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
         }
         if let (Some(response), Some(closed)) = (&response, closed.as_mut()) {
             let Some(t) = response.at(s) else {
-                return Err(InputError::new("frequency", format!("the closed loop has a pole on the imaginary axis at omega = {} rad/s, on the grid: its response is infinite there; move frequency.from or frequency.to, or add damping", crate::error::short(w))));
+                return Err(InputError::new(
+                    "frequency",
+                    format!(
+                        "the closed loop has a pole on the imaginary axis at omega = {} rad/s, on the grid: its response is infinite there; move frequency.from or frequency.to, or add damping",
+                        crate::error::short(w)
+                    ),
+                ));
             };
             for si in 0..count {
                 for ii in 0..m {
@@ -187,7 +196,10 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
         }
     }
     if !galerkin.iter().flatten().all(|r| r.re.iter().chain(&r.im).all(|v| v.is_finite())) {
-        return Err(InputError::new("frequency", "the model's transfer function is not finite on this grid (a frequency on one of its undamped poles); move frequency.from or frequency.to, or add damping"));
+        return Err(InputError::new(
+            "frequency",
+            "the model's transfer function is not finite on this grid (a frequency on one of its undamped poles); move frequency.from or frequency.to, or add damping",
+        ));
     }
     Ok(Frequency { omega, exact, galerkin, zeros, poles, closed_loop: closed, searched_to })
 }
@@ -195,7 +207,11 @@ pub fn response(continuum: ContinuumResponse, model: &Galerkin, feedback: Option
 /// sum_{j < count} c_sj b_ji / (s^2 + d_j s + lambda_j) of a Galerkin
 /// model (a mode neither moved nor seen adds nothing, on its pole too).
 fn modal(model: &Galerkin, sensor: usize, input: usize, s: C64, count: usize) -> C64 {
-    (0..count).map(|j| (model.c[(j, sensor)] * model.b[(j, input)], j)).filter(|(cb, _)| *cb != 0.0).map(|(cb, j)| oscillator(s, model.damping[j], model.lambda[j]).inv() * cb).sum()
+    (0..count)
+        .map(|j| (model.c[(j, sensor)] * model.b[(j, input)], j))
+        .filter(|(cb, _)| *cb != 0.0)
+        .map(|(cb, j)| oscillator(s, model.damping[j], model.lambda[j]).inv() * cb)
+        .sum()
 }
 
 /// s^2 + d s + lambda, its real part lambda - Im(s)^2 + Re(s) (Re(s) + d)

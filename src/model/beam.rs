@@ -78,16 +78,7 @@ impl Damping {
 impl Beam {
     /// The paper's section 7 parameters.
     pub fn paper() -> Beam {
-        Beam {
-            l: 1.875,
-            l0: 1.4,
-            e: 7.1e10,
-            i: 1.6875e-10,
-            rho: 2660.0 * 2.25e-4,
-            m: 0.045,
-            kappa: 2630.0,
-            damping: Damping::default(),
-        }
+        Beam { l: 1.875, l0: 1.4, e: 7.1e10, i: 1.6875e-10, rho: 2660.0 * 2.25e-4, m: 0.045, kappa: 2630.0, damping: Damping::default() }
     }
 
     /// Checks every parameter; the error names the field (`beam.l0`, ...).
@@ -102,10 +93,7 @@ impl Beam {
         non_negative("beam.damping.beta", b.damping.beta)?;
         finite("beam.l0", b.l0)?;
         if !(b.l0 > 0.0 && b.l0 < b.l) {
-            return Err(InputError::new(
-                "beam.l0",
-                format!("must lie strictly between 0 and l (got {}; l = {})", short(b.l0), short(b.l)),
-            ));
+            return Err(InputError::new("beam.l0", format!("must lie strictly between 0 and l (got {}; l = {})", short(b.l0), short(b.l))));
         }
         if b.m > 0.0 && !(b.kappa / b.m).is_finite() {
             return Err(InputError::new(
@@ -119,12 +107,7 @@ impl Beam {
         // below 10^4, so only the scale EI / (rho l^4) can break it.
         let scale = beam.ei() / (beam.rho * beam.l.powi(4));
         if !(scale.is_finite() && scale > 1e-200 && scale < 1e200) {
-            return Err(InputError::new(
-                "beam",
-                format!(
-                    "EI / (rho l^4) = {scale:e} is outside the range this tool computes in (1e-200 .. 1e200)"
-                ),
-            ));
+            return Err(InputError::new("beam", format!("EI / (rho l^4) = {scale:e} is outside the range this tool computes in (1e-200 .. 1e200)")));
         }
         Ok(beam)
     }
@@ -174,10 +157,7 @@ impl Beam {
     /// M = m / (2 rho l) in `D(theta) = 1 / (K - M theta^4) + (S - T) / theta^3`
     /// (the `spectral` problem's interface condition, scaled).
     pub fn body_coefficients(&self) -> (f64, f64) {
-        (
-            self.kappa * self.l.powi(3) / (2.0 * self.ei()),
-            self.m / (2.0 * self.rho * self.l),
-        )
+        (self.kappa * self.l.powi(3) / (2.0 * self.ei()), self.m / (2.0 * self.rho * self.l))
     }
 
     /// theta of the body pole kappa / m, when the body has mass.
@@ -316,31 +296,19 @@ impl Dd {
 }
 
 fn finite(field: &str, v: f64) -> Result<(), InputError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(InputError::new(field, format!("must be a finite number (got {})", short(v))))
-    }
+    if v.is_finite() { Ok(()) } else { Err(InputError::new(field, format!("must be a finite number (got {})", short(v)))) }
 }
 
 /// Refuses NaN, infinities and values <= 0.
 pub fn positive(field: &str, v: f64) -> Result<(), InputError> {
     finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(InputError::new(field, format!("must be positive (got {})", short(v))))
-    }
+    if v > 0.0 { Ok(()) } else { Err(InputError::new(field, format!("must be positive (got {})", short(v)))) }
 }
 
 /// Refuses NaN, infinities and values < 0.
 pub fn non_negative(field: &str, v: f64) -> Result<(), InputError> {
     finite(field, v)?;
-    if v >= 0.0 {
-        Ok(())
-    } else {
-        Err(InputError::new(field, format!("must not be negative (got {})", short(v))))
-    }
+    if v >= 0.0 { Ok(()) } else { Err(InputError::new(field, format!("must not be negative (got {})", short(v)))) }
 }
 
 #[cfg(test)]

@@ -156,7 +156,11 @@ impl Galerkin {
             if !(self.lambda[j].is_finite() && self.lambda[j] > 0.0 && finite) {
                 return Err(crate::error::InputError::new(
                     "beam",
-                    format!("mode {}'s shape is not a finite number in double precision (lambda = {}): the beam's parameters lie beyond the range the modes can be computed in", j + 1, crate::error::short(self.lambda[j])),
+                    format!(
+                        "mode {}'s shape is not a finite number in double precision (lambda = {}): the beam's parameters lie beyond the range the modes can be computed in",
+                        j + 1,
+                        crate::error::short(self.lambda[j])
+                    ),
                 ));
             }
         }

@@ -141,9 +141,7 @@ impl Mode {
     /// The normalised mode of one eigenvalue (1-based `index`).
     pub fn new(beam: &Beam, index: usize, eig: &Eigenvalue) -> Mode {
         let form = match eig.kind {
-            ModeKind::Node(n) | ModeKind::Bare(n) => {
-                Form::Sine { n, amplitude: (2.0 / (beam.rho * beam.l)).sqrt(), l: beam.l }
-            }
+            ModeKind::Node(n) | ModeKind::Bare(n) => Form::Sine { n, amplitude: (2.0 / (beam.rho * beam.l)).sqrt(), l: beam.l },
             ModeKind::Coincident(n) => {
                 let s = beam.sin_n_pi_l0(n);
                 let norm2 = 0.5 * beam.rho * beam.l + beam.m * s * s;
@@ -172,11 +170,7 @@ impl Mode {
                 let (_, s1, _, t1) = green.parts(0.0);
                 // W'(0) ~ s1 - t1; if it vanishes, W'''(0) ~ -(s1 + t1)
                 let slope = s1 - t1;
-                let sign = if slope.abs() > 1e-12 * (s1.abs() + t1.abs()) {
-                    slope.signum()
-                } else {
-                    -(s1 + t1).signum()
-                };
+                let sign = if slope.abs() > 1e-12 * (s1.abs() + t1.abs()) { slope.signum() } else { -(s1 + t1).signum() };
                 green.scale *= sign;
                 Form::Green(green)
             }

@@ -138,14 +138,7 @@ struct Pole {
 /// The N lowest eigenvalues of the `spectral` problem, ascending.
 pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
     let mut found: Vec<Eigenvalue> = Vec::with_capacity(count + 2);
-    let pinned = |n: usize, kind: ModeKind| Eigenvalue {
-        theta: n as f64 * PI,
-        lambda: beam.pinned_eigenvalue(n),
-        kind,
-        d_prime: 0.0,
-        n,
-        delta: 0.0,
-    };
+    let pinned = |n: usize, kind: ModeKind| Eigenvalue { theta: n as f64 * PI, lambda: beam.pinned_eigenvalue(n), kind, d_prime: 0.0, n, delta: 0.0 };
     if beam.is_bare() {
         found.extend((1..=count).map(|n| pinned(n, ModeKind::Bare(n))));
         return found;
@@ -155,10 +148,7 @@ pub fn eigenvalues(beam: &Beam, count: usize) -> Vec<Eigenvalue> {
         let n = (tb / PI).round() as usize;
         (n >= 1 && beam.coincides_with_body(n) && !beam.is_node(n)).then_some(n)
     });
-    let mut body = beam
-        .body_pole_theta()
-        .filter(|_| coincident_n.is_none())
-        .map(|tb| Pole { theta: tb, residue: body_residue(tb, m_body), pinned: None });
+    let mut body = beam.body_pole_theta().filter(|_| coincident_n.is_none()).map(|tb| Pole { theta: tb, residue: body_residue(tb, m_body), pinned: None });
     let mut previous: Option<Pole> = None;
     let mut n = 1;
     // each pinned pole that is not a node closes an interval holding one
@@ -232,7 +222,13 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
     // vanishes there to working precision), so it is left as it is (D is
     // the rest of D there, but for a layer no double resolves)
     let (far_lo, far_hi) = (near_root_beyond(beam, lo, width, 1.0), near_root_beyond(beam, hi, width, -1.0));
-    let order = if a0 == 0.0 { 4 } else if far_lo { 0 } else { 1 };
+    let order = if a0 == 0.0 {
+        4
+    } else if far_lo {
+        0
+    } else {
+        1
+    };
     let right_order = if far_hi { 0 } else { 1 };
     // F = (theta - a0)^order (b0 - theta)^right_order D(theta): smooth on
     // [a0, b0], same sign as D inside, with these end values
@@ -270,11 +266,7 @@ fn root_between(beam: &Beam, lo: Pole, hi: Pole) -> Eigenvalue {
             x = newton;
             break;
         }
-        let next = if df.is_finite() && newton > a && newton < b && (newton - x).abs() < 0.5 * last_step {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let next = if df.is_finite() && newton > a && newton < b && (newton - x).abs() < 0.5 * last_step { newton } else { 0.5 * (a + b) };
         last_step = (next - x).abs();
         let done = last_step <= 2.0 * f64::EPSILON * x || b - a <= 4.0 * f64::EPSILON * b;
         x = next;
@@ -447,13 +439,8 @@ pub fn poles(beam: &Beam, theta_max: f64) -> Vec<f64> {
     if beam.is_bare() {
         return Vec::new();
     }
-    let mut poles: Vec<f64> = (1..)
-        .map(|n| n as f64 * PI)
-        .take_while(|&t| t <= theta_max)
-        .enumerate()
-        .filter(|&(k, _)| !beam.is_node(k + 1))
-        .map(|(_, t)| t)
-        .collect();
+    let mut poles: Vec<f64> =
+        (1..).map(|n| n as f64 * PI).take_while(|&t| t <= theta_max).enumerate().filter(|&(k, _)| !beam.is_node(k + 1)).map(|(_, t)| t).collect();
     if let Some(tb) = beam.body_pole_theta() {
         let n = (tb / PI).round() as usize;
         let merged = n >= 1 && beam.coincides_with_body(n) && !beam.is_node(n);

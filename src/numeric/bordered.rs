@@ -84,7 +84,16 @@ pub struct At<'a> {
 
 impl Bordered {
     /// The system of `core` bordered by blocks A_j with P, Q, c_j, b_j (module doc).
-    pub fn new(core: DMatrix<f64>, p: DMatrix<f64>, q: DMatrix<f64>, blocks: Vec<[[f64; 2]; 2]>, c: DMatrix<f64>, b: DMatrix<f64>, read: [f64; 2], drive: [f64; 2]) -> Bordered {
+    pub fn new(
+        core: DMatrix<f64>,
+        p: DMatrix<f64>,
+        q: DMatrix<f64>,
+        blocks: Vec<[[f64; 2]; 2]>,
+        c: DMatrix<f64>,
+        b: DMatrix<f64>,
+        read: [f64; 2],
+        drive: [f64; 2],
+    ) -> Bordered {
         let shifted = Shifted::new(core.clone());
         let p_reduced = shifted.reduce(&p).map(|v| C64::new(v, 0.0));
         let q_expanded = shifted.expand_left(&q);

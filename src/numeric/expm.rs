@@ -17,13 +17,8 @@ use nalgebra::DMatrix;
 
 /// theta_m of Higham (2005), Table 2.3: ||A||_1 <= theta_m bounds the
 /// backward error of r_m by unit roundoff.
-const THETA: [(usize, f64); 5] = [
-    (3, 1.495_585_217_958_292e-2),
-    (5, 2.539_398_330_063_23e-1),
-    (7, 9.504_178_996_162_932e-1),
-    (9, 2.097_847_961_257_068e0),
-    (13, 5.371_920_351_148_152e0),
-];
+const THETA: [(usize, f64); 5] =
+    [(3, 1.495_585_217_958_292e-2), (5, 2.539_398_330_063_23e-1), (7, 9.504_178_996_162_932e-1), (9, 2.097_847_961_257_068e0), (13, 5.371_920_351_148_152e0)];
 
 /// The coefficients b_0..b_m of the Padé numerator p_m(x) = sum b_k x^k
 /// (the denominator is p_m(-x)).

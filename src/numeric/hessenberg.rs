@@ -132,7 +132,8 @@ impl Shifted {
             let (upper_re, lower_re) = (&mut upper_re[from..], &mut lower_re[..length]);
             let (upper_im, lower_im) = (&mut upper_im[from..], &mut lower_im[..length]);
             let swapped = cabs1(at(lower_re, lower_im, 0)) > cabs1(at(upper_re, upper_im, 0));
-            let (pivot, other) = if swapped { (at(lower_re, lower_im, 0), at(upper_re, upper_im, 0)) } else { (at(upper_re, upper_im, 0), at(lower_re, lower_im, 0)) };
+            let (pivot, other) =
+                if swapped { (at(lower_re, lower_im, 0), at(upper_re, upper_im, 0)) } else { (at(upper_re, upper_im, 0), at(lower_re, lower_im, 0)) };
             if cabs1(pivot) <= f64::EPSILON * scale {
                 return None;
             }

@@ -330,8 +330,22 @@ mod tests {
     /// with every remainder of the tiles and depths beyond one panel.
     #[test]
     fn block_product_is_the_matrix_product() {
-        for (case, &(rows, inner, width)) in
-            [(1, 1, 1), (3, 5, 7), (8, 8, 2), (13, 9, 3), (40, 40, 37), (12, 7, 5), (4, 4, 4), (130, 130, 9), (131, 257, 6), (300, 600, 5), (7, 3000, 4), (4040, 5, 3)].iter().enumerate()
+        for (case, &(rows, inner, width)) in [
+            (1, 1, 1),
+            (3, 5, 7),
+            (8, 8, 2),
+            (13, 9, 3),
+            (40, 40, 37),
+            (12, 7, 5),
+            (4, 4, 4),
+            (130, 130, 9),
+            (131, 257, 6),
+            (300, 600, 5),
+            (7, 3000, 4),
+            (4040, 5, 3),
+        ]
+        .iter()
+        .enumerate()
         {
             // Phi from every offset of a cache line (the panels' path copies
             // it to a line's start where it is off one)

@@ -54,7 +54,8 @@ impl PoleSum {
             let norm = v.norm();
             (norm.is_finite() && norm > 0.0).then(|| v / C64::new(norm, 0.0))
         };
-        let residual = |v: &DMatrix<C64>, m: C64| -> f64 { shifted.times(v.as_slice()).iter().zip(v.iter()).map(|(hv, x)| (hv - m * x).norm_sqr()).sum::<f64>().sqrt() };
+        let residual =
+            |v: &DMatrix<C64>, m: C64| -> f64 { shifted.times(v.as_slice()).iter().zip(v.iter()).map(|(hv, x)| (hv - m * x).norm_sqr()).sum::<f64>().sqrt() };
         let mut w = DMatrix::<C64>::zeros(n, n);
         for (k, &m) in mu.iter().enumerate() {
             // a pair's lower eigenvector is the conjugate of its upper one
@@ -102,7 +103,11 @@ impl PoleSum {
         let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         let size = a.iter().zip(&b).map(|(x, y)| norm(x) * norm(y)).collect();
         let (inputs, sensors) = (q_reduced.nrows(), p_reduced.ncols());
-        let residues: Vec<C64> = (0..sensors).flat_map(|j| (0..inputs).map(move |i| (i, j))).flat_map(|(i, j)| (0..n).map(move |k| (i, j, k))).map(|(i, j, k)| a[k][i] * b[k][j]).collect();
+        let residues: Vec<C64> = (0..sensors)
+            .flat_map(|j| (0..inputs).map(move |i| (i, j)))
+            .flat_map(|(i, j)| (0..n).map(move |k| (i, j, k)))
+            .map(|(i, j, k)| a[k][i] * b[k][j])
+            .collect();
         Some(PoleSum {
             mu: poles,
             residue_re: residues.iter().map(|z| z.re).collect(),
@@ -218,7 +223,15 @@ mod tests {
         let n = 7;
         let r = DMatrix::from_fn(n, n, |_, _| next());
         // real, pair, real, pair, real
-        let mu = [C64::new(-1.0, 0.0), C64::new(-0.5, 3.0), C64::new(-0.5, -3.0), C64::new(-2.0, 0.0), C64::new(-0.1, 7.0), C64::new(-0.1, -7.0), C64::new(-4.0, 0.0)];
+        let mu = [
+            C64::new(-1.0, 0.0),
+            C64::new(-0.5, 3.0),
+            C64::new(-0.5, -3.0),
+            C64::new(-2.0, 0.0),
+            C64::new(-0.1, 7.0),
+            C64::new(-0.1, -7.0),
+            C64::new(-4.0, 0.0),
+        ];
         let w = DMatrix::from_fn(n, n, |i, k| match mu[k].im {
             x if x > 0.0 => C64::new(r[(i, k)], r[(i, k + 1)]),
             x if x < 0.0 => C64::new(r[(i, k - 1)], -r[(i, k)]),

@@ -56,7 +56,6 @@ pub fn matrix(omega: &[f64], damping: &[f64], g: &[Vec<f64>]) -> DMatrix<f64> {
     b
 }
 
-
 /// The roots near +i omega_a of p(s) (module doc), by Aberth's iteration in
 /// anchored coordinates, as their offsets tau_a; None when it does not
 /// converge cleanly.
@@ -415,7 +414,8 @@ pub fn dense_roots(omega: &[f64], damping: &[f64], g: &[Vec<f64>]) -> Result<Vec
     let scale = b.norm();
     let located = crate::numeric::eigen::dense_eigenvalues(b, 10 * 2 * n.max(10)).ok_or_else(|| refuse("the Schur iteration did not converge"))?;
     let mut work = Work::new(sensors);
-    let mut roots = polish(&mut work, omega, damping, g, &located, scale).ok_or_else(|| refuse("the secular iteration from the Schur values did not settle"))?;
+    let mut roots =
+        polish(&mut work, omega, damping, g, &located, scale).ok_or_else(|| refuse("the secular iteration from the Schur values did not settle"))?;
     let sum: f64 = roots.iter().map(|z| z.re).sum();
     if roots.iter().any(|z| z.re > 0.0 || !z.re.is_finite() || !z.im.is_finite()) || (sum - trace).abs() > 1e-8 * trace.abs().max(scale) {
         return Err(refuse("the refined roots contradict Theorem 1 or the trace"));

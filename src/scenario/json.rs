@@ -34,8 +34,7 @@ impl Json {
 
     /// Parses JSON text.
     pub fn parse(text: &str) -> Result<Json, InputError> {
-        serde_json::from_str(text)
-            .map_err(|e| InputError::new("scenario", format!("not valid JSON: {e}")))
+        serde_json::from_str(text).map_err(|e| InputError::new("scenario", format!("not valid JSON: {e}")))
     }
 
     /// A short description of the value's type, for error messages.
@@ -172,10 +171,7 @@ impl<'a> Field<'a> {
         for (key, _) in entries {
             if !known.contains(&key.as_str()) {
                 let path = join(self.path, key);
-                return Err(InputError::new(
-                    path,
-                    format!("unknown field (expected one of: {})", known.join(", ")),
-                ));
+                return Err(InputError::new(path, format!("unknown field (expected one of: {})", known.join(", "))));
             }
         }
         let mut seen: Vec<&str> = Vec::new();
@@ -217,11 +213,7 @@ pub fn index(parent: &str, i: usize) -> String {
 /// The value of `key` in an object's entries; `null` counts as absent (JS
 /// `undefined` arrives as null).
 pub fn get<'a>(entries: &'a [(String, Json)], key: &str) -> Option<&'a Json> {
-    entries
-        .iter()
-        .find(|(k, _)| k == key)
-        .map(|(_, v)| v)
-        .filter(|v| !matches!(v, Json::Null))
+    entries.iter().find(|(k, _)| k == key).map(|(_, v)| v).filter(|v| !matches!(v, Json::Null))
 }
 
 #[cfg(test)]
@@ -233,10 +225,7 @@ mod tests {
         let v = Json::parse(r#"{"b": [1, 2.5, true, null], "a": {"x": "s"}}"#).unwrap();
         let Json::Object(entries) = v else { panic!("not an object") };
         assert_eq!(entries[0].0, "b");
-        assert_eq!(
-            entries[0].1,
-            Json::Array(vec![Json::Number(1.0), Json::Number(2.5), Json::Bool(true), Json::Null])
-        );
+        assert_eq!(entries[0].1, Json::Array(vec![Json::Number(1.0), Json::Number(2.5), Json::Bool(true), Json::Null]));
         assert_eq!(entries[1].1, Json::Object(vec![("x".into(), Json::String("s".into()))]));
     }
 

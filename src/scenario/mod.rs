@@ -3,15 +3,15 @@
 //! [`Scenario::from_json`] refuses bad input with a message naming the field;
 //! a [`Scenario`] that exists is valid.
 
+use crate::error::InputError;
 use crate::model::beam::Beam;
 pub use crate::model::galerkin::{Actuator, Sensor};
-use crate::error::InputError;
 use json::{Field, Json, get};
 use limits::{DENSE_GALERKIN_MODES, MAX_MODES};
 use serde::Serialize;
 
-pub mod json;
 mod costs;
+pub mod json;
 pub mod limits;
 mod read;
 mod read_run;
@@ -25,9 +25,16 @@ use read_run::*;
 pub enum Signal {
     Zero,
     /// amplitude sin(omega t + phase)
-    Sine { amplitude: f64, omega: f64, phase: f64 },
+    Sine {
+        amplitude: f64,
+        omega: f64,
+        phase: f64,
+    },
     /// amplitude for t >= at, 0 before
-    Step { amplitude: f64, at: f64 },
+    Step {
+        amplitude: f64,
+        at: f64,
+    },
 }
 
 impl Signal {
@@ -173,7 +180,17 @@ impl FrequencySpec {
     /// omega_k = from (to / from)^(k / (points - 1)), the last exactly `to`.
     pub fn omega(&self) -> Vec<f64> {
         let (a, b) = (self.from.ln(), self.to.ln());
-        (0..self.points).map(|k| if k + 1 == self.points { self.to } else if k == 0 { self.from } else { (a + (b - a) * k as f64 / (self.points - 1) as f64).exp() }).collect()
+        (0..self.points)
+            .map(|k| {
+                if k + 1 == self.points {
+                    self.to
+                } else if k == 0 {
+                    self.from
+                } else {
+                    (a + (b - a) * k as f64 / (self.points - 1) as f64).exp()
+                }
+            })
+            .collect()
     }
 }
 
@@ -244,20 +261,8 @@ impl Default for Scenario {
     }
 }
 
-const SCENARIO_FIELDS: &[&str] = &[
-    "beam",
-    "modes",
-    "sensors",
-    "actuators",
-    "observer",
-    "input",
-    "initial",
-    "simulation",
-    "output",
-    "design",
-    "control",
-    "frequency",
-];
+const SCENARIO_FIELDS: &[&str] =
+    &["beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control", "frequency"];
 
 impl Scenario {
     /// Parses JSON text (the command line's input).
@@ -271,10 +276,7 @@ impl Scenario {
         let entries = match value {
             Json::Object(_) => top.object(SCENARIO_FIELDS)?,
             _ => {
-                return Err(InputError::new(
-                    "scenario",
-                    format!("must be an object (got {})", value.type_name()),
-                ));
+                return Err(InputError::new("scenario", format!("must be an object (got {})", value.type_name())));
             }
         };
         value.within_range("")?;
@@ -335,4 +337,3 @@ impl Scenario {
         }
     }
 }
-

@@ -3,8 +3,8 @@
 //! ([`super::Scenario::from_json`] puts them together).
 
 use super::*;
-use crate::model::beam::positive;
 use crate::error::short;
+use crate::model::beam::positive;
 use crate::scenario::json::{Field, Json, get, index, join, printable};
 use crate::scenario::limits::{MAX_ACTUATORS, MAX_DESIGN_POINTS, MAX_FIELD_POINTS, MAX_KALMAN_MODES, MAX_SENSORS};
 
@@ -99,7 +99,9 @@ pub(super) fn read_control(value: Option<(&str, &Json)>, modes: usize, inputs: u
                     _ => {
                         let items = f.array()?;
                         if items.len() != inputs {
-                            return Err(f.error(format!("needs one weight per input (the force, then each piezo patch): {inputs} value(s) (got {})", items.len())));
+                            return Err(
+                                f.error(format!("needs one weight per input (the force, then each piezo patch): {inputs} value(s) (got {})", items.len()))
+                            );
                         }
                         items.iter().enumerate().map(|(i, item)| Field { path: &index(&p, i), value: item }.number()).collect::<Result<_, _>>()?
                     }
@@ -114,7 +116,8 @@ pub(super) fn read_control(value: Option<(&str, &Json)>, modes: usize, inputs: u
     }
     only(path, entries, &["kind", "K"], kind)?;
     let kp = join(path, "K");
-    let k = get(entries, "K").ok_or_else(|| InputError::new(&kp, format!("is required: {inputs} row(s) (the force, then each piezo patch) of {} numbers", 2 * modes)))?;
+    let k = get(entries, "K")
+        .ok_or_else(|| InputError::new(&kp, format!("is required: {inputs} row(s) (the force, then each piezo patch) of {} numbers", 2 * modes)))?;
     let rows = Field { path: &kp, value: k }.array()?;
     if rows.len() != inputs {
         return Err(InputError::new(&kp, format!("needs one row per input (the force, then each piezo patch): {inputs} row(s) (got {})", rows.len())));
@@ -184,20 +187,13 @@ pub(super) fn patch(path: &str, entries: &[(String, Json)], beam: &Beam) -> Resu
         ends[k] = point_on_beam(Field { path: &p, value: v }, beam)?;
     }
     if ends[0] >= ends[1] {
-        return Err(InputError::new(
-            join(path, "to"),
-            format!("must be greater than from = {} (got {})", short(ends[0]), short(ends[1])),
-        ));
+        return Err(InputError::new(join(path, "to"), format!("must be greater than from = {} (got {})", short(ends[0]), short(ends[1]))));
     }
     Ok((ends[0], ends[1]))
 }
 
 /// The `kind` of an item and its entries.
-pub(super) fn kind_of<'a>(
-    f: Field<'a>,
-    known: &[&str],
-    kinds: &[&str],
-) -> Result<(&'a str, &'a [(String, Json)]), InputError> {
+pub(super) fn kind_of<'a>(f: Field<'a>, known: &[&str], kinds: &[&str]) -> Result<(&'a str, &'a [(String, Json)]), InputError> {
     let entries = f.object(known)?;
     let kp = join(f.path, "kind");
     let kind = match get(entries, "kind") {
@@ -208,10 +204,7 @@ pub(super) fn kind_of<'a>(
         None => return Err(InputError::new(kp, format!("is required (one of: {})", kinds.join(", ")))),
     };
     if !kinds.contains(&kind) {
-        return Err(InputError::new(
-            kp,
-            format!("unknown kind \"{}\" (expected one of: {})", printable(kind), kinds.join(", ")),
-        ));
+        return Err(InputError::new(kp, format!("unknown kind \"{}\" (expected one of: {})", printable(kind), kinds.join(", "))));
     }
     Ok((kind, entries))
 }
@@ -231,11 +224,7 @@ pub(super) fn read_sensors(value: Option<(&str, &Json)>, beam: &Beam) -> Result<
     for (i, item) in items.iter().enumerate() {
         let p = index(path, i);
         let f = Field { path: &p, value: item };
-        let (kind, entries) = kind_of(
-            f,
-            &["kind", "at", "from", "to"],
-            &["displacement", "strain", "strain_patch"],
-        )?;
+        let (kind, entries) = kind_of(f, &["kind", "at", "from", "to"], &["displacement", "strain", "strain_patch"])?;
         let sensor = match kind {
             "strain_patch" => {
                 only(&p, entries, &["kind", "from", "to"], kind)?;
@@ -250,11 +239,7 @@ pub(super) fn read_sensors(value: Option<(&str, &Json)>, beam: &Beam) -> Result<
                     None if kind == "displacement" => beam.l0,
                     None => return Err(InputError::new(ap, "is required for a strain gauge")),
                 };
-                if kind == "displacement" {
-                    Sensor::Displacement { at }
-                } else {
-                    Sensor::Strain { at }
-                }
+                if kind == "displacement" { Sensor::Displacement { at } } else { Sensor::Strain { at } }
             }
         };
         sensors.push(sensor);
@@ -266,10 +251,7 @@ pub(super) fn read_sensors(value: Option<(&str, &Json)>, beam: &Beam) -> Result<
 pub(super) fn only(path: &str, entries: &[(String, Json)], allowed: &[&str], kind: &str) -> Result<(), InputError> {
     for (key, _) in entries {
         if !allowed.contains(&key.as_str()) {
-            return Err(InputError::new(
-                join(path, key),
-                format!("is not a field of kind \"{kind}\" (expected: {})", allowed.join(", ")),
-            ));
+            return Err(InputError::new(join(path, key), format!("is not a field of kind \"{kind}\" (expected: {})", allowed.join(", "))));
         }
     }
     Ok(())
@@ -324,7 +306,6 @@ pub(super) fn per_sensor(path: &str, value: &Json, sensors: usize, what: &str) -
     }
     Ok(values)
 }
-
 
 pub(super) fn read_output(value: Option<(&str, &Json)>, modes: usize) -> Result<Output, InputError> {
     let mut output = Output { galerkin: modes <= DENSE_GALERKIN_MODES, shapes: None, modal_series: true };

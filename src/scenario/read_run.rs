@@ -9,11 +9,7 @@ use crate::scenario::limits::{MAX_FIELD_POINTS, MAX_MODES, MAX_SAMPLES, MAX_SIMU
 use crate::scenario::read::{kind_of, only};
 
 pub(super) fn read_signal(path: &str, v: &Json) -> Result<Signal, InputError> {
-    let (kind, entries) = kind_of(
-        Field { path, value: v },
-        &["kind", "amplitude", "omega", "phase", "at"],
-        &["zero", "sine", "step"],
-    )?;
+    let (kind, entries) = kind_of(Field { path, value: v }, &["kind", "amplitude", "omega", "phase", "at"], &["zero", "sine", "step"])?;
     let number = |key: &str, default: f64| -> Result<f64, InputError> {
         let p = join(path, key);
         match get(entries, key) {
@@ -56,10 +52,7 @@ pub(super) fn read_input(value: Option<(&str, &Json)>, actuators: usize) -> Resu
         let tp = join(path, "torques");
         let items = Field { path: &tp, value: t }.array()?;
         if items.len() > actuators {
-            return Err(InputError::new(
-                tp.clone(),
-                format!("has {} signal(s) but there are {actuators} piezo actuator(s)", items.len()),
-            ));
+            return Err(InputError::new(tp.clone(), format!("has {} signal(s) but there are {actuators} piezo actuator(s)", items.len())));
         }
         for (i, item) in items.iter().enumerate() {
             torques.push(read_signal(&index(&tp, i), item)?);
@@ -81,11 +74,7 @@ pub(super) fn read_per_mode(path: &str, v: &Json, lengths: &[usize]) -> Result<P
         Json::Array(items) => {
             if !lengths.contains(&items.len()) {
                 let expected: Vec<String> = lengths.iter().map(|n| n.to_string()).collect();
-                return Err(f.error(format!(
-                    "needs one value per mode: {} value(s) (got {})",
-                    expected.join(" or "),
-                    items.len()
-                )));
+                return Err(f.error(format!("needs one value per mode: {} value(s) (got {})", expected.join(" or "), items.len())));
             }
             let mut values = Vec::with_capacity(items.len());
             for (j, item) in items.iter().enumerate() {
@@ -99,12 +88,7 @@ pub(super) fn read_per_mode(path: &str, v: &Json, lengths: &[usize]) -> Result<P
 }
 
 pub(super) fn read_initial(value: Option<(&str, &Json)>, modes: usize, plant_modes: usize) -> Result<Initial, InputError> {
-    let mut initial = Initial {
-        q: PerMode::Uniform(0.1),
-        p: PerMode::Uniform(0.1),
-        q_hat: PerMode::Uniform(0.0),
-        p_hat: PerMode::Uniform(0.0),
-    };
+    let mut initial = Initial { q: PerMode::Uniform(0.1), p: PerMode::Uniform(0.1), q_hat: PerMode::Uniform(0.0), p_hat: PerMode::Uniform(0.0) };
     let Some((path, v)) = value else { return Ok(initial) };
     let entries = Field { path, value: v }.object(&["q", "p", "q_hat", "p_hat"])?;
     let plant_lengths = [modes, plant_modes];
@@ -195,13 +179,13 @@ pub(super) fn resolvable_phases(beam: &Beam, spec: &SimulationSpec, input: &Inpu
     // the fastest of the plant's modes and the inputs' sines, with the field
     // to lower for it
     let paths = std::iter::once("input.force".to_string()).chain((0..input.torques.len()).map(|i| format!("input.torques[{i}]")));
-    let (omega, what, field) = input.signals().zip(paths).fold(
-        (modes, "the fastest simulated mode".to_string(), "simulation.horizon".to_string()),
-        |fastest, (signal, path)| match *signal {
-            Signal::Sine { omega, .. } if omega > fastest.0 => (omega, format!("the sine of {path}"), format!("{path}.omega")),
-            _ => fastest,
-        },
-    );
+    let (omega, what, field) =
+        input.signals().zip(paths).fold((modes, "the fastest simulated mode".to_string(), "simulation.horizon".to_string()), |fastest, (signal, path)| {
+            match *signal {
+                Signal::Sine { omega, .. } if omega > fastest.0 => (omega, format!("the sine of {path}"), format!("{path}.omega")),
+                _ => fastest,
+            }
+        });
     let h = spec.horizon / (spec.samples - 1) as f64;
     if omega * spec.horizon > MAX_PHASE {
         return Err(InputError::new(

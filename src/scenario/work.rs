@@ -12,7 +12,7 @@
 //! under 1 GB; the wasm heap and its JS copy under 2 GB).
 
 use crate::error::InputError;
-use crate::scenario::costs::{by_eigenvectors, expm, loop_expm, observer, schur, secular, FREQUENCY_EVALUATION, STRUCTURED_ITERATIONS};
+use crate::scenario::costs::{FREQUENCY_EVALUATION, STRUCTURED_ITERATIONS, by_eigenvectors, expm, loop_expm, observer, schur, secular};
 use crate::scenario::limits::{DENSE_LIMIT, POLISH_ITERATIONS, SECULAR_ITERATIONS};
 
 /// The work budget: estimated operations of one analysis.
@@ -79,7 +79,9 @@ impl Demand {
         let inputs = 1.0 + self.actuators as f64;
         // the observer only sees C through C C^T: min(S, N) effective sensors
         let r = s.min(n);
-        let observer = if self.damped { schur(2.0 * n) + 2.0 * secular(POLISH_ITERATIONS, 2.0 * n, n, r) } else { observer(n, r, 2 * self.modes <= DENSE_LIMIT) } + s * n * r;
+        let observer =
+            if self.damped { schur(2.0 * n) + 2.0 * secular(POLISH_ITERATIONS, 2.0 * n, n, r) } else { observer(n, r, 2 * self.modes <= DENSE_LIMIT) }
+                + s * n * r;
         let mut shares = vec![
             Share {
                 field: "modes",
@@ -87,19 +89,24 @@ impl Demand {
                 values: n * (12.0 + s + inputs),
                 what: format!("the spectrum, {} modes and the observer's error spectrum", self.modes),
             },
-            Share {
-                field: "sensors",
-                operations: 200.0 * s * n,
-                values: s * n,
-                what: format!("{} sensors read on {} modes", self.sensors, self.modes),
-            },
+            Share { field: "sensors", operations: 200.0 * s * n, values: s * n, what: format!("{} sensors read on {} modes", self.sensors, self.modes) },
         ];
         if self.galerkin {
-            shares.push(Share { field: "output.galerkin", operations: 4.0 * n * n, values: 4.0 * n * n + 2.0 * n * (s + inputs), what: format!("the dense A, B, C of {} modes", self.modes) });
+            shares.push(Share {
+                field: "output.galerkin",
+                operations: 4.0 * n * n,
+                values: 4.0 * n * n + 2.0 * n * (s + inputs),
+                what: format!("the dense A, B, C of {} modes", self.modes),
+            });
         }
         if let Some(points) = self.shapes {
             let p = points as f64;
-            shares.push(Share { field: "output.shapes", operations: 200.0 * p * n, values: 2.0 * p * n, what: format!("{points} points of {} mode shapes", self.modes) });
+            shares.push(Share {
+                field: "output.shapes",
+                operations: 200.0 * p * n,
+                values: 2.0 * p * n,
+                what: format!("{points} points of {} mode shapes", self.modes),
+            });
         }
         if let Some(points) = self.tuning_points {
             let p = points as f64 + 40.0;
@@ -112,7 +119,12 @@ impl Demand {
         }
         if let Some(points) = self.placement_points {
             let p = points as f64;
-            shares.push(Share { field: "design.placement.points", operations: 400.0 * p * n, values: 2.0 * p * n, what: format!("a placement map of {points} positions for {} modes", self.modes) });
+            shares.push(Share {
+                field: "design.placement.points",
+                operations: 400.0 * p * n,
+                values: 2.0 * p * n,
+                what: format!("a placement map of {points} positions for {} modes", self.modes),
+            });
         }
         if self.kalman {
             let d = 2.0 * n;
@@ -232,17 +244,12 @@ impl Demand {
         let series = k * (12.0 * n + 2.0 * s * (p + n));
         let modal = if sim.modal_series { 2.0 * p + 2.0 * n } else { 0.0 };
         let kept = k * (5.0 + n + modal + 2.0 * s);
-        let mut shares = vec![
-            Share {
-                field: "simulation.samples",
-                operations: plant + error + series,
-                values: kept + k * d,
-                what: format!(
-                    "{} samples of a {}-mode plant and a {}-mode observer with {} sensors",
-                    sim.samples, sim.plant_modes, self.modes, self.sensors
-                ),
-            },
-        ];
+        let mut shares = vec![Share {
+            field: "simulation.samples",
+            operations: plant + error + series,
+            values: kept + k * d,
+            what: format!("{} samples of a {}-mode plant and a {}-mode observer with {} sensors", sim.samples, sim.plant_modes, self.modes, self.sensors),
+        }];
         if onsets > 0.0 {
             shares.push(Share {
                 field: "input",

@@ -7,8 +7,8 @@ use crate::simulate::exosystem::Exosystem;
 use crate::simulate::observed::error_response;
 use crate::simulate::plant::PlantResponse;
 use crate::simulate::propagate::{System, propagate};
-use crate::simulate::spectral::{self, States};
 use crate::simulate::series::{ControlSeries, Simulation, assemble, initial_error, lyapunov_holds, time_grid};
+use crate::simulate::spectral::{self, States};
 use crate::simulate::{Loop, Rows, Run};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
@@ -34,9 +34,8 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
     };
     let States { q, p, errors } = states;
     let error_scale = balanced::scale(&plant.lambda[..n], 0);
-    let energy = |q: &Rows, p: &Rows| -> Vec<f64> {
-        (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect()
-    };
+    let energy =
+        |q: &Rows, p: &Rows| -> Vec<f64> { (0..samples).map(|k| (0..total).map(|j| plant.lambda[j] * q[j][k] * q[j][k] + p[j][k] * p[j][k]).sum()).collect() };
     let plant_energy = energy(&q, &p);
     // the loop's states are its own (not the cached plant response's):
     // the whole simulation is checked finite below
@@ -47,10 +46,15 @@ pub fn simulate(lp: &Loop, run: &Run, gain: &DMatrix<f64>, open_loop: &PlantResp
         .into_iter()
         .enumerate()
         .map(|(i, external)| {
-            external.iter().enumerate().map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>()).collect()
+            external
+                .iter()
+                .enumerate()
+                .map(|(k, u)| u - (0..n).map(|j| gain[(i, 2 * j)] * q_hat[j][k] + gain[(i, 2 * j + 1)] * p_hat[j][k]).sum::<f64>())
+                .collect()
         })
         .collect();
-    simulation.control = Some(ControlSeries { u: Rows::from_rows(&applied), energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
+    simulation.control =
+        Some(ControlSeries { u: Rows::from_rows(&applied), energy: plant_energy, open_loop_energy: energy(&open_loop.q, &open_loop.p), propagation });
     if !simulation.is_finite() {
         return Err(InputError::new("control", "the loop's simulation overflowed double precision; lower simulation.horizon or change the feedback"));
     }
@@ -81,7 +85,9 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
     if total > n && !crate::scenario::work::dense_loop_fits(d) {
         return Err(InputError::new(
             "simulation.plant_modes",
-            format!("the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"),
+            format!(
+                "the loop's eigenvectors are too ill-conditioned to simulate it by its modes, and {total} plant modes are too many for its dense exponential; lower simulation.plant_modes"
+            ),
         ));
     }
     let bk = |j: usize, c: usize| -> f64 { (0..inputs).map(|i| plant.b[(j, i)] * gain[(i, c)]).sum() };
@@ -127,7 +133,8 @@ fn by_exponential(lp: &Loop, run: &Run, gain: &DMatrix<f64>, exo: &Exosystem, h:
         let exo_states = exo.states(h, samples);
         let unbalanced: Vec<Vec<f64>> = (0..nh).map(|r| errors.column(r).iter().map(|x| x / error_scale[r]).collect()).collect();
         let known: Vec<&[f64]> = unbalanced.iter().map(Vec::as_slice).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(np + nh), ..System::new(&mz, &scale) }, &x0, h, samples, Some((np, &known)));
+        let states =
+            propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(np + nh), ..System::new(&mz, &scale) }, &x0, h, samples, Some((np, &known)));
         (states, errors)
     } else {
         x0.rows_mut(np, nh).copy_from(&e0);

@@ -8,8 +8,8 @@
 
 use crate::numeric::kernel::finite;
 use crate::simulate::exosystem::Onset;
-use crate::simulate::{Filling, Rows};
 use crate::simulate::propagate::{BLOCK, Exponential, Step, doubling, groups, schedule};
+use crate::simulate::{Filling, Rows};
 use nalgebra::{DMatrix, DVector};
 
 /// An oscillator of [`propagate_driven`]: x = [z; w], x' = M x with `m`
@@ -180,7 +180,12 @@ mod tests {
             // the exosystem alone, then the oscillator driven by it
             let exo = m.view((2, 2), (3, 3)).clone_owned();
             let exo_onsets: Vec<Onset> = onsets.iter().map(|o| Onset { state: o.state - 2, ..*o }).collect();
-            let known = propagate_rows(&System { rotations: &[(0, 7.0, 0.0)], onsets: &exo_onsets, ..System::new(&exo, &[1.0; 3]) }, &x0.rows(2, 3).clone_owned(), h, samples);
+            let known = propagate_rows(
+                &System { rotations: &[(0, 7.0, 0.0)], onsets: &exo_onsets, ..System::new(&exo, &[1.0; 3]) },
+                &x0.rows(2, 3).clone_owned(),
+                h,
+                samples,
+            );
             let known: Vec<&[f64]> = (0..3).map(|i| &known.as_slice()[i * samples..(i + 1) * samples]).collect();
             let balanced = balance(&m, &scale);
             let oscillator = Oscillator { m: balanced, rotations: rotations.clone(), z0: [x0[0] * scale[0], x0[1]], unscale: [1.0 / scale[0], 1.0] };

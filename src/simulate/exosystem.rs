@@ -131,4 +131,3 @@ impl Exosystem {
         self.onsets.iter().map(|o| Onset { state: o.state + offset, ..*o }).collect()
     }
 }
-

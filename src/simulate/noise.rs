@@ -6,15 +6,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// e_{k+1} = exp(E h) e_k + Gamma v_k with v held over each interval
 /// (zero-order hold of the sampled noise), exactly; returns ||e||^2.
-pub fn noisy_error(
-    error: &DMatrix<f64>,
-    gain: &DMatrix<f64>,
-    e0: &[f64],
-    noise: &[Vec<f64>],
-    h: f64,
-    kappa: f64,
-    m: f64,
-) -> Vec<f64> {
+pub fn noisy_error(error: &DMatrix<f64>, gain: &DMatrix<f64>, e0: &[f64], noise: &[Vec<f64>], h: f64, kappa: f64, m: f64) -> Vec<f64> {
     let n = error.nrows();
     let sensors = gain.ncols();
     let samples = noise.first().map_or(0, Vec::len);

@@ -14,10 +14,10 @@ use crate::estimate::modal::Modal;
 use crate::estimate::observer::{Observer, error_matrix};
 use crate::model::balanced;
 use crate::model::galerkin::{Galerkin, row_products};
+use crate::numeric::expm::Propagator;
 use crate::scenario::{Initial, Input};
 use crate::simulate::exosystem::Exosystem;
 use crate::simulate::plant::PlantResponse;
-use crate::numeric::expm::Propagator;
 use crate::simulate::propagate::{System, propagate, propagate_chunks, propagate_rows};
 use crate::simulate::series::{ErrorSeries, Simulation, assemble, finish, initial_error, lyapunov_holds, time_grid};
 use crate::simulate::{Loop, Run, spectral};
@@ -62,7 +62,9 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         if !crate::scenario::work::dense_loop_fits(dimension) {
             return Err(InputError::new(
                 "simulation.plant_modes",
-                format!("the plant's and the error's eigenvectors are not a trusted basis for this simulation (near-parallel eigenvectors, or rounding amplified beyond 1e6), and a dense exponential of its {dimension} states is beyond one analysis's work: lower simulation.plant_modes"),
+                format!(
+                    "the plant's and the error's eigenvectors are not a trusted basis for this simulation (near-parallel eigenvectors, or rounding amplified beyond 1e6), and a dense exponential of its {dimension} states is beyond one analysis's work: lower simulation.plant_modes"
+                ),
             ));
         }
         let mut mx = DMatrix::zeros(dimension, dimension);
@@ -83,9 +85,9 @@ pub fn simulate(lp: &Loop, run: &Run, plant_response: PlantResponse) -> Result<S
         // [z_rest; exosystem] is the plant's own response, already known:
         // only the error's rows are propagated
         let exo_states = exo.states(h, samples);
-        let known: Vec<&[f64]> =
-            (n..plant_modes).flat_map(|j| [&q[j], &p[j]]).chain(exo_states.iter().map(Vec::as_slice)).collect();
-        let states = propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(ne + nr), ..System::new(&mx, &scale) }, &e0, h, samples, Some((ne, &known)));
+        let known: Vec<&[f64]> = (n..plant_modes).flat_map(|j| [&q[j], &p[j]]).chain(exo_states.iter().map(Vec::as_slice)).collect();
+        let states =
+            propagate(&System { rotations: &rotations, onsets: &exo.onsets_at(ne + nr), ..System::new(&mx, &scale) }, &e0, h, samples, Some((ne, &known)));
         assemble(lp, spec, t, &states.rows(0, ne).transpose(), &scale, q, p)
     };
     verify(&simulation, plant_finite && built_finite, plant, observer, input, initial, n)?;
@@ -160,18 +162,28 @@ fn verify(s: &Simulation, finite: bool, plant: &Galerkin, observer: &Observer, i
     if !finite {
         let bound = bound_at(horizon);
         return Err(if bound > 1e300 {
-            InputError::new("input", format!("the response exceeds double precision: its modes may reach {bound:.1e} by t = {horizon}; lower the input amplitudes or simulation.horizon"))
+            InputError::new(
+                "input",
+                format!(
+                    "the response exceeds double precision: its modes may reach {bound:.1e} by t = {horizon}; lower the input amplitudes or simulation.horizon"
+                ),
+            )
         } else {
             InputError::new(
                 "simulation.samples",
-                format!("the propagation lost its accuracy at this sample spacing (values beyond 1e308 where the response stays below {bound:.1e}); raise simulation.samples or lower simulation.horizon or observer.gamma"),
+                format!(
+                    "the propagation lost its accuracy at this sample spacing (values beyond 1e308 where the response stays below {bound:.1e}); raise simulation.samples or lower simulation.horizon or observer.gamma"
+                ),
             )
         });
     }
     let broken = |k: usize, what: String| {
         InputError::new(
             "simulation",
-            format!("the propagation cannot keep {what} in double precision at this gain and sample spacing (at t = {:.4e}); lower observer.gamma or simulation.horizon, or raise simulation.samples", s.t[k]),
+            format!(
+                "the propagation cannot keep {what} in double precision at this gain and sample spacing (at t = {:.4e}); lower observer.gamma or simulation.horizon, or raise simulation.samples",
+                s.t[k]
+            ),
         )
     };
     if plant.modes() == n {
@@ -196,4 +208,3 @@ fn verify(s: &Simulation, finite: bool, plant: &Galerkin, observer: &Observer, i
     }
     Ok(())
 }
-

@@ -5,10 +5,10 @@
 use crate::model::balanced;
 use crate::model::galerkin::Galerkin;
 use crate::scenario::{Initial, Input, SimulationSpec};
-use crate::simulate::exosystem::Exosystem;
-use crate::simulate::driven::{Oscillator, propagate_driven};
-use crate::simulate::propagate::{System, balance, propagate_rows};
 use crate::simulate::Rows;
+use crate::simulate::driven::{Oscillator, propagate_driven};
+use crate::simulate::exosystem::Exosystem;
+use crate::simulate::propagate::{System, balance, propagate_rows};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -39,7 +39,12 @@ pub fn plant_response(plant: &Galerkin, input: &Input, initial: &Initial, spec: 
     exo.write(&mut me, 0);
     let rotations: Vec<_> = exo.rotations_at(0).collect();
     let unit = vec![1.0; e];
-    let states = propagate_rows(&System { rotations: &rotations, onsets: &exo.onsets_at(0), ..System::new(&me, &unit) }, &DVector::from_column_slice(&exo.initial), h, samples);
+    let states = propagate_rows(
+        &System { rotations: &rotations, onsets: &exo.onsets_at(0), ..System::new(&me, &unit) },
+        &DVector::from_column_slice(&exo.initial),
+        h,
+        samples,
+    );
     let known: Vec<&[f64]> = (0..e).map(|i| &states.as_slice()[i * samples..(i + 1) * samples]).collect();
     let d = 2 + e;
     let oscillators: Vec<Oscillator> = (0..plant_modes)

@@ -176,11 +176,7 @@ pub(super) enum Step {
 pub(super) fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool) -> Vec<Step> {
     let last = (samples - 1) as f64 * h;
     // the sample k whose interval (t_{k-1}, t_k] holds each onset
-    let mut splits: Vec<(usize, Onset)> = onsets
-        .iter()
-        .filter(|o| o.at > 0.0 && o.at <= last)
-        .map(|o| (o.sample(h, samples), *o))
-        .collect();
+    let mut splits: Vec<(usize, Onset)> = onsets.iter().filter(|o| o.at > 0.0 && o.at <= last).map(|o| (o.sample(h, samples), *o)).collect();
     splits.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
     let mut steps = Vec::new();
     let mut k = 1;
@@ -222,7 +218,15 @@ pub(super) fn balance(m: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
 /// x0, and rows from `computed` on hold the known states.
-fn propagate_balanced(m: &DMatrix<f64>, rotations: &[(usize, f64, f64)], out: &mut DMatrix<f64>, computed: usize, h: f64, onsets: &[Onset], exact: Option<&dyn Propagator>) {
+fn propagate_balanced(
+    m: &DMatrix<f64>,
+    rotations: &[(usize, f64, f64)],
+    out: &mut DMatrix<f64>,
+    computed: usize,
+    h: f64,
+    onsets: &[Onset],
+    exact: Option<&dyn Propagator>,
+) {
     let samples = out.ncols();
     let d = out.nrows();
     let exponential = Exponential { m, rotations, exact };
@@ -330,7 +334,9 @@ pub fn propagate_chunks(system: &System, x0: &DVector<f64>, h: f64, samples: usi
         let at = |s: usize| s + BLOCK - range.start;
         for step in &steps[group] {
             match *step {
-                Step::Block { c, level, width } => advance_rows(powers[level.trailing_zeros() as usize].as_slice(), d, &mut window, stride, at(c - level), at(c), width),
+                Step::Block { c, level, width } => {
+                    advance_rows(powers[level.trailing_zeros() as usize].as_slice(), d, &mut window, stride, at(c - level), at(c), width)
+                }
                 Step::Split { k, ref onsets } => {
                     let x = DVector::from_fn(d, |i, _| window[i * stride + at(k - 1)]);
                     let x = exponential.through(x, k, h, onsets);
@@ -440,7 +446,12 @@ pub(crate) mod tests {
                 let scale = exact.amax().max(1e-300);
                 for i in 0..2 {
                     for j in 0..2 {
-                        assert!((block[i][j] - exact[(i, j)]).abs() <= 1e-12 * scale, "omega {omega}, d {d}, t {t}: [{i}][{j}] {} vs {}", block[i][j], exact[(i, j)]);
+                        assert!(
+                            (block[i][j] - exact[(i, j)]).abs() <= 1e-12 * scale,
+                            "omega {omega}, d {d}, t {t}: [{i}][{j}] {} vs {}",
+                            block[i][j],
+                            exact[(i, j)]
+                        );
                     }
                 }
             }

@@ -154,7 +154,9 @@ pub fn lyapunov_holds(s: &Simulation) -> Result<(), InputError> {
                 "simulation",
                 format!(
                     "the propagation cannot keep Theorem 1's V(e) non-increasing (it grows from {:.6e} to {:.6e} at t = {:.4e}) in double precision at this gain and sample spacing; lower observer.gamma or simulation.horizon, or raise simulation.samples",
-                    s.lyapunov[k - 1], s.lyapunov[k], s.t[k]
+                    s.lyapunov[k - 1],
+                    s.lyapunov[k],
+                    s.t[k]
                 ),
             ));
         }
@@ -163,14 +165,7 @@ pub fn lyapunov_holds(s: &Simulation) -> Result<(), InputError> {
 }
 
 /// w = sum_j q_j W_j and w_hat = sum_{j<=N} q_hat_j W_j on `points` x values.
-fn deflection_field(
-    modes: &[Mode],
-    points: usize,
-    every: usize,
-    t: &[f64],
-    q: &Rows,
-    q_hat: &Rows,
-) -> DeflectionField {
+fn deflection_field(modes: &[Mode], points: usize, every: usize, t: &[f64], q: &Rows, q_hat: &Rows) -> DeflectionField {
     let l = modes.first().map_or(1.0, Mode::length);
     let x: Vec<f64> = (0..points).map(|i| l * i as f64 / (points - 1) as f64).collect();
     // W_j(x_i), column-major points x modes
@@ -266,13 +261,15 @@ impl<'a> ErrorSeries<'a> {
         for start in range.clone().step_by(SERIES_CHUNK) {
             let samples = start..range.end.min(start + SERIES_CHUNK);
             let column = |i: usize| &rows[i * stride + offset + start - range.start..][..samples.len()];
-            let (norm2, v, deflection) = (&mut self.error_norm2[samples.clone()], &mut self.lyapunov[samples.clone()], &mut self.deflection_error2[samples.clone()]);
+            let (norm2, v, deflection) =
+                (&mut self.error_norm2[samples.clone()], &mut self.lyapunov[samples.clone()], &mut self.deflection_error2[samples.clone()]);
             for (j, &lambda) in lambda.iter().enumerate() {
                 let (dq, dp) = (column(2 * j), column(2 * j + 1));
                 let (qj, pj) = (&self.q[j][samples.clone()], &self.p[j][samples.clone()]);
                 let mode = ErrorMode { inverse_omega: 1.0 / self.scale[2 * j], lambda, kappa, m };
                 mode.series(j, dq, dp, qj, pj, [&mut self.mode_error_energy, &mut self.q_hat, &mut self.p_hat], [norm2, v, deflection]);
-                let (energy, q_hat, p_hat) = (&self.mode_error_energy.written(j)[samples.clone()], &self.q_hat.written(j)[samples.clone()], &self.p_hat.written(j)[samples.clone()]);
+                let (energy, q_hat, p_hat) =
+                    (&self.mode_error_energy.written(j)[samples.clone()], &self.q_hat.written(j)[samples.clone()], &self.p_hat.written(j)[samples.clone()]);
                 for (sensor, (y, y_hat)) in self.y.iter_mut().zip(self.y_hat.iter_mut()).enumerate() {
                     let c = c[(j, sensor)];
                     add_scaled(&mut y[samples.clone()], c, qj);
@@ -280,7 +277,8 @@ impl<'a> ErrorSeries<'a> {
                 }
                 self.finite &= finite(energy) && finite(q_hat) && finite(p_hat);
             }
-            self.finite &= finite(&self.error_norm2[samples.clone()]) && finite(&self.lyapunov[samples.clone()]) && finite(&self.deflection_error2[samples.clone()]);
+            self.finite &=
+                finite(&self.error_norm2[samples.clone()]) && finite(&self.lyapunov[samples.clone()]) && finite(&self.deflection_error2[samples.clone()]);
             for (y, y_hat) in self.y.iter().zip(self.y_hat.iter()) {
                 self.finite &= finite(&y[samples.clone()]) && finite(&y_hat[samples.clone()]);
             }

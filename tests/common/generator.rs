@@ -76,7 +76,9 @@ fn position(r: &mut Rng, l: f64, interior: bool) -> f64 {
 fn signal(r: &mut Rng) -> Value {
     match r.int(0, 2) {
         0 => json!({"kind": "zero"}),
-        1 => json!({"kind": "sine", "amplitude": r.log(1e-6, 1e6) * if r.chance(0.2) { -1.0 } else { 1.0 }, "omega": if r.chance(0.1) { 0.0 } else { r.log(1e-3, 1e5) }, "phase": r.uniform(-7.0, 7.0)}),
+        1 => {
+            json!({"kind": "sine", "amplitude": r.log(1e-6, 1e6) * if r.chance(0.2) { -1.0 } else { 1.0 }, "omega": if r.chance(0.1) { 0.0 } else { r.log(1e-3, 1e5) }, "phase": r.uniform(-7.0, 7.0)})
+        }
         _ => json!({"kind": "step", "amplitude": r.log(1e-6, 1e6), "at": r.uniform(0.0, 30.0)}),
     }
 }
@@ -98,14 +100,26 @@ pub fn legal(r: &mut Rng) -> Value {
         0.0
     } else if r.chance(0.15) && m > 0.0 {
         // the body tuned to a bare-beam frequency, exactly or nearly
-        let (e, i, rho) = (beam.get("E").and_then(Value::as_f64).unwrap_or(7.1e10), beam.get("I").and_then(Value::as_f64).unwrap_or(1.6875e-10), beam.get("rho").and_then(Value::as_f64).unwrap_or(0.5985));
+        let (e, i, rho) = (
+            beam.get("E").and_then(Value::as_f64).unwrap_or(7.1e10),
+            beam.get("I").and_then(Value::as_f64).unwrap_or(1.6875e-10),
+            beam.get("rho").and_then(Value::as_f64).unwrap_or(0.5985),
+        );
         let n = r.int(1, 8) as f64;
         m * e * i / rho * (n * std::f64::consts::PI / l).powi(4) * (1.0 + if r.chance(0.5) { 0.0 } else { r.log(1e-15, 1e-6) })
     } else {
         r.log(1e-3, 1e7)
     };
     beam.insert("kappa".into(), json!(kappa));
-    let modes = if r.chance(0.7) { r.int(1, 12) } else if r.chance(0.7) { r.int(13, 100) } else if r.chance(0.8) { r.int(101, 600) } else { r.int(601, 2000) };
+    let modes = if r.chance(0.7) {
+        r.int(1, 12)
+    } else if r.chance(0.7) {
+        r.int(13, 100)
+    } else if r.chance(0.8) {
+        r.int(101, 600)
+    } else {
+        r.int(601, 2000)
+    };
     let mut s = Map::new();
     s.insert("beam".into(), Value::Object(beam));
     s.insert("modes".into(), json!(modes));
@@ -113,11 +127,23 @@ pub fn legal(r: &mut Rng) -> Value {
     if sensor_count > 1 || r.chance(0.5) {
         let sensors: Vec<Value> = (0..sensor_count)
             .map(|_| match r.int(0, 2) {
-                0 => if r.chance(0.3) { json!({"kind": "displacement"}) } else { json!({"kind": "displacement", "at": position(r, l, false)}) },
+                0 => {
+                    if r.chance(0.3) {
+                        json!({"kind": "displacement"})
+                    } else {
+                        json!({"kind": "displacement", "at": position(r, l, false)})
+                    }
+                }
                 1 => json!({"kind": "strain", "at": position(r, l, false)}),
                 _ => {
                     let (a, b) = (position(r, l, false), position(r, l, false));
-                    let (from, to) = if a < b { (a, b) } else if a > b { (b, a) } else { (0.0, l) };
+                    let (from, to) = if a < b {
+                        (a, b)
+                    } else if a > b {
+                        (b, a)
+                    } else {
+                        (0.0, l)
+                    };
                     json!({"kind": "strain_patch", "from": from, "to": to})
                 }
             })
@@ -131,7 +157,13 @@ pub fn legal(r: &mut Rng) -> Value {
         let patches: Vec<Value> = (0..actuators)
             .map(|_| {
                 let (a, b) = (position(r, l, false), position(r, l, false));
-                let (from, to) = if a < b { (a, b) } else if a > b { (b, a) } else { (0.0, l) };
+                let (from, to) = if a < b {
+                    (a, b)
+                } else if a > b {
+                    (b, a)
+                } else {
+                    (0.0, l)
+                };
                 json!({"kind": "piezo_patch", "from": from, "to": to})
             })
             .collect();
@@ -139,7 +171,10 @@ pub fn legal(r: &mut Rng) -> Value {
     }
     let torques: Vec<Value> = (0..r.int(0, actuators)).map(|_| signal(r)).collect();
     s.insert("input".into(), json!({"force": signal(r), "torques": torques}));
-    s.insert("initial".into(), json!({"q": r.uniform(-1.0, 1.0), "p": r.uniform(-1.0, 1.0), "q_hat": if r.chance(0.5) { 0.0 } else { r.uniform(-1.0, 1.0) }, "p_hat": 0.0}));
+    s.insert(
+        "initial".into(),
+        json!({"q": r.uniform(-1.0, 1.0), "p": r.uniform(-1.0, 1.0), "q_hat": if r.chance(0.5) { 0.0 } else { r.uniform(-1.0, 1.0) }, "p_hat": 0.0}),
+    );
     if modes > 400 || r.chance(0.25) {
         s.insert("simulation".into(), json!(false));
     } else {
@@ -208,7 +243,11 @@ pub fn legal(r: &mut Rng) -> Value {
         let n = r.int(2, 6);
         let k = r.int(1, n - 1);
         let node = l * k as f64 / n as f64;
-        let l0 = if r.chance(0.5) { ulps(node, r.int(1, 2000) as i64 * if r.chance(0.5) { 1 } else { -1 }) } else { node * (1.0 + r.log(1e-14, 1e-8) * if r.chance(0.5) { 1.0 } else { -1.0 }) };
+        let l0 = if r.chance(0.5) {
+            ulps(node, r.int(1, 2000) as i64 * if r.chance(0.5) { 1 } else { -1 })
+        } else {
+            node * (1.0 + r.log(1e-14, 1e-8) * if r.chance(0.5) { 1.0 } else { -1.0 })
+        };
         s["beam"]["l0"] = json!(l0);
         let modes = s["modes"].as_u64().unwrap_or(6).max(3 * n as u64 + 1);
         s.insert("modes".into(), json!(modes));

@@ -4,11 +4,12 @@
 //! benches/properties.rs (the long run).
 #![allow(dead_code)]
 
-use beam_observer::report::Analysis;
 use beam_observer::error::InputError;
+use beam_observer::report::Analysis;
 use serde_json::Value;
 
-const FIELDS: &[&str] = &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control", "frequency"];
+const FIELDS: &[&str] =
+    &["scenario", "beam", "modes", "sensors", "actuators", "observer", "input", "initial", "simulation", "output", "design", "control", "frequency"];
 
 /// Checks one outcome of the scenario `text`; the error says which
 /// invariant broke.
@@ -36,7 +37,10 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
         Err(e) => {
             let head = e.field.split(['.', '[']).next().unwrap_or("");
             // a field of the scenario, or the unknown key it holds
-            let given = serde_json::from_str::<Value>(text).ok().and_then(|v| v.as_object().map(|o| o.keys().any(|k| beam_observer::scenario::json::printable(k) == head))).unwrap_or(false);
+            let given = serde_json::from_str::<Value>(text)
+                .ok()
+                .and_then(|v| v.as_object().map(|o| o.keys().any(|k| beam_observer::scenario::json::printable(k) == head)))
+                .unwrap_or(false);
             if !(FIELDS.contains(&head) || given) || e.message.is_empty() {
                 return Err(format!("a refusal that names no field of the scenario: {e}"));
             }
@@ -317,7 +321,10 @@ fn too_large(path: &str, value: &Value, out: &mut Vec<String>) {
 fn nulls(path: &str, value: &Value) -> Result<(), String> {
     match value {
         Value::Null => {
-            let allowed = path == "analysis.body_eigenvalue" || path == "analysis.control.residual" || path.starts_with("analysis.tuning.slowest_decay_rate[") || path.starts_with("analysis.tuning.why.nearest_node[");
+            let allowed = path == "analysis.body_eigenvalue"
+                || path == "analysis.control.residual"
+                || path.starts_with("analysis.tuning.slowest_decay_rate[")
+                || path.starts_with("analysis.tuning.why.nearest_node[");
             if allowed { Ok(()) } else { Err(format!("{path} is null (a NaN or an infinity)")) }
         }
         Value::Array(items) => items.iter().enumerate().try_for_each(|(i, v)| nulls(&format!("{path}[{i}]"), v)),

@@ -3,9 +3,9 @@
 //! balanced forms), for the suites that check the loop's spectrum and its
 //! simulation against dense computations.
 
+use beam_observer::Model;
 use beam_observer::model::galerkin::Galerkin;
 use beam_observer::report::Analysis;
-use beam_observer::Model;
 use nalgebra::DMatrix;
 
 pub fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
