@@ -12,6 +12,7 @@ use crate::error::InputError;
 use crate::report::Analysis;
 use crate::scenario::Scenario;
 use crate::scenario::json::Json;
+use crate::scenario::limits::MAX_ITEMS;
 use crate::simulate::{Rows, Simulation};
 use crate::{Model, analyze as analyze_scenario};
 use js_sys::{Array, Float64Array, Object, Reflect};
@@ -83,9 +84,16 @@ fn json_of(value: &JsValue, path: &str, depth: usize) -> Result<Json, String> {
     // every read goes through Reflect (it reports a throwing getter or Proxy
     // trap as an error instead of unwinding through the wasm frames)
     let read = |key: &JsValue| Reflect::get(value, key).map_err(|e| format!("{path}: cannot be read ({})", describe(&e)));
-    if Array::is_array(value) || js_sys::ArrayBuffer::is_view(value) {
-        let length = read(&JsValue::from_str("length"))?.as_f64().unwrap_or(0.0) as u32;
-        let mut out = Vec::with_capacity(length.min(1 << 20) as usize);
+    // Array.isArray throws on a revoked Proxy: caught, and named
+    let is_array = checked_is_array(value).map_err(|e| format!("{path}: cannot be read ({})", describe(&e)))?;
+    if is_array || js_sys::ArrayBuffer::is_view(value) {
+        let length = read(&JsValue::from_str("length"))?.as_f64().unwrap_or(0.0);
+        // refused by its length before a value of it is read
+        if length > MAX_ITEMS as f64 {
+            return Err(format!("{path}: has {length} items, more than any field takes (at most {MAX_ITEMS})"));
+        }
+        let length = length as u32;
+        let mut out = Vec::with_capacity(length as usize);
         for i in 0..length {
             let item = read(&JsValue::from(i))?;
             out.push(json_of(&item, &format!("{path}[{i}]"), depth + 1)?);
@@ -116,6 +124,13 @@ fn json_of(value: &JsValue, path: &str, depth: usize) -> Result<Json, String> {
         entries.push((name, json_of(&item, &child, depth + 1)?));
     }
     Ok(Json::Object(entries))
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// Array.isArray, its exception caught (a revoked Proxy throws).
+    #[wasm_bindgen(js_namespace = Array, js_name = isArray, catch)]
+    fn checked_is_array(value: &JsValue) -> Result<bool, JsValue>;
 }
 
 /// A thrown JS value's message.

@@ -190,6 +190,7 @@ fn a_zero_gain_leaves_the_plant_open_loop() {
     same_spectrum(&control.closed_loop_eigenvalues, &expected, 1e-9);
     same_spectrum(&control.open_loop_eigenvalues, &expected, 1e-12);
     assert!(!control.stable, "an undamped plant is not asymptotically stable");
+    assert_eq!(control.verdict, "marginal", "its modes stay on the imaginary axis");
     assert_eq!((control.residual, control.method), (None, "given"));
     let series = a.simulation.as_ref().and_then(|s| s.control.as_ref()).expect("series");
     for (e, o) in series.energy.iter().zip(&series.open_loop_energy) {
@@ -618,5 +619,30 @@ fn a_loop_with_spillover_is_heard_first_without_its_simulation() {
         rest.simulation = None;
         assert_eq!(first, rest, "the early analysis is the final one without its simulation: {json}");
         assert!(first.control.as_ref().is_some_and(|c| !c.spillover_modes.is_empty() || c.closed_loop_eigenvalues.len() > 12));
+    }
+}
+
+/// Issue 40, 1: the verdict judges each real part against its rounding.
+/// A mode no input moves keeps its pole -d/2 +- i omega, known to full
+/// relative accuracy: a damping of beta = 1e-21 (Re = -3e-18 at |s| = 80)
+/// is stable, none at all leaves it on the axis, marginal. The dense
+/// decomposition reports real parts within 64 eps ||M||_F of 0 as 0: its
+/// rounding is stated, and what it cannot tell apart is marginal.
+#[test]
+fn a_real_part_on_the_axis_or_within_rounding_of_it_is_marginal() {
+    for (damping, verdict) in [(r#", "damping": {"beta": 1e-21}"#, "stable"), ("", "marginal")] {
+        // the shaker on the node of mode 2, no patch: no input moves mode 2
+        let json = format!(
+            r#"{{"beam": {{"l0": 0.9375{damping}}}, "modes": 3, "sensors": [{{"kind": "displacement", "at": 0.5}}], "control": {{"kind": "lqr"}}, "simulation": false}}"#
+        );
+        let control = run(&json).control.expect("control");
+        assert_eq!((control.verdict, control.stable, control.rounding), (verdict, verdict == "stable", 0.0), "{json}");
+    }
+    let a = run(&spillover(4).replace(r#""plant_modes": 12"#, r#""plant_modes": 12, "horizon": 1, "samples": 11"#));
+    let control = a.control.expect("control");
+    if control.loop_method == "dense" {
+        assert!(control.rounding > 0.0);
+    } else {
+        assert_eq!(control.rounding, 0.0);
     }
 }

@@ -213,6 +213,11 @@ fn deep_circular_and_exotic_values_are_refused_by_name_and_leave_the_module_work
         ("class B { constructor() { this.l = 2; } } return {beam: new B()};", "beam", "B"),
         ("return {sensors: [{kind: 'strain', at: () => 1}]};", "sensors[0].at", "function"),
         ("return {beam: {get l() { throw new Error('boom'); }}};", "beam", "boom"),
+        // issue 41, 5: a revoked Proxy named no path; a typed array of 5e7
+        // values was read in full (52 s, 1.75 GB) before its length was refused
+        ("const p = Proxy.revocable({}, {}); p.revoke(); return {beam: p.proxy};", "beam: cannot be read", "revoked"),
+        ("return {initial: {q: new Float64Array(5e7)}};", "initial.q: has 50000000 items", "at most 10000"),
+        ("return {sensors: new Array(20000).fill({kind: 'displacement'})};", "sensors: has 20000 items", "at most 10000"),
     ] {
         let message = refusal(build(body));
         assert!(message.starts_with(start) && message.contains(words), "{body}: {message}");

@@ -45,8 +45,9 @@ export function verdictOf(analysis) {
   const rate = formatValue(Math.abs(c.slowest_decay_rate));
   const parts = [];
   if (c.stable) parts.push(`Stable: every one of the loop's ${c.closed_loop_eigenvalues.length} eigenvalues has Re < 0; the slowest decays at ${rate} 1/s.`);
-  else if (c.slowest_decay_rate < 0) parts.push(`Unstable: the loop grows at ${rate} 1/s.`);
-  else parts.push("Not asymptotically stable: an eigenvalue stays on the imaginary axis.");
+  else if (c.verdict === "unstable") parts.push(`Unstable: the loop grows at ${rate} 1/s.`);
+  else if (c.rounding > 0) parts.push(`Marginal within rounding: an eigenvalue's real part is within ${formatValue(c.rounding)} 1/s of 0, the rounding of the dense decomposition, which cannot tell its side.`);
+  else parts.push("Marginal: an eigenvalue stays on the imaginary axis (not asymptotically stable).");
   if (c.spillover_modes.length) {
     const worst = c.spillover_modes.reduce((a, b) => (b.shift > a.shift ? b : a));
     const numbered = c.spillover_modes.length > TAGGED ? "those that moved furthest numbered in the figure" : "numbered in the figure";

@@ -102,7 +102,7 @@ export interface Analysis {
   };
   control?: {
     K: number[][]; closed_loop_eigenvalues: [number, number][]; open_loop_eigenvalues: [number, number][];
-    slowest_decay_rate: number; stable: boolean;
+    slowest_decay_rate: number; stable: boolean; verdict: "stable" | "unstable" | "marginal"; rounding: number;
     spillover_modes: { mode: number; open_loop: [number, number]; closed_loop: [number, number]; shift: number }[];
     residual: number | null; method: "secular" | "sign" | "given" | "none"; uncontrollable_modes: number[];
     loop_method: "separation" | "open" | "structure" | "dense";

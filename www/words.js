@@ -113,5 +113,6 @@ export function formatDuration(seconds) {
 /** The loop's verdict in words: "stable, slowest decay 0.5 1/s". */
 export function loopWords(control) {
   const rate = control.slowest_decay_rate;
-  return `${control.stable ? "stable" : "not stable"}, ${rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(rate))} 1/s`;
+  const verdict = control.verdict === "marginal" ? (control.rounding > 0 ? "marginal within rounding" : "marginal") : control.stable ? "stable" : "not stable";
+  return `${verdict}, ${rate >= 0 ? "slowest decay" : "growth"} ${formatValue(Math.abs(rate))} 1/s`;
 }

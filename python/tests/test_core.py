@@ -5,11 +5,13 @@ its refusals, its progress, and the module's reuse of the solved model.
 The CLI and the generator are the repository's release builds
 (``cargo test --release`` builds both before these tests run)."""
 
+import functools
 import json
 import math
 import re
 import subprocess
 import sys
+import time
 import types
 from pathlib import Path
 
@@ -279,6 +281,33 @@ def test_refusals_are_value_errors_with_the_clis_message():
         analyze([1, 2])
     assert beam_observer.validate({"modes": 0}).startswith("modes:")
     assert beam_observer.validate({"modes": 3}) is None
+
+
+def test_every_route_refuses_by_name_and_by_length_first():
+    # issue 41, 5: a circular or very deep dict raised RecursionError, a 0-d
+    # array was refused as "(got int)", 10**400 named no field, and a list
+    # of 5e6 values was read (14 s) before its length was refused
+    circular = {"beam": {}}
+    circular["beam"]["damping"] = circular
+    for scenario in (circular, {"beam": {"damping": functools.reduce(lambda inner, _: {"x": inner}, range(100), {})}}):
+        with pytest.raises(ScenarioError, match=r"^beam\.damping(\.\w+)*: is nested deeper than 32 levels"):
+            analyze(scenario)
+    a = analyze({"beam": {"l0": np.array(0.9375)}, "modes": np.array(3), "simulation": False})
+    assert a["eigenvalues"].shape == (3,)
+    with pytest.raises(ScenarioError) as refused:
+        analyze({"beam": {"m": 10**400}})
+    assert refused.value.field == "beam.m"
+    with pytest.raises(ScenarioError) as refused:
+        analyze({"beam": {"m": 10**200}})
+    assert str(refused.value) == "beam.m: must be at most 1e100 in size (got 1e200): beyond the range the core computes with"
+    for values in ([0.1] * 5_000_000, np.zeros(50_000_000)):
+        start = time.perf_counter()
+        with pytest.raises(ScenarioError) as refused:
+            analyze({"initial": {"q": values}})
+        assert str(refused.value) == f"initial.q: has {len(values)} items, more than any field takes (at most 10000)"
+        assert time.perf_counter() - start < 1.0, "refused by its length, not read"
+    # the CLI's words for the same list
+    assert native(json.dumps({"initial": {"q": [0.1] * 10_001}}))[1] == "initial.q: has 10001 items, more than any field takes (at most 10000)"
 
 
 def test_numpy_values_are_read_as_numbers():

@@ -49,8 +49,17 @@ pub struct ControlReport {
     pub open_loop_eigenvalues: Vec<[f64; 2]>,
     /// -max re
     pub slowest_decay_rate: f64,
-    /// every closed-loop eigenvalue has re < 0
+    /// every closed-loop eigenvalue has re < 0, beyond its rounding
     pub stable: bool,
+    /// "stable", "unstable" (an eigenvalue right of the axis beyond its
+    /// rounding) or "marginal" (none right of it, but one on the axis or
+    /// within rounding of it: which side rounding would decide)
+    pub verdict: &'static str,
+    /// the rounding of the real parts the verdict judged (1/s): 0 where
+    /// each has full relative accuracy (separation, structure, open: only
+    /// a real part on the axis is marginal), 64 eps ||M||_F for the dense
+    /// decomposition (its real parts within it of 0 are reported as 0)
+    pub rounding: f64,
     /// the plant modes beyond N whose closed-loop eigenvalue moved right of
     /// the open-loop one (re > 0: the open-loop modes are undamped)
     pub spillover_modes: Vec<SpilloverMode>,
@@ -120,6 +129,8 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
     };
     let (eigenvalues, loop_method) = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
     let eigenvalues = in_order(eigenvalues);
+    let rounding = if loop_method == "dense" { 64.0 * f64::EPSILON * balanced_loop(plant, n, &blocks).norm() } else { 0.0 };
+    let verdict = verdict(&eigenvalues, rounding);
     let slowest = slowest_decay_rate(&eigenvalues);
     let balanced = Balanced::of(plant);
     let nearest = Nearest::new(&eigenvalues);
@@ -138,7 +149,9 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
             .chain(observer.error_eigenvalues.iter().map(|z| [z.re, z.im]))
             .collect(),
         slowest_decay_rate: slowest,
-        stable: eigenvalues.iter().all(|z| z.re < 0.0),
+        stable: verdict == "stable",
+        verdict,
+        rounding,
         spillover_modes,
         residual,
         method,
@@ -146,6 +159,22 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         loop_method,
     };
     Ok(Feedback { gain, report })
+}
+
+/// The loop's verdict from its eigenvalues, their real parts judged
+/// against their rounding (issue 40, 1: a verdict that rounding decided
+/// flipped between platforms): "unstable" where one lies right of the axis
+/// beyond it, "marginal" where none does but one lies within it of the
+/// axis (on it: a mode no input moves, undamped), else "stable".
+fn verdict(eigenvalues: &[C64], rounding: f64) -> &'static str {
+    let rightmost = eigenvalues.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    if rightmost > rounding {
+        "unstable"
+    } else if rightmost >= -rounding {
+        "marginal"
+    } else {
+        "stable"
+    }
 }
 
 /// The loop's eigenvalues in the documented order (docs/scenario.md), the

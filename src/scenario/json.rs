@@ -4,7 +4,7 @@
 //! by name, and a cursor that knows the dotted path of every value it reads.
 
 use crate::error::{InputError, short};
-use crate::scenario::limits::MAX_MAGNITUDE;
+use crate::scenario::limits::{MAX_ITEMS, MAX_MAGNITUDE};
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
@@ -21,11 +21,15 @@ pub enum Json {
 
 impl Json {
     /// The first number (in the text's order) larger in size than the
-    /// core's range, refused naming its path before anything else is read:
-    /// the field at fault, whatever a reader checks first (issue 41, 4).
+    /// core's range, or array longer than any field takes, refused naming
+    /// its path before anything else is read: the field at fault, whatever
+    /// a reader checks first (issue 41, 4 and 5).
     pub fn within_range(&self, path: &str) -> Result<(), InputError> {
         match self {
             Json::Number(v) if v.is_finite() && v.abs() > MAX_MAGNITUDE => Err(InputError::new(path, beyond_range(*v))),
+            Json::Array(items) if items.len() > MAX_ITEMS => {
+                Err(InputError::new(path, format!("has {} items, more than any field takes (at most {MAX_ITEMS})", items.len())))
+            }
             Json::Array(items) => items.iter().enumerate().try_for_each(|(i, item)| item.within_range(&index(path, i))),
             Json::Object(entries) => entries.iter().try_for_each(|(key, value)| value.within_range(&join(path, key))),
             _ => Ok(()),

@@ -63,3 +63,10 @@ pub const TRUSTED_RESIDUAL: f64 = 1e-9;
 /// whatever broke first (a gain, the inputs, the sample spacing). Refused
 /// where it is read, naming its field.
 pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// The most items any array of a scenario may hold (the longest a field
+/// takes is a per-mode initial state of plant_modes <= 2000 values, or
+/// 2000 sensors): a host refuses a longer array by its length before it
+/// reads it (a Float64Array of 5e7 values was read in full, 52 s and 1.75
+/// GB, before its length was refused).
+pub const MAX_ITEMS: usize = 10_000;

@@ -115,8 +115,21 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             return Err(format!("{} closed-loop eigenvalues for {plant} plant and {model} observer modes", c.closed_loop_eigenvalues.len()));
         }
         let rightmost = c.closed_loop_eigenvalues.iter().map(|z| z[0]).fold(f64::NEG_INFINITY, f64::max);
-        if c.stable != (rightmost < 0.0) || c.slowest_decay_rate != -rightmost {
-            return Err(format!("the verdict stable = {} with rate {} for a rightmost eigenvalue at {rightmost}", c.stable, c.slowest_decay_rate));
+        // the verdict judges each real part against its rounding (issue 40,
+        // 1): stable only left of the axis, unstable only right of it, and
+        // marginal within rounding of it
+        let consistent = c.rounding >= 0.0
+            && match c.verdict {
+                "stable" => c.stable && rightmost < -c.rounding,
+                "unstable" => !c.stable && rightmost > c.rounding,
+                "marginal" => !c.stable && rightmost.abs() <= c.rounding,
+                _ => false,
+            };
+        if !consistent || c.slowest_decay_rate != -rightmost {
+            return Err(format!(
+                "the verdict {} (stable = {}, rounding {:e}) with rate {} for a rightmost eigenvalue at {rightmost}",
+                c.verdict, c.stable, c.rounding, c.slowest_decay_rate
+            ));
         }
         // docs/scenario.md: refused beyond 1e-6, noted beyond 1e-9
         if c.residual.is_some_and(|r| !(r <= 1e-6)) {

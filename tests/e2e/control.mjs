@@ -190,7 +190,7 @@ export async function controlTests({ test, newPage, ready, artifacts, fill, base
     await ready(page);
     const c = await analysis(page, () => document.querySelector(".bo-widget").beamObserver.analysis.control);
     assert.equal(c.closed_loop_eigenvalues.length, 2 * 2000 + 12);
-    assert.match(await verdict(page), /^(Stable|Unstable|Not asymptotically stable)/);
+    assert.match(await verdict(page), /^(Stable|Unstable|Marginal)/);
     assert.match(await verdict(page), /The figure draws \d+ of the \d+ eigenvalues/);
     assert.equal(await figure(page, "closed-loop").getAttribute("data-state"), "drawn");
     await page.close();

@@ -17,7 +17,7 @@ test("a verdict with spillover in a 400-mode plant stays a paragraph", () => {
     observer: { error_eigenvalues: new Array(4).fill([-1, 1]) },
     control: {
       closed_loop_eigenvalues: new Array(2 * 400 + 4).fill([-1, 1]).map((z, i) => (i === 0 ? [0.057, 5] : z)),
-      slowest_decay_rate: -0.057, stable: false, spillover_modes: spilled, uncontrollable_modes: [], method: "sign", residual: 1e-15,
+      slowest_decay_rate: -0.057, stable: false, verdict: "unstable", rounding: 0, spillover_modes: spilled, uncontrollable_modes: [], method: "sign", residual: 1e-15,
     },
   };
   const text = verdictOf(analysis);
@@ -30,4 +30,13 @@ test("the signed log axis is linear within the smallest |Re| off the axis", () =
   assert.equal(linearPart([0, -3, 0.04, -1e5]), 0.04);
   assert.equal(linearPart([0, 0]), 1);
   assert.equal(linearPart([-1e-30, -1e5]), 1e-4, "at least 1e-9 of the largest");
+});
+
+test("a marginal loop says so: on the axis, or within the dense decomposition's rounding", () => {
+  const loop = (rounding) => ({
+    observer: { error_eigenvalues: [[-1, 1], [-1, -1]] },
+    control: { closed_loop_eigenvalues: [[0, 5], [0, -5], [-1, 1], [-1, -1]], slowest_decay_rate: -0, stable: false, verdict: "marginal", rounding, spillover_modes: [], uncontrollable_modes: [], method: "given", residual: null },
+  });
+  assert.match(verdictOf(loop(0)), /^Marginal: an eigenvalue stays on the imaginary axis/);
+  assert.match(verdictOf(loop(3e-9)), /^Marginal within rounding: an eigenvalue's real part is within 3(\.0+)?e-9 1\/s of 0/);
 });

@@ -161,15 +161,31 @@ def _core():
 _NON_FINITE = {math.inf: "\u0000inf", -math.inf: "\u0000-inf"}
 
 
-def _plain(value, path):
+#: as the core's limits: the deepest nesting a scenario value may have
+#: (wasm's too), and the most items an array may hold (docs/scenario.md),
+#: refused by its length before it is read
+MAX_DEPTH = 32
+MAX_ITEMS = 10_000
+
+
+def _plain(value, path, depth=0):
     """``value`` as JSON-ready Python (numpy scalars and arrays, tuples
     accepted; a non-finite number as the core's own marker, so that it is
-    refused by name); a value JSON has no form for is refused naming its
-    path."""
+    refused by name); a value JSON has no form for, nested deeper than
+    MAX_DEPTH (or circular) or an array longer than MAX_ITEMS is refused
+    naming its path."""
+    if depth > MAX_DEPTH:
+        raise ScenarioError(f"{path}: is nested deeper than {MAX_DEPTH} levels (a circular or runaway value?)")
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return value
     if isinstance(value, (int, np.integer)):
-        return int(value)
+        value = int(value)
+        try:
+            float(value)
+        except OverflowError:
+            # beyond any double (10**400): the core's marker of an infinity
+            return "\u0000inf" if value > 0 else "\u0000-inf"
+        return value
     if isinstance(value, (float, np.floating)):
         x = float(value)
         if math.isnan(x):
@@ -178,17 +194,28 @@ def _plain(value, path):
     if isinstance(value, np.bool_):
         return bool(value)
     if isinstance(value, np.ndarray):
+        if value.ndim == 0:
+            # a 0-d array is its one value
+            return _plain(value.item(), path, depth)
+        if len(value) > MAX_ITEMS:
+            raise _too_long(path, len(value))
         value = value.tolist()
     if isinstance(value, (list, tuple)):
-        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+        if len(value) > MAX_ITEMS:
+            raise _too_long(path, len(value))
+        return [_plain(v, f"{path}[{i}]", depth + 1) for i, v in enumerate(value)]
     if isinstance(value, dict):
         out = {}
         for key, v in value.items():
             if not isinstance(key, str):
                 raise ScenarioError(f"{path}: its keys must be strings (got {key!r})")
-            out[key] = _plain(v, key if path == "scenario" else f"{path}.{key}")
+            out[key] = _plain(v, key if path == "scenario" else f"{path}.{key}", depth + 1)
         return out
     raise ScenarioError(f"{path}: must be a number, string, boolean, list or dict (got {type(value).__name__})")
+
+
+def _too_long(path, length):
+    return ScenarioError(f"{path}: has {length} items, more than any field takes (at most {MAX_ITEMS})")
 
 
 def _text(scenario):
