@@ -4,10 +4,9 @@
 //! Usage: `cargo bench --bench properties [-- CASES [SEED]]` (default
 //! 5000 cases, seed 1), then as many of the feedback stream (issue 18).
 
-#[path = "../tests/common/generator.rs"]
-mod generator;
-#[path = "../tests/common/invariants.rs"]
-mod invariants;
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::{generator, invariants};
 
 use std::time::{Duration, Instant};
 

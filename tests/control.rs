@@ -409,7 +409,7 @@ fn the_loops_analysis_reports_its_progress() {
     let heard = listen(&mut || {
         analyze(&s).map(|_| ()).expect("analysis");
     });
-    assert!(heard.iter().any(|&f| f >= 0.24 && f <= 0.3), "{heard:?}");
+    assert!(heard.iter().any(|&f| (0.24..=0.3).contains(&f)), "{heard:?}");
 }
 
 // Issue 18: truth at the edges of the loop (each test failed before its fix).

@@ -87,7 +87,7 @@ fn a_kept_model_reuses_the_design_aids_only_where_they_are_the_same() {
         format!(r#"{{{base}, "modes": 4}}"#),
         format!(r#"{{{base}, "sensors": [{{"kind": "strain", "at": 0.5}}]}}"#),
         format!(r#"{{{base}, "beam": {{"damping": {{"beta": 1e-4}}}}}}"#),
-        format!(r#"{{"design": {{"tuning": {{"points": 21}}, "placement": {{"points": 31}}}}, "simulation": false}}"#),
+        r#"{"design": {"tuning": {"points": 21}, "placement": {"points": 31}}, "simulation": false}"#.to_string(),
         format!("{{{base}}}"),
     ] {
         let s = beam_observer::scenario::Scenario::from_text(&json).expect("scenario");

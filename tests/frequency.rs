@@ -220,7 +220,7 @@ fn a_kept_model_reuses_the_continuums_response_only_where_it_is_the_same() {
         format!(r#"{{{base}, "sensors": [{{"kind": "strain", "at": 0.5}}]}}"#),
         format!(r#"{{{base}, "actuators": [{{"kind": "piezo_patch", "from": 0.1, "to": 0.4}}]}}"#),
         format!(r#"{{{base}, "beam": {{"damping": {{"alpha": 0.3}}}}}}"#),
-        format!(r#"{{"frequency": {{"from": 2, "to": 3000, "points": 61}}, "simulation": false}}"#),
+        r#"{"frequency": {"from": 2, "to": 3000, "points": 61}, "simulation": false}"#.to_string(),
         format!("{{{base}}}"),
     ] {
         let s = beam_observer::scenario::Scenario::from_text(&json).expect("scenario");

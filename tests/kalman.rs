@@ -66,7 +66,7 @@ fn noise_is_reproducible_from_its_seed() {
 /// dense eigensolver's backward error is eps omega_N rather than eps lambda_N.
 fn dense_filter_error_matrix(a: &beam_observer::report::Analysis, l: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
     let n = a.modes.len();
-    let scale = |i: usize| if i % 2 == 0 { a.eigenvalues[i / 2].sqrt() } else { 1.0 };
+    let scale = |i: usize| if i.is_multiple_of(2) { a.eigenvalues[i / 2].sqrt() } else { 1.0 };
     nalgebra::DMatrix::from_fn(2 * n, 2 * n, |i, j| {
         let plant = if i / 2 != j / 2 {
             0.0

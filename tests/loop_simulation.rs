@@ -15,9 +15,9 @@ use common::*;
 use nalgebra::{DMatrix, DVector};
 
 /// The loop's ODE in balanced coordinates, [z (plant); z_hat; exosystem of
-/// the force], as the paper writes it (common::loops): z' = A z + B (u_ext
-/// - K z_hat), z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F (C z - C_N
-/// z_hat). The force's exosystem: two states (sin, cos) of a sine, one of a
+/// the force], as the paper writes it (common::loops): z' = A z + B
+/// (u_ext - K z_hat), z_hat' = A_N z_hat + B_N (u_ext - K z_hat) + F
+/// (C z - C_N z_hat). The force's exosystem: two states (sin, cos) of a sine, one of a
 /// step.
 struct Ode {
     m: DMatrix<f64>,

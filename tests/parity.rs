@@ -66,8 +66,8 @@ const PLATFORM_VERDICT: &str = r#"{"modes": 35, "beam": {"l": 9.532728408150122,
 
 /// tests/fixtures/generated-parity.json: 24 generated scenarios (seed 7,
 /// at most 60 modes and 5001 samples, so that the wasm test stays quick),
-/// 24 of the feedback stream (the loop's verdict and its method, issue 40,
-/// 1) and the audit's platform-dependent verdict, with their native
+/// 24 of the feedback stream (the loop's verdict and its method, issue
+/// 40, 1) and the audit's platform-dependent verdict, with their native
 /// outcomes, for tests/node.rs. Regenerate with
 /// `REGENERATE_PARITY=1 cargo test --release --test parity`.
 #[test]

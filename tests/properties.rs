@@ -63,10 +63,10 @@ fn run(cases: u64, scenario: fn(u64, u64) -> String, refusals: u64) -> Vec<Strin
         if let Err(why) = invariants::check(&text, &outcome) {
             broken.push(format!("case {i}: {why}\n  {text}"));
         }
-        if let Ok(a) = &outcome {
-            if let Some(c) = &a.control {
-                methods.push(c.loop_method.to_string());
-            }
+        if let Ok(a) = &outcome
+            && let Some(c) = &a.control
+        {
+            methods.push(c.loop_method.to_string());
         }
         if outcome.is_ok() { accepted += 1 } else { refused += 1 }
     }

@@ -1,5 +1,5 @@
-//! The balanced coordinates of the undamped modes, x = D z, D = diag(omega_j,
-//! 1) per mode: (omega_j q_j, p_j). There an oscillator block is the
+//! The balanced coordinates of the undamped modes, x = D z, D =
+//! diag(omega_j, 1) per mode: (omega_j q_j, p_j). There an oscillator block is the
 //! rotation [[0, omega_j], [-omega_j, 0]] (A is the skew J), a mode's energy
 //! (lambda_j q_j^2 + p_j^2) / 2 is |x_j|^2 / 2, and an exponential keeps full
 //! accuracy for high modes, as no entry is of size lambda_j. Every wing

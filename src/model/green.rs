@@ -103,7 +103,7 @@ fn trig(mu: C64, u: f64, k: usize, mirror: bool) -> C64 {
 /// scaled by e^(-|Re mu u|).
 fn hyperbolic(mu: C64, u: f64, k: usize, mirror: bool) -> C64 {
     let (s, c) = sinh_cosh_scaled(mu * u);
-    let base = if k % 2 == 0 { s } else { c };
+    let base = if k.is_multiple_of(2) { s } else { c };
     let factor = if mirror { -mu } else { mu };
     base * factor.powu(k as u32)
 }

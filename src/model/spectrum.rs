@@ -45,8 +45,8 @@
 //! 1 / (K - M theta^4) = 1 / (M (delta_b - delta)(theta_b + theta)(theta_b^2 + theta^2)),
 //! ```
 //!
-//! s, c = sin, cos(n pi alpha). Newton's iteration runs on sin(delta) (delta_b
-//! - delta) D, without the poles at the interval's ends, so delta comes out
+//! s, c = sin, cos(n pi alpha). Newton's iteration runs on sin(delta)
+//! (delta_b - delta) D, without the poles at the interval's ends, so delta comes out
 //! to full relative accuracy; [`crate::model::modes`] builds the shape from the same
 //! (n, delta).
 
@@ -299,6 +299,8 @@ fn refine(beam: &Beam, theta: f64, lo: Pole, hi: Pole) -> Eigenvalue {
         // n pi the root is on, or both signs agree for the interval)
         let step = f / df;
         let mut next = delta - step;
+        // a NaN step leaves the bracket too (the comparisons are false for it)
+        #[allow(clippy::nonminimal_bool)]
         if !(next > a && next < b) || !step.is_finite() {
             next = 0.5 * (delta + if next <= a { a } else { b });
         }

@@ -84,6 +84,7 @@ pub struct At<'a> {
 
 impl Bordered {
     /// The system of `core` bordered by blocks A_j with P, Q, c_j, b_j (module doc).
+    #[allow(clippy::too_many_arguments)] // the parts of the module doc's system, each named
     pub fn new(
         core: DMatrix<f64>,
         p: DMatrix<f64>,

@@ -292,8 +292,8 @@ impl Work {
     }
 
     /// Newton's correction p(s) / p'(s) of the secular equation, unanchored:
-    /// p'/p = sum_j (2 s + d_j) / Delta_j + tr(M^-1 M'), Delta_j = s^2 + d_j s
-    /// + omega_j^2 and M = I + sum_j (s + d_j) / Delta_j g_j g_j^T; 0 where
+    /// p'/p = sum_j (2 s + d_j) / Delta_j + tr(M^-1 M'), Delta_j = s^2 +
+    /// d_j s + omega_j^2 and M = I + sum_j (s + d_j) / Delta_j g_j g_j^T; 0 where
     /// M(s) is exactly singular (s is a root to rounding). Also leaves M(s)
     /// in `r`.
     fn unanchored_step(&mut self, omega: &[f64], damping: &[f64], g: &[Vec<f64>], s: C64) -> Option<C64> {
@@ -390,9 +390,9 @@ impl Work {
 /// Schur decomposition of the balanced J - G G^T locates them, to an
 /// absolute accuracy of eps ||J - G G^T||, which is no accuracy at all for a
 /// decay rate of 1e-8 beside gains of 1e10. So all of them are then refined
-/// together by Aberth's iteration on the secular equation p(s) = prod_j (s^2
-/// + omega_j^2) det M(s) itself ([`polish`]), whose slow overdamped roots (s
-/// ~ -omega^2 / g^2) are well-conditioned: the decay rates come out to full
+/// together by Aberth's iteration on the secular equation p(s) = prod_j
+/// (s^2 + omega_j^2) det M(s) itself ([`polish`]), whose slow overdamped
+/// roots (s ~ -omega^2 / g^2) are well-conditioned: the decay rates come out to full
 /// relative accuracy.
 /// With damping (d_j > 0) this is the only path: the poles of p are the
 /// damped ones, -d_j / 2 +- i sqrt(omega_j^2 - d_j^2 / 4), and the roots
@@ -400,8 +400,8 @@ impl Work {
 /// rates to eps / zeta_j.
 /// Theorem 1 (Re s <= 0) and the trace (sum of the roots = -sum |g_j|^2 - sum d_j) are
 /// checked; where double precision cannot resolve the spectrum the gain is
-/// refused. Two per mode, modes in ascending order of |Im|, the one with Im
-/// >= 0 first.
+/// refused. Two per mode, modes in ascending order of |Im|, the one with
+/// Im >= 0 first.
 pub fn dense_roots(omega: &[f64], damping: &[f64], g: &[Vec<f64>]) -> Result<Vec<[C64; 2]>, &'static str> {
     let n = omega.len();
     let refuse = |why: &'static str| why;

@@ -192,8 +192,11 @@ pub(super) fn patch(path: &str, entries: &[(String, Json)], beam: &Beam) -> Resu
     Ok((ends[0], ends[1]))
 }
 
+/// An item's kind and its entries.
+type Kind<'a> = (&'a str, &'a [(String, Json)]);
+
 /// The `kind` of an item and its entries.
-pub(super) fn kind_of<'a>(f: Field<'a>, known: &[&str], kinds: &[&str]) -> Result<(&'a str, &'a [(String, Json)]), InputError> {
+pub(super) fn kind_of<'a>(f: Field<'a>, known: &[&str], kinds: &[&str]) -> Result<Kind<'a>, InputError> {
     let entries = f.object(known)?;
     let kp = join(f.path, "kind");
     let kind = match get(entries, "kind") {

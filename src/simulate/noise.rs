@@ -19,6 +19,7 @@ pub fn noisy_error(error: &DMatrix<f64>, gain: &DMatrix<f64>, e0: &[f64], noise:
     let gamma = step.view((0, n), (n, sensors)).clone_owned();
     let mut e = DVector::from_column_slice(e0);
     let mut out = Vec::with_capacity(samples);
+    #[allow(clippy::needless_range_loop)] // k indexes every sensor's noise row
     for k in 0..samples {
         out.push((0..n / 2).map(|j| error_energy(kappa, m, e[2 * j], e[2 * j + 1])).sum());
         let v = DVector::from_fn(sensors, |s, _| noise[s][k]);

@@ -86,10 +86,10 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             }
         }
     }
-    if let Some(k) = &a.kalman {
-        if !(k.residual <= 1e-6) || k.error_eigenvalues.iter().any(|[re, _]| !(*re < 0.0)) {
-            return Err(format!("a Kalman filter reported with residual {} or an unstable eigenvalue", k.residual));
-        }
+    if let Some(k) = &a.kalman
+        && (!(k.residual <= 1e-6) || k.error_eigenvalues.iter().any(|[re, _]| !(*re < 0.0)))
+    {
+        return Err(format!("a Kalman filter reported with residual {} or an unstable eigenvalue", k.residual));
     }
     for m in &a.modes {
         if m.kind == "node" && m.b[0] != 0.0 {

@@ -58,9 +58,9 @@ pub fn dopri(m: &[Vec<f64>], x0: &[f64], times: &[f64], tolerance: f64) -> Vec<V
         while t < target {
             let step = h.min(target - t);
             let mut k: Vec<Vec<f64>> = Vec::with_capacity(7);
-            for stage in 0..7 {
+            for row in a.iter() {
                 let mut xs = x.clone();
-                for (s, &coef) in a[stage].iter().enumerate() {
+                for (s, &coef) in row.iter().enumerate() {
                     for i in 0..n {
                         xs[i] += step * coef * k[s][i];
                     }
