@@ -35,8 +35,14 @@ const times = await page.evaluate(async () => {
       const observer = new MutationObserver((records) => {
         for (const r of records) {
           const at = performance.now() - started;
-          if (r.target === error && !seen.has("first")) (seen.add("first"), moves.first.push(at));
-          if (r.target === bode && !seen.has("bode")) (seen.add("bode"), moves.bode.push(at));
+          if (r.target === error && !seen.has("first")) {
+            seen.add("first");
+            moves.first.push(at);
+          }
+          if (r.target === bode && !seen.has("bode")) {
+            seen.add("bode");
+            moves.bode.push(at);
+          }
           if (r.target === widget && widget.dataset.state === "ready" && seen.has("bode")) {
             moves.ready.push(at);
             moves.compute.push(Number(w.status.textContent.match(/computed in ([0-9.]+) ms/)[1]));

@@ -17,12 +17,12 @@ import platform
 import statistics
 import time
 
-import control
+import beam_observer as bo
 import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-import beam_observer as bo
+import control
 
 L, L0, E, I, RHO, M, KAPPA = 1.875, 1.4, 7.1e10, 1.6875e-10, 0.5985, 0.045, 2630.0
 EI = E * I

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the project and fails if any fails, is skipped, or if a
-# suite runs nothing: Rust unit and integration tests, the wasm API under
-# node (wasm-bindgen-test), the front end's logic under node, the browser
+# suite runs nothing: the toolchain's checks (rustfmt, clippy, biome,
+# ruff), Rust unit and integration tests, the wasm API under node
+# (wasm-bindgen-test), the front end's logic under node, the browser
 # tests in headless Chromium against the built page, the notebook package
 # (pytest, the example notebook under nbclient) and the notebook hosts
 # (the bundle from blob: and data: URLs, JupyterLab, marimo, Observable).
@@ -20,6 +21,15 @@ require_tests() {
     exit 1
   fi
 }
+
+step "toolchain: rustfmt and clippy (-D warnings, every target, native and wasm)"
+cargo fmt --check
+cargo clippy --quiet --release --all-targets -- -D warnings
+cargo clippy --quiet --release --target wasm32-unknown-unknown --lib --tests -- -D warnings
+cargo clippy --quiet --release --target wasm32-unknown-unknown --lib --features ffi -- -D warnings
+step "toolchain: biome (www/, the tests and scripts) and ruff (python/, the Python helpers)"
+biome lint --error-on-warnings
+.venv/bin/ruff check .
 
 step "cargo test (native core, CLI)"
 cargo test --release 2>&1 | tee "$log/cargo.txt"

@@ -74,7 +74,7 @@ export class BeamObserverElement extends HTMLElement {
     this.start();
   }
 
-  attributeChangedCallback(name, old, value) {
+  attributeChangedCallback(_name, old, value) {
     if (!this.widget || old === value) return;
     const { scenario, error } = this.parsed();
     if (error) this.widget.banner(error);

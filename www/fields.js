@@ -346,7 +346,7 @@ export class Fields {
       this.errorSlot(base));
   }
 
-  actuatorRow(actuator, i) {
+  actuatorRow(_actuator, i) {
     const base = `actuators[${i}]`;
     const n = i + 1;
     const next = i + 1 < this.scenario.actuators.length ? `remove-actuator-${i}` : this.scenario.actuators.length > 1 ? `remove-actuator-${i - 1}` : "add-actuator";

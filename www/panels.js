@@ -42,7 +42,8 @@ export class Panels {
    * drawing, stops it: false then.
    */
   async draw(analysis, scenario, which, stopped) {
-    const token = (this.token += 1);
+    this.token += 1;
+    const token = this.token;
     const halted = () => stopped() || token !== this.token;
     let slice = performance.now();
     let worked = false;

@@ -2,7 +2,7 @@
 // plotter uses, which records SVG instead of pixels: the same draw code
 // makes a figure's PNG (canvas) and its SVG (this), so the two never differ.
 
-const escape = (s) => String(s).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;").replace(/"/g, "&quot;");
+const escaped = (s) => String(s).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;").replace(/"/g, "&quot;");
 const n = (v) => Number(v.toFixed(2));
 
 let measurer = null;
@@ -80,21 +80,21 @@ export class SvgContext {
   stroke() {
     if (!this.path) return;
     const dash = this.state.dash.length ? ` stroke-dasharray="${this.state.dash.join(" ")}"` : "";
-    this.parts.push(`<path d="${this.path}" fill="none" stroke="${escape(this.state.strokeStyle)}" stroke-width="${this.state.lineWidth}"${dash}${this.attributes()}/>`);
+    this.parts.push(`<path d="${this.path}" fill="none" stroke="${escaped(this.state.strokeStyle)}" stroke-width="${this.state.lineWidth}"${dash}${this.attributes()}/>`);
   }
 
   fill() {
-    if (this.path) this.parts.push(`<path d="${this.path}" fill="${escape(this.state.fillStyle)}"${this.attributes()}/>`);
+    if (this.path) this.parts.push(`<path d="${this.path}" fill="${escaped(this.state.fillStyle)}"${this.attributes()}/>`);
   }
 
   clearRect() {}
 
   fillRect(x, y, w, h) {
-    this.parts.push(`<rect x="${n(x)}" y="${n(y)}" width="${n(w)}" height="${n(h)}" fill="${escape(this.state.fillStyle)}"${this.attributes()}/>`);
+    this.parts.push(`<rect x="${n(x)}" y="${n(y)}" width="${n(w)}" height="${n(h)}" fill="${escaped(this.state.fillStyle)}"${this.attributes()}/>`);
   }
 
   strokeRect(x, y, w, h) {
-    this.parts.push(`<rect x="${n(x)}" y="${n(y)}" width="${n(w)}" height="${n(h)}" fill="none" stroke="${escape(this.state.strokeStyle)}" stroke-width="${this.state.lineWidth}"${this.attributes()}/>`);
+    this.parts.push(`<rect x="${n(x)}" y="${n(y)}" width="${n(w)}" height="${n(h)}" fill="none" stroke="${escaped(this.state.strokeStyle)}" stroke-width="${this.state.lineWidth}"${this.attributes()}/>`);
   }
 
   measureText(text) {
@@ -108,7 +108,7 @@ export class SvgContext {
     const baseline = { top: "hanging", middle: "central", bottom: "text-after-edge" }[this.state.textBaseline] || "alphabetic";
     const [, weight, size, family] = /^(?:(\d+|bold)\s+)?(\d+(?:\.\d+)?)px\s+(.*)$/.exec(this.state.font) || [];
     this.parts.push(
-      `<text x="${n(x)}" y="${n(y)}" font-size="${size || 11}" font-family="${escape(family || "sans-serif")}"${weight ? ` font-weight="${weight}"` : ""} text-anchor="${anchor}" dominant-baseline="${baseline}" fill="${escape(this.state.fillStyle)}"${this.attributes()}>${escape(text)}</text>`,
+      `<text x="${n(x)}" y="${n(y)}" font-size="${size || 11}" font-family="${escaped(family || "sans-serif")}"${weight ? ` font-weight="${weight}"` : ""} text-anchor="${anchor}" dominant-baseline="${baseline}" fill="${escaped(this.state.fillStyle)}"${this.attributes()}>${escaped(text)}</text>`,
     );
   }
 

@@ -323,7 +323,8 @@ export class Widget {
   }
 
   async compute() {
-    const serial = (this.serial += 1);
+    this.serial += 1;
+    const serial = this.serial;
     const scenario = clone(this.scenario);
     const started = performance.now();
     this.root.dataset.state = "computing";

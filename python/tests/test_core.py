@@ -15,13 +15,11 @@ import time
 import types
 from pathlib import Path
 
+import beam_observer
 import numpy as np
 import pytest
-
-import beam_observer
+from beam_observer import ScenarioError, _core, analyze
 from conftest import PAPER
-from beam_observer import ScenarioError, analyze
-from beam_observer import _core
 
 REPO = Path(__file__).resolve().parents[2]
 CLI = REPO / "target" / "release" / "beam-observer"

@@ -10,9 +10,8 @@ import sys
 from pathlib import Path
 
 import nbformat
-from nbclient import NotebookClient
-
 from conftest import PAPER
+from nbclient import NotebookClient
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper.ipynb"
 

@@ -11,12 +11,12 @@ import venv
 import zipfile
 from pathlib import Path
 
+import beam_observer
 import numpy as np
 import pytest
-
-import beam_observer
-from conftest import PAPER
+import traitlets
 from beam_observer import BUNDLE, CORE, BeamObserver, analyze, to_control
+from conftest import PAPER
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -40,9 +40,9 @@ def test_the_kernel_sets_summary_and_error_before_the_statement_returns():
     assert w.analysis is None
     w.scenario = {"modes": 3}
     assert w.error == "" and len(w.summary["eigenvalues"]) == 3
-    with pytest.raises(Exception):
+    with pytest.raises(traitlets.TraitError):
         w.summary = {}
-    with pytest.raises(Exception):
+    with pytest.raises(traitlets.TraitError):
         w.error = "set from outside"
     synced = set(w.trait_names(sync=True))
     assert {"scenario", "summary", "error", "_esm"} <= synced

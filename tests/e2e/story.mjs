@@ -12,7 +12,7 @@ import { auditContrast } from "../contrast.mjs";
 
 const AXE = readFileSync(new URL("../../node_modules/axe-core/axe.min.js", import.meta.url), "utf8");
 
-export async function storyTests({ test, newPage, ready, base, artifacts, browser, suite }) {
+export async function storyTests({ test, ready, base, artifacts, browser, suite }) {
   /** A page in a colour scheme (and viewport) of its own. */
   const schemePage = async (url, { colorScheme = "light", viewport = { width: 1400, height: 1700 }, wait = true, ...more } = {}) => {
     const page = suite.watch(await browser.newPage({ viewport, deviceScaleFactor: 1, colorScheme, ...more }));

@@ -80,7 +80,9 @@ export async function jupyterlabTests(suite, browser) {
       await app.commands.execute("notebook:run-cell");
     }, i),
     runAll: () => page.evaluate(() => window.jupyterapp.commands.execute("notebook:run-all-cells")),
+    // biome-ignore lint/performance/useDomNodeTextContent: the output as it is rendered, hidden text left out
     output: (i) => page.evaluate((index) => window.jupyterapp.shell.currentWidget.content.widgets[index].outputArea.node.innerText, i),
+    // biome-ignore lint/performance/useDomNodeTextContent: the output as it is rendered, hidden text left out
     waitOutput: (i, pattern) => page.waitForFunction(([index, source]) => new RegExp(source).test(window.jupyterapp.shell.currentWidget.content.widgets[index].outputArea.node.innerText), [i, pattern.source], { timeout: 60000 }),
     ready: () => page.waitForFunction(() => {
       const w = document.querySelector(".jp-OutputArea .bo-widget");

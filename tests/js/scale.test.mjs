@@ -88,7 +88,10 @@ test("signed log ticks stand at least 0.75 of a decade apart in the axis's units
   assert.ok(closed.includes(0) && !closed.includes(1e-4) && closed.includes(1e-3), String(closed));
   let seed = 12345;
   let checked = 0;
-  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const random = () => {
+    seed = (seed * 1103515245 + 12345) % 2147483648;
+    return seed / 2147483648;
+  };
   for (let k = 0; k < 2000; k++) {
     const c = 10 ** (-9 + 12 * random());
     const lo = -(10 ** (-9 + 16 * random()));
