@@ -196,3 +196,36 @@ fn a_hair_off_a_node_of_several_modes_each_interval_keeps_its_own_root() {
     let e = refused(r#"{"beam": {"l": 1e40}}"#);
     assert_eq!(e.field, "beam", "{e}");
 }
+
+/// Issue 34, 3: Rayleigh damping (alpha 0.5, beta 1e-5) was refused from
+/// N = 60 at gamma 1e-3 and from N = 100 at gamma 1, although the contract
+/// allows 200 damped observed modes: a weakly coupled high mode's root sat
+/// within rounding of its damped pole, where s^2 + d s + omega^2 cancelled
+/// to 0 and the refinement's step was NaN. Its factors (s - p1)(s - p2) do
+/// not cancel: every N up to 200 is analysed, its slowest decay that of a
+/// dense decomposition of the balanced A - FC (N = 60) and, at gamma 1e-3,
+/// next to mode 1's own d_1 / 2.
+#[test]
+fn damped_models_of_up_to_200_modes_are_resolved() {
+    for (modes, gamma) in [(60, "1e-3"), (60, "1"), (100, "1"), (200, "1e-3")] {
+        let text =
+            format!(r#"{{"beam": {{"damping": {{"alpha": 0.5, "beta": 1e-5}}}}, "modes": {modes}, "observer": {{"gamma": {gamma}}}, "simulation": false}}"#);
+        let a = outcome(&text).unwrap_or_else(|e| panic!("N = {modes}, gamma {gamma}: {e}"));
+        let rate = a.observer.slowest_decay_rate;
+        if gamma == "1e-3" {
+            let d1 = 0.5 + 1e-5 * a.eigenvalues[0];
+            assert!(common::relative(rate, d1 / 2.0) < 1e-4, "N = {modes}: {rate} against d_1 / 2 = {}", d1 / 2.0);
+        }
+        if modes == 60 {
+            let s = common::scenario(&text);
+            let model = beam_observer::Model::new(&s.beam, modes);
+            let galerkin = beam_observer::model::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators).damped(&s.beam.damping);
+            let m = beam_observer::estimate::observer::error_matrix(&galerkin, &beam_observer::estimate::observer::gain(&galerkin, &s.gamma));
+            let scale: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
+            let d = m.nrows();
+            let balanced = nalgebra::DMatrix::from_fn(d, d, |i, j| scale[i] * m[(i, j)] / scale[j]);
+            let dense = balanced.complex_eigenvalues().iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
+            assert!(common::relative(rate, dense) < 1e-9, "N = 60, gamma {gamma}: {rate} against the dense {dense}");
+        }
+    }
+}

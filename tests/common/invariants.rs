@@ -47,6 +47,7 @@ pub fn check(text: &str, outcome: &Result<Analysis, InputError>) -> Result<(), S
             if e.field != "beam" {
                 spectrum_is_sound(text)?;
             }
+            observer_refusal_is_true(text, e)?;
             return same_refusal_without_feedback(text, e);
         }
         Ok(a) => a,
@@ -273,6 +274,42 @@ fn spectrum_is_sound(text: &str) -> Result<(), String> {
         if !(shape.w.is_finite() && shape.dw.is_finite() && shape.ddw.is_finite()) {
             return Err(format!("mode {}'s shape at l0 is not finite", mode.index));
         }
+    }
+    Ok(())
+}
+
+/// A refusal of the observer's error spectrum as beyond double precision
+/// is true (issue 34, 3; 41, 1): for a damped model of at most 100 modes,
+/// whose spectrum a dense decomposition of the balanced A - FC resolves
+/// (every eigenvalue's real part beyond 1e6 eps ||A - FC|| of 0: the
+/// slowest decay is then resolved with margin), the refusal is false
+/// (damped models from N = 60 were refused: a weakly coupled high mode's
+/// root sat within rounding of its pole, where s^2 + d s + omega^2 cancelled
+/// to 0).
+fn observer_refusal_is_true(text: &str, e: &InputError) -> Result<(), String> {
+    if !(e.field == "observer.gamma" && e.message.contains("error eigenvalues of A - FC cannot be resolved")) {
+        return Ok(());
+    }
+    let Ok(scenario) = beam_observer::scenario::Scenario::from_text(text) else { return Ok(()) };
+    if scenario.beam.damping.is_none() || scenario.modes > 100 {
+        return Ok(());
+    }
+    let model = beam_observer::Model::new(&scenario.beam, scenario.modes);
+    let galerkin =
+        beam_observer::model::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators).damped(&scenario.beam.damping);
+    let f = beam_observer::estimate::observer::gain(&galerkin, &scenario.gamma);
+    let m = beam_observer::estimate::observer::error_matrix(&galerkin, &f);
+    let scale: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
+    let d = m.nrows();
+    let balanced = nalgebra::DMatrix::from_fn(d, d, |i, j| scale[i] * m[(i, j)] / scale[j]);
+    let size = balanced.norm();
+    let Some(values) = beam_observer::numeric::eigen::dense_eigenvalues(balanced, 100 * d) else { return Ok(()) };
+    let resolved = values.iter().all(|z| z.re < -1e6 * f64::EPSILON * size);
+    if resolved {
+        let slowest = values.iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
+        return Err(format!(
+            "refused as unresolvable, but a dense decomposition resolves the error spectrum (slowest decay {slowest:e}, ||A - FC|| = {size:e}): {e}"
+        ));
     }
     Ok(())
 }
