@@ -45,7 +45,7 @@ export function sheetFile(w) {
   if (shown.length === 0) return w.say("nothing to export: no figure shows data");
   const a = w.analysis;
   const title = `beam-observer: N = ${a.modes.length} modes, l₀ = ${w.analysed.beam.l0} m, ${a.observability.observable ? "observable" : "not observable"}` +
-    (a.control ? `, feedback ${a.control.stable ? "stable" : "unstable"}` : "") + (w.current ? "" : " (an earlier scenario: the fields are refused)");
+    (a.control ? `, feedback ${a.control.verdict}` : "") + (w.current ? "" : " (an earlier scenario: the fields are refused)");
   const sheet = figureSheet(shown, title, Number(w.root.dataset.pngScale) || PNG_SCALE);
   sheet.toBlob((blob) => blob && download(w.root, `${w.name}-figures.png`, blob), "image/png");
 }
