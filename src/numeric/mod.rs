@@ -16,6 +16,7 @@ pub mod hessenberg;
 pub mod inverse;
 pub mod kernel;
 pub mod nearest;
+pub mod oscillator;
 pub mod poles;
 pub mod riccati;
 pub mod secular;

@@ -315,7 +315,7 @@ impl Work {
                 // s^2 + d s + omega^2 as (s - p1)(s - p2): next to a damped
                 // pole the sum cancels to nothing (a root within rounding
                 // of it, where the coupling is weak, gave 0 and then NaN)
-                let [p1, p2] = crate::model::balanced::poles(w, d);
+                let [p1, p2] = crate::numeric::oscillator::poles(w, d);
                 let factor = |z: C64| if z == zero { C64::new(f64::EPSILON * (s.norm() + w), 0.0) } else { z };
                 let delta = (factor(s - p1) * factor(s - p2)).inv();
                 poles += (2.0 * s + d) * delta;
