@@ -11,7 +11,7 @@
 use crate::error::InputError;
 use crate::report::Analysis;
 use crate::scenario::Scenario;
-use crate::scenario::json::Json;
+use crate::scenario::json::{Json, too_many_items};
 use crate::scenario::limits::MAX_ITEMS;
 use crate::simulate::{Rows, Simulation};
 use crate::{Model, analyze as analyze_scenario};
@@ -90,7 +90,7 @@ fn json_of(value: &JsValue, path: &str, depth: usize) -> Result<Json, String> {
         let length = read(&JsValue::from_str("length"))?.as_f64().unwrap_or(0.0);
         // refused by its length before a value of it is read
         if length > MAX_ITEMS as f64 {
-            return Err(format!("{path}: has {length} items, more than any field takes (at most {MAX_ITEMS})"));
+            return Err(format!("{path}: {}", too_many_items(length)));
         }
         let length = length as u32;
         let mut out = Vec::with_capacity(length as usize);

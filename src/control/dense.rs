@@ -27,8 +27,9 @@ type C64 = Complex<f64>;
 /// The loop's 2 plant_modes + 2N eigenvalues by the dense decomposition,
 /// refined ([`refined`]) and checked as a set against the loop's trace;
 /// refused where the decomposition is beyond the budget or cannot resolve
-/// the loop (`given`: K was the user's).
-pub(super) fn loop_roots(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<Vec<C64>, InputError> {
+/// the loop (`given`: K was the user's). With the roots, the rounding of
+/// their real parts ([`rounding`]).
+pub(super) fn loop_roots(plant: &Galerkin, n: usize, blocks: &Blocks, given: bool) -> Result<(Vec<C64>, f64), InputError> {
     let total = plant.modes();
     let dimension = 2 * total + 2 * n;
     if !crate::scenario::work::dense_loop_fits(dimension) {
@@ -53,7 +54,13 @@ pub(super) fn loop_roots(plant: &Galerkin, n: usize, blocks: &Blocks, given: boo
     if !((sum - trace).abs() <= 1e-8 * (size * dimension as f64).max(trace.abs())) {
         return Err(unsolved());
     }
-    Ok(eigenvalues)
+    Ok((eigenvalues, rounding(size)))
+}
+
+/// What a real part of the decomposition's can hold: 64 eps ||M||_F, the
+/// loop of Frobenius norm `size` (a real part within it of 0 is rounding).
+fn rounding(size: f64) -> f64 {
+    64.0 * f64::EPSILON * size
 }
 
 /// The loop's eigenvalues from the Schur values `located` (exact for a
@@ -77,7 +84,7 @@ fn refined(plant: &Galerkin, n: usize, blocks: &Blocks, mut located: Vec<C64>, s
     let upper_poles: Vec<C64> = (0..plant.modes()).map(|l| balanced.poles(l)[0]).collect();
     let anchors: Vec<usize> = (0..upper_poles.len()).filter(|&l| upper_poles[l].im > 0.0).collect();
     let heights: Vec<f64> = anchors.iter().map(|&l| upper_poles[l].im).collect();
-    let noise = 64.0 * f64::EPSILON * size;
+    let noise = rounding(size);
     // the upper values, each with its conjugate's index (Schur gives exact pairs)
     let mut partner = vec![usize::MAX; located.len()];
     for i in 0..located.len() {

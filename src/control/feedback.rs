@@ -127,9 +127,8 @@ pub fn feedback(plant: &Galerkin, n: usize, observer: &Observer, control: &Contr
         }
         (regulated, _) => regulated,
     };
-    let (eigenvalues, loop_method) = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
+    let (eigenvalues, loop_method, rounding) = loop_spectrum(plant, n, observer, &blocks, regulated, given)?;
     let eigenvalues = in_order(eigenvalues);
-    let rounding = if loop_method == "dense" { 64.0 * f64::EPSILON * balanced_loop(plant, n, &blocks).norm() } else { 0.0 };
     let verdict = verdict(&eigenvalues, rounding);
     let slowest = slowest_decay_rate(&eigenvalues);
     let balanced = Balanced::of(plant);
@@ -247,7 +246,9 @@ fn stabilises(model: &Balanced, regulated: &[C64], uncontrollable: &[usize], res
 
 /// The loop's 2 plant_modes + 2N eigenvalues (module doc); `regulated`
 /// eig(A - BK) where it is known (the Riccati roots, or the check of an
-/// approximate LQR gain), else computed here from K.
+/// approximate LQR gain), else computed here from K; with the method and
+/// the rounding of the real parts (0 but for the dense decomposition: each
+/// of the others has full relative accuracy).
 fn loop_spectrum(
     plant: &Galerkin,
     n: usize,
@@ -255,7 +256,7 @@ fn loop_spectrum(
     blocks: &Blocks,
     regulated: Option<Vec<C64>>,
     given: bool,
-) -> Result<(Vec<C64>, &'static str), InputError> {
+) -> Result<(Vec<C64>, &'static str, f64), InputError> {
     let total = plant.modes();
     if total == n {
         // separation: eig(A - BK) and eig(A - FC)
@@ -263,7 +264,7 @@ fn loop_spectrum(
             Some(e) => e,
             None => regulated_spectrum(plant, n, blocks, given)?,
         };
-        return Ok((regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect(), "separation"));
+        return Ok((regulated.into_iter().chain(observer.error_eigenvalues.iter().copied()).collect(), "separation", 0.0));
     }
     if blocks.bk.iter().all(|&x| x == 0.0) {
         // no input moves the plant through K (K = 0, or b = 0): the loop is
@@ -272,7 +273,7 @@ fn loop_spectrum(
         // decomposition of it converged slowly on the uncoupled blocks)
         let balanced = Balanced::of(plant);
         let poles = (0..total).flat_map(|j| balanced.poles(j));
-        return Ok((poles.chain(observer.error_eigenvalues.iter().copied()).collect(), "open"));
+        return Ok((poles.chain(observer.error_eigenvalues.iter().copied()).collect(), "open", 0.0));
     }
     // by the loop's structure first (structured.rs): the core's spectrum is
     // the separation's, the residual modes meet it through the inputs and
@@ -284,10 +285,11 @@ fn loop_spectrum(
     let structure = structure(plant, n, observer, blocks, &regulated);
     resolvable_size(structure.size, plant, n, blocks, given, true)?;
     if let Some(roots) = structured::loop_roots(&structure) {
-        return Ok((roots, "structure"));
+        return Ok((roots, "structure", 0.0));
     }
     // the fallback, within the budget (dense.rs)
-    Ok((dense::loop_roots(plant, n, blocks, given)?, "dense"))
+    let (roots, rounding) = dense::loop_roots(plant, n, blocks, given)?;
+    Ok((roots, "dense", rounding))
 }
 
 /// The loop's structure (structured.rs): the core loop of the plant's

@@ -267,7 +267,8 @@ impl<'a> LoopResponse<'a> {
         let spillover = plant.modes() > n;
         let (shifted, qf) = if spillover {
             let model = plant.truncated(n);
-            let shifted = Shifted::new(balanced_error_matrix(&model, &parts.observer.f, &omega));
+            let error = crate::estimate::observer::error_matrix(&model, &parts.observer.f);
+            let shifted = Shifted::new(crate::model::balanced::balance(&error, &crate::model::balanced::scale(&model.lambda, 0)));
             let qf = shifted.reduce(&f_x);
             (Some(shifted), qf)
         } else {
@@ -283,6 +284,8 @@ impl<'a> LoopResponse<'a> {
         let gain = self.parts.gain;
         let (sensors, inputs, n) = (plant.sensors(), plant.inputs(), self.n);
         let zero = C64::new(0.0, 0.0);
+        // what input r applies for mode j's q_j through K: K_q + s K_p (p_j = s q_j)
+        let k_of = |r: usize, j: usize| gain[(r, 2 * j)] + s * gain[(r, 2 * j + 1)];
         // T over the modes divided out, T_R its residual part, G = K's share
         let mut t = DMatrix::from_element(sensors, inputs, zero);
         let mut t_r = DMatrix::from_element(sensors, inputs, zero);
@@ -311,7 +314,7 @@ impl<'a> LoopResponse<'a> {
                 }
                 if j < n {
                     for r in 0..inputs {
-                        g[(r, i)] += bi * (gain[(r, 2 * j)] + s * gain[(r, 2 * j + 1)]);
+                        g[(r, i)] += bi * k_of(r, j);
                     }
                 }
             }
@@ -352,7 +355,7 @@ impl<'a> LoopResponse<'a> {
         }
         for (k, &(j, d)) in kept.iter().enumerate() {
             for r in 0..inputs {
-                m[(r, inputs + k)] = if j < n { gain[(r, 2 * j)] + s * gain[(r, 2 * j + 1)] } else { zero } - ke_q[(r, k)];
+                m[(r, inputs + k)] = if j < n { k_of(r, j) } else { zero } - ke_q[(r, k)];
                 m[(inputs + k, r)] = C64::new(-plant.b[(j, r)], 0.0);
             }
             m[(inputs + k, inputs + k)] = d;
@@ -380,22 +383,4 @@ impl<'a> LoopResponse<'a> {
         }
         y.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(y)
     }
-}
-
-/// A - FC of the observer's N modes in the balanced coordinates (omega_j
-/// e_q, e_p): [[0, omega_j], [-omega_j, -d_j]] per mode, -omega_j (f_j .
-/// c_k) / omega_k in the q rows.
-fn balanced_error_matrix(model: &Galerkin, f: &DMatrix<f64>, omega: &[f64]) -> DMatrix<f64> {
-    let n = model.modes();
-    let mut m = DMatrix::zeros(2 * n, 2 * n);
-    for j in 0..n {
-        m[(2 * j, 2 * j + 1)] = omega[j];
-        m[(2 * j + 1, 2 * j)] = -omega[j];
-        m[(2 * j + 1, 2 * j + 1)] = -model.damping[j];
-        for k in 0..n {
-            let fc: f64 = (0..model.sensors()).map(|a| f[(j, a)] * model.c[(k, a)]).sum();
-            m[(2 * j, 2 * k)] -= omega[j] * fc / omega[k];
-        }
-    }
-    m
 }

@@ -70,6 +70,12 @@ impl Balanced {
     }
 }
 
+/// M in the balanced coordinates scale_i x_i: D M D^-1, D = diag(scale).
+pub fn balance(m: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
+    let d = m.nrows();
+    DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j])
+}
+
 /// The scale of a state made of `lambda.len()` (q, p) pairs and `extra`
 /// other states (an exosystem's): (sqrt(lambda_j), 1) per pair, 1 for the rest.
 pub fn scale(lambda: &[f64], extra: usize) -> Vec<f64> {

@@ -27,9 +27,7 @@ impl Json {
     pub fn within_range(&self, path: &str) -> Result<(), InputError> {
         match self {
             Json::Number(v) if v.is_finite() && v.abs() > MAX_MAGNITUDE => Err(InputError::new(path, beyond_range(*v))),
-            Json::Array(items) if items.len() > MAX_ITEMS => {
-                Err(InputError::new(path, format!("has {} items, more than any field takes (at most {MAX_ITEMS})", items.len())))
-            }
+            Json::Array(items) if items.len() > MAX_ITEMS => Err(InputError::new(path, too_many_items(items.len() as f64))),
             Json::Array(items) => items.iter().enumerate().try_for_each(|(i, item)| item.within_range(&index(path, i))),
             Json::Object(entries) => entries.iter().try_for_each(|(key, value)| value.within_range(&join(path, key))),
             _ => Ok(()),
@@ -127,11 +125,11 @@ impl<'a> Field<'a> {
         self.error(format!("must be {expected} (got {})", self.value.type_name()))
     }
 
-    /// A finite number.
+    /// A finite number (its size was bounded before anything was read:
+    /// [`Json::within_range`]).
     pub fn number(&self) -> Result<f64, InputError> {
         match self.value {
-            Json::Number(v) if v.is_finite() && v.abs() <= MAX_MAGNITUDE => Ok(*v),
-            Json::Number(v) if v.is_finite() => Err(self.error(beyond_range(*v))),
+            Json::Number(v) if v.is_finite() => Ok(*v),
             Json::Number(v) => Err(self.error(format!("must be a finite number (got {})", short(*v)))),
             _ => Err(self.wrong_type("a number")),
         }
@@ -187,6 +185,12 @@ impl<'a> Field<'a> {
         }
         Ok(entries)
     }
+}
+
+/// The refusal of an array of `length` items beyond [`MAX_ITEMS`] (the wasm
+/// layer says it before it reads one).
+pub fn too_many_items(length: f64) -> String {
+    format!("has {length} items, more than any field takes (at most {MAX_ITEMS})")
 }
 
 fn beyond_range(v: f64) -> String {

@@ -210,11 +210,7 @@ pub(super) fn schedule(samples: usize, h: f64, onsets: &[Onset], doubling: bool)
     steps
 }
 
-/// M in the balanced coordinates scale_i x_i.
-pub(super) fn balance(m: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
-    let d = m.nrows();
-    DMatrix::from_fn(d, d, |i, j| m[(i, j)] * scale[i] / scale[j])
-}
+pub(super) use crate::model::balanced::balance;
 
 /// [`propagate`] once the coordinates are balanced: column 0 of `out` holds
 /// x0, and rows from `computed` on hold the known states.
