@@ -218,13 +218,7 @@ fn damped_models_of_up_to_200_modes_are_resolved() {
         }
         if modes == 60 {
             let s = common::scenario(&text);
-            let model = beam_observer::Model::new(&s.beam, modes);
-            let galerkin = beam_observer::model::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators).damped(&s.beam.damping);
-            let m = beam_observer::estimate::observer::error_matrix(&galerkin, &beam_observer::estimate::observer::gain(&galerkin, &s.gamma));
-            let scale: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
-            let d = m.nrows();
-            let balanced = nalgebra::DMatrix::from_fn(d, d, |i, j| scale[i] * m[(i, j)] / scale[j]);
-            let dense = balanced.complex_eigenvalues().iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
+            let dense = common::balanced_error_matrix(&s).complex_eigenvalues().iter().map(|z| -z.re).fold(f64::INFINITY, f64::min);
             assert!(common::relative(rate, dense) < 1e-9, "N = 60, gamma {gamma}: {rate} against the dense {dense}");
         }
     }

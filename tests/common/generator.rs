@@ -136,14 +136,7 @@ pub fn legal(r: &mut Rng) -> Value {
                 }
                 1 => json!({"kind": "strain", "at": position(r, l, false)}),
                 _ => {
-                    let (a, b) = (position(r, l, false), position(r, l, false));
-                    let (from, to) = if a < b {
-                        (a, b)
-                    } else if a > b {
-                        (b, a)
-                    } else {
-                        (0.0, l)
-                    };
+                    let (from, to) = span(r, l);
                     json!({"kind": "strain_patch", "from": from, "to": to})
                 }
             })
@@ -156,14 +149,7 @@ pub fn legal(r: &mut Rng) -> Value {
     if actuators > 0 {
         let patches: Vec<Value> = (0..actuators)
             .map(|_| {
-                let (a, b) = (position(r, l, false), position(r, l, false));
-                let (from, to) = if a < b {
-                    (a, b)
-                } else if a > b {
-                    (b, a)
-                } else {
-                    (0.0, l)
-                };
+                let (from, to) = span(r, l);
                 json!({"kind": "piezo_patch", "from": from, "to": to})
             })
             .collect();
@@ -261,6 +247,19 @@ pub fn legal(r: &mut Rng) -> Value {
         actuators.as_array_mut().expect("actuators").push(json!({"kind": "piezo_patch", "from": patch.0, "to": patch.1}));
     }
     Value::Object(s)
+}
+
+/// A patch [from, to] between two positions on [0, l] (the whole beam
+/// where they coincide).
+fn span(r: &mut Rng, l: f64) -> (f64, f64) {
+    let (a, b) = (position(r, l, false), position(r, l, false));
+    if a < b {
+        (a, b)
+    } else if a > b {
+        (b, a)
+    } else {
+        (0.0, l)
+    }
 }
 
 /// A patch [from, to] on [0, l] a few ulps to 1e-6 of l wide.

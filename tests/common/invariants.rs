@@ -294,14 +294,8 @@ fn observer_refusal_is_true(text: &str, e: &InputError) -> Result<(), String> {
     if scenario.beam.damping.is_none() || scenario.modes > 100 {
         return Ok(());
     }
-    let model = beam_observer::Model::new(&scenario.beam, scenario.modes);
-    let galerkin =
-        beam_observer::model::galerkin::Galerkin::new(&model.modes, scenario.beam.l0, &scenario.sensors, &scenario.actuators).damped(&scenario.beam.damping);
-    let f = beam_observer::estimate::observer::gain(&galerkin, &scenario.gamma);
-    let m = beam_observer::estimate::observer::error_matrix(&galerkin, &f);
-    let scale: Vec<f64> = galerkin.lambda.iter().flat_map(|l| [l.sqrt(), 1.0]).collect();
-    let d = m.nrows();
-    let balanced = nalgebra::DMatrix::from_fn(d, d, |i, j| scale[i] * m[(i, j)] / scale[j]);
+    let balanced = super::balanced_error_matrix(&scenario);
+    let d = balanced.nrows();
     let size = balanced.norm();
     let Some(values) = beam_observer::numeric::eigen::dense_eigenvalues(balanced, 100 * d) else { return Ok(()) };
     let resolved = values.iter().all(|z| z.re < -1e6 * f64::EPSILON * size);

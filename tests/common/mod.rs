@@ -12,6 +12,17 @@ pub static PAPER_EIGENVALUES: std::sync::LazyLock<[f64; 6]> = std::sync::LazyLoc
     serde_json::from_value(fixture["eigenvalues"].clone()).expect("six eigenvalues")
 });
 
+/// Theorem 1's error matrix A - FC of a scenario's N modes, damped as the
+/// scenario says, in the balanced coordinates (omega_j e_q, e_p): what a
+/// dense decomposition in a test resolves the error spectrum from.
+pub fn balanced_error_matrix(s: &Scenario) -> nalgebra::DMatrix<f64> {
+    use beam_observer::estimate::observer::{error_matrix, gain};
+    use beam_observer::model::balanced::{balance, scale};
+    let model = beam_observer::Model::new(&s.beam, s.modes);
+    let galerkin = beam_observer::model::galerkin::Galerkin::new(&model.modes, s.beam.l0, &s.sensors, &s.actuators).damped(&s.beam.damping);
+    balance(&error_matrix(&galerkin, &gain(&galerkin, &s.gamma)), &scale(&galerkin.lambda, 0))
+}
+
 pub fn scenario(json: &str) -> Scenario {
     match Scenario::from_text(json) {
         Ok(s) => s,
